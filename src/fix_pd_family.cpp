@@ -21,23 +21,36 @@
 #include "update.h"
 
 #include <cmath>
+#include <algorithm>
 #include <cstring>
+#include <set>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
 using PDFRAC_NS::PDBondModel;
 
 namespace {
-// values per bond in exchange and restart buffers: partner, r0, weight, state
-constexpr int kPerBond = 4;
+bool geometry_less(const FixPDFamily::Geometry &a, const FixPDFamily::Geometry &b)
+{
+  if (a.itype != b.itype) return a.itype < b.itype;
+  if (a.jtype != b.jtype) return a.jtype < b.jtype;
+  if (a.r0 != b.r0) return a.r0 < b.r0;
+  return a.weight < b.weight;
+}
+
+bool geometry_equal(const FixPDFamily::Geometry &a, const FixPDFamily::Geometry &b)
+{
+  return a.itype == b.itype && a.jtype == b.jtype && a.r0 == b.r0 && a.weight == b.weight;
+}
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
 
 FixPDFamily::FixPDFamily(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), fresh(false), dt_stable(0.0), maxbond(0), nbond(nullptr), partner(nullptr),
-    partner_local(nullptr), r0(nullptr), weight(nullptr), state(nullptr), vfamily0(nullptr),
-    built_flag(0), list(nullptr), nbond_total(0), grown(0), comm_array(nullptr), comm_width(1)
+    Fix(lmp, narg, arg), maxbond(0), nbond(nullptr), partner(nullptr), partner_local(nullptr),
+    state(nullptr), vfamily0(nullptr), fresh(false), dt_stable(0.0), built_flag(0), grown(0),
+    nrows(0), list(nullptr), nbond_total(0), use_table(false), gindex(nullptr), r0_direct(nullptr),
+    weight_direct(nullptr), version(0), comm_array(nullptr), comm_width(1)
 {
   if (narg != 3) error->all(FLERR, "Illegal fix PD_FAMILY command: takes no arguments");
 
@@ -62,12 +75,53 @@ FixPDFamily::~FixPDFamily()
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(nbond);
+  memory->destroy(vfamily0);
+  free_rows();
+}
+
+/* ----------------------------------------------------------------------
+   rows exist for local atoms only: LAMMPS grows per-atom arrays for ghosts too, and the
+   rows are most of the memory
+------------------------------------------------------------------------- */
+
+void FixPDFamily::free_rows()
+{
   memory->destroy(partner);
   memory->destroy(partner_local);
-  memory->destroy(r0);
-  memory->destroy(weight);
   memory->destroy(state);
-  memory->destroy(vfamily0);
+  memory->destroy(gindex);
+  memory->destroy(r0_direct);
+  memory->destroy(weight_direct);
+  partner = nullptr;
+  partner_local = nullptr;
+  state = nullptr;
+  gindex = nullptr;
+  r0_direct = weight_direct = nullptr;
+  nrows = 0;
+}
+
+void FixPDFamily::allocate_rows(int n)
+{
+  free_rows();
+  ensure_rows(n);
+}
+
+void FixPDFamily::ensure_rows(int n)
+{
+  if (n <= nrows && partner) return;
+  // a little room for atoms arriving by migration (and the slot sorting uses), so that
+  // not every arrival reallocates; rows are most of the memory, so the room is small
+  nrows = MAX(n, nrows + nrows / 64 + 16);
+  const int width = MAX(maxbond, 1);
+  memory->grow(partner, nrows, width, "pd_family:partner");
+  memory->grow(partner_local, nrows, width, "pd_family:partner_local");
+  memory->grow(state, nrows, width, "pd_family:state");
+  if (use_table)
+    memory->grow(gindex, nrows, width, "pd_family:geometry_index");
+  else {
+    memory->grow(r0_direct, nrows, width, "pd_family:r0");
+    memory->grow(weight_direct, nrows, width, "pd_family:weight");
+  }
 }
 
 int FixPDFamily::setmask()
@@ -77,7 +131,7 @@ int FixPDFamily::setmask()
 
 void FixPDFamily::set_exchange_size()
 {
-  maxexchange = 2 + kPerBond * maxbond;
+  maxexchange = 2 + values_per_bond() * maxbond;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -145,49 +199,140 @@ void FixPDFamily::build_families()
   for (int c : count) mymax = MAX(mymax, c);
   MPI_Allreduce(&mymax, &maxbond, 1, MPI_INT, MPI_MAX, world);
 
-  memory->destroy(partner);
-  memory->destroy(partner_local);
-  memory->destroy(r0);
-  memory->destroy(weight);
-  memory->destroy(state);
-  partner = nullptr;
-  partner_local = nullptr;
-  r0 = nullptr;
-  weight = nullptr;
-  state = nullptr;
-  grow_arrays(atom->nmax);
+  // per-bond geometry first; compress_geometry() moves it into the table
+  use_table = false;
+  table.clear();
+  const int nlocal = atom->nlocal;
+  allocate_rows(nlocal);
   set_exchange_size();
 
-  const int nlocal = atom->nlocal;
   double **x = atom->x;
   tagint *tag = atom->tag;
   for (int i = 0; i < nlocal; i++) nbond[i] = 0;
   scan_candidate_bonds(model, [&](int i, int j, double r, double w) {
     const int b = nbond[i]++;
     partner[i][b] = tag[j];
-    r0[i][b] = r;
-    weight[i][b] = w;
+    r0_direct[i][b] = r;
+    weight_direct[i][b] = w;
     state[i][b] = 0;
   });
   bigint mine = 0;
   for (int i = 0; i < nlocal; i++) mine += nbond[i];
   MPI_Allreduce(&mine, &nbond_total, 1, MPI_LMP_BIGINT, MPI_SUM, world);
 
-  // the reference configuration, for pre-cracks and contact
+  // the reference configuration, for pre-cracks and contact (compat pmb: as peri/pmb, the
+  // x0 LAMMPS set at creation)
   double **x0 = atom->x0;
-  for (int i = 0; i < nlocal; i++)
-    for (int d = 0; d < 3; d++) x0[i][d] = x[i][d];
-  forward_array(x0[0], 3);
+  if (!model->keeps_atom_x0()) {
+    for (int i = 0; i < nlocal; i++)
+      for (int d = 0; d < 3; d++) x0[i][d] = x[i][d];
+    forward_array(x0[0], 3);
+  }
 
   refresh_partner_indices();
   if (model->surface_correction()) correct_surface_stiffness(model);
+  compress_geometry();
   compute_family_volumes();
+  version++;
 
-  if (comm->me == 0)
+  if (comm->me == 0) {
     utils::logmesg(lmp,
                    "PD_FAMILY: {} bonds built (each stored once), up to {} per node "
                    "stored, largest bond {:.6g}\n",
                    nbond_total, maxbond, rmax);
+    if (use_table)
+      utils::logmesg(lmp,
+                     "PD_FAMILY: {} distinct bond geometries, kept in a table: {} bytes per "
+                     "bond\n",
+                     table.size(), bytes_per_bond());
+    else
+      utils::logmesg(lmp, "PD_FAMILY: bond geometries stored per bond ({}): {} bytes per bond\n",
+                     dynamic_cast<PDBondModel *>(force->pair)->geometry_storage() ==
+                             PDBondModel::STORAGE_BOND
+                         ? std::string("storage bond")
+                         : fmt::format("more than {} distinct", kMaxTable),
+                     bytes_per_bond());
+  }
+}
+
+/* ----------------------------------------------------------------------
+   the distinct (types, r0, weight) of all bonds on all ranks, in one table in the same
+   (sorted) order everywhere, so an index means the same on every rank and in restarts.
+   Values are compared bit for bit: the table changes nothing in the results.
+------------------------------------------------------------------------- */
+
+void FixPDFamily::compress_geometry()
+{
+  const int storage = dynamic_cast<PDBondModel *>(force->pair)->geometry_storage();
+  if (storage == PDBondModel::STORAGE_BOND) return;
+  const int nlocal = atom->nlocal;
+  const int *type = atom->type;
+  // distinct values as they come (a grid has few), not one entry per bond
+  std::set<Geometry, bool (*)(const Geometry &, const Geometry &)> distinct(geometry_less);
+  bool overflow = false;
+  for (int i = 0; i < nlocal && !overflow; i++)
+    for (int b = 0; b < nbond[i]; b++) {
+      const int j = partner_local[i][b];
+      distinct.insert({type[i], type[j], r0_direct[i][b], weight_direct[i][b]});
+      if (distinct.size() > (size_t) kMaxTable) {
+        overflow = true;
+        break;
+      }
+    }
+  std::vector<Geometry> mine(distinct.begin(), distinct.end());
+  distinct.clear();
+  int too_many = overflow ? 1 : 0, any = 0;
+  MPI_Allreduce(&too_many, &any, 1, MPI_INT, MPI_MAX, world);
+  if (any && storage == PDBondModel::STORAGE_TABLE)
+    error->all(FLERR,
+               "Pair style pd/bond storage table: more than {} distinct bond geometries "
+               "(types, length, weight); use storage auto or bond",
+               kMaxTable);
+  if (any) return;
+
+  // every rank gathers every rank's entries (4 doubles each) and merges them the same way
+  const int nprocs = comm->nprocs;
+  std::vector<double> send;
+  for (const auto &g : mine)
+    send.insert(send.end(), {(double) g.itype, (double) g.jtype, g.r0, g.weight});
+  int nsend = (int) send.size();
+  std::vector<int> counts(nprocs), displs(nprocs, 0);
+  MPI_Allgather(&nsend, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  for (int p = 1; p < nprocs; p++) displs[p] = displs[p - 1] + counts[p - 1];
+  std::vector<double> recv(displs[nprocs - 1] + counts[nprocs - 1]);
+  MPI_Allgatherv(send.data(), nsend, MPI_DOUBLE, recv.data(), counts.data(), displs.data(),
+                 MPI_DOUBLE, world);
+  std::vector<Geometry> all;
+  for (size_t k = 0; k + 3 < recv.size(); k += 4)
+    all.push_back({(int) recv[k], (int) recv[k + 1], recv[k + 2], recv[k + 3]});
+  std::sort(all.begin(), all.end(), geometry_less);
+  all.erase(std::unique(all.begin(), all.end(), geometry_equal), all.end());
+  if (all.size() > (size_t) kMaxTable && storage == PDBondModel::STORAGE_TABLE)
+    error->all(FLERR,
+               "Pair style pd/bond storage table: {} distinct bond geometries (types, length, "
+               "weight), more than {}; use storage auto or bond",
+               all.size(), kMaxTable);
+  if (all.size() > (size_t) kMaxTable) return;
+
+  memory->create(gindex, nrows, MAX(maxbond, 1), "pd_family:geometry_index");
+  for (int i = 0; i < nlocal; i++)
+    for (int b = 0; b < nbond[i]; b++) {
+      const Geometry g{type[i], type[partner_local[i][b]], r0_direct[i][b], weight_direct[i][b]};
+      const auto it = std::lower_bound(all.begin(), all.end(), g, geometry_less);
+      gindex[i][b] = static_cast<std::uint16_t>(it - all.begin());
+    }
+  memory->destroy(r0_direct);
+  memory->destroy(weight_direct);
+  r0_direct = weight_direct = nullptr;
+  table.swap(all);
+  use_table = true;
+  set_exchange_size();
+}
+
+double FixPDFamily::bytes_per_bond() const
+{
+  return sizeof(tagint) + sizeof(int) + sizeof(unsigned char) +
+         (use_table ? sizeof(std::uint16_t) : 2 * sizeof(double));
 }
 
 /* ----------------------------------------------------------------------
@@ -231,14 +376,14 @@ void FixPDFamily::correct_surface_stiffness(PDBondModel *model)
   const int *type = atom->type;
   std::vector<double> factor(atom->nmax, 0.0);
   sum_over_bonds(false, factor.data(), [&](int i, int j, int b) {
-    return model->bond_stiffness(type[i], type[j]) * weight[i][b] * r0[i][b];
+    return model->bond_stiffness(type[i], type[j]) * weight_direct[i][b] * r0_direct[i][b];
   });
   for (int i = 0; i < nlocal; i++)
     factor[i] = factor[i] > 0.0 ? model->bulk_stiffness(type[i]) / factor[i] : 1.0;
   forward_array(factor.data(), 1);
   for (int i = 0; i < nlocal; i++)
     for (int b = 0; b < nbond[i]; b++)
-      weight[i][b] *= 0.5 * (factor[i] + factor[partner_local[i][b]]);
+      weight_direct[i][b] *= 0.5 * (factor[i] + factor[partner_local[i][b]]);
 }
 
 /* ----------------------------------------------------------------------
@@ -247,7 +392,7 @@ void FixPDFamily::correct_surface_stiffness(PDBondModel *model)
 
 void FixPDFamily::compute_family_volumes()
 {
-  sum_over_bonds(false, vfamily0, [&](int i, int, int b) { return weight[i][b]; });
+  sum_over_bonds(false, vfamily0, [&](int i, int, int b) { return weight(i, b); });
 }
 
 /* ----------------------------------------------------------------------
@@ -349,10 +494,9 @@ double FixPDFamily::compute_vector(int n)
 
 double FixPDFamily::memory_usage()
 {
-  const double nmax = atom->nmax;
-  double bytes = nmax * (sizeof(int) + sizeof(double));
-  bytes +=
-      nmax * maxbond * (sizeof(tagint) + sizeof(int) + 2 * sizeof(double) + sizeof(unsigned char));
+  double bytes = (double) atom->nmax * (sizeof(int) + sizeof(double));
+  bytes += (double) nrows * MAX(maxbond, 1) * bytes_per_bond();
+  bytes += (double) table.capacity() * sizeof(Geometry);
   return bytes;
 }
 
@@ -360,17 +504,10 @@ double FixPDFamily::memory_usage()
 
 void FixPDFamily::grow_arrays(int nmax)
 {
-  const int old_nmax = grown;
   memory->grow(nbond, nmax, "pd_family:nbond");
   memory->grow(vfamily0, nmax, "pd_family:vfamily0");
-  for (int i = old_nmax; i < nmax; i++) set_arrays(i);
+  for (int i = grown; i < nmax; i++) set_arrays(i);
   grown = MAX(grown, nmax);
-  const int width = MAX(maxbond, 1);
-  memory->grow(partner, nmax, width, "pd_family:partner");
-  memory->grow(partner_local, nmax, width, "pd_family:partner_local");
-  memory->grow(r0, nmax, width, "pd_family:r0");
-  memory->grow(weight, nmax, width, "pd_family:weight");
-  memory->grow(state, nmax, width, "pd_family:state");
 }
 
 void FixPDFamily::set_arrays(int i)
@@ -383,14 +520,24 @@ void FixPDFamily::copy_arrays(int i, int j, int)
 {
   nbond[j] = nbond[i];
   vfamily0[j] = vfamily0[i];
-  for (int b = 0; b < nbond[i]; b++) {
-    partner[j][b] = partner[i][b];
-    partner_local[j][b] = partner_local[i][b];
-    r0[j][b] = r0[i][b];
-    weight[j][b] = weight[i][b];
-    state[j][b] = state[i][b];
+  if (!nbond[i]) return;
+  ensure_rows(j + 1);
+  const int n = nbond[i];
+  memcpy(partner[j], partner[i], n * sizeof(tagint));
+  memcpy(partner_local[j], partner_local[i], n * sizeof(int));
+  memcpy(state[j], state[i], n * sizeof(unsigned char));
+  if (use_table)
+    memcpy(gindex[j], gindex[i], n * sizeof(std::uint16_t));
+  else {
+    memcpy(r0_direct[j], r0_direct[i], n * sizeof(double));
+    memcpy(weight_direct[j], weight_direct[i], n * sizeof(double));
   }
 }
+
+/* ----------------------------------------------------------------------
+   exchange and restart carry the same per-atom record:
+   nbond, vfamily0, then per bond: partner, geometry (index, or r0 and weight), state
+------------------------------------------------------------------------- */
 
 int FixPDFamily::pack_exchange(int i, double *buf)
 {
@@ -399,8 +546,12 @@ int FixPDFamily::pack_exchange(int i, double *buf)
   buf[m++] = vfamily0[i];
   for (int b = 0; b < nbond[i]; b++) {
     buf[m++] = ubuf(partner[i][b]).d;
-    buf[m++] = r0[i][b];
-    buf[m++] = weight[i][b];
+    if (use_table)
+      buf[m++] = gindex[i][b];
+    else {
+      buf[m++] = r0_direct[i][b];
+      buf[m++] = weight_direct[i][b];
+    }
     buf[m++] = state[i][b];
   }
   return m;
@@ -411,10 +562,15 @@ int FixPDFamily::unpack_exchange(int i, double *buf)
   int m = 0;
   nbond[i] = static_cast<int>(buf[m++]);
   vfamily0[i] = buf[m++];
+  if (nbond[i]) ensure_rows(i + 1);
   for (int b = 0; b < nbond[i]; b++) {
     partner[i][b] = (tagint) ubuf(buf[m++]).i;
-    r0[i][b] = buf[m++];
-    weight[i][b] = buf[m++];
+    if (use_table)
+      gindex[i][b] = static_cast<std::uint16_t>(buf[m++]);
+    else {
+      r0_direct[i][b] = buf[m++];
+      weight_direct[i][b] = buf[m++];
+    }
     state[i][b] = static_cast<unsigned char>(buf[m++]);
     partner_local[i][b] = -1;
   }
@@ -426,10 +582,13 @@ int FixPDFamily::unpack_exchange(int i, double *buf)
 void FixPDFamily::write_restart(FILE *fp)
 {
   if (comm->me != 0) return;
-  double list[3] = {(double) built_flag, (double) maxbond, (double) nbond_total};
-  int n = 3 * sizeof(double);
+  std::vector<double> list = {(double) built_flag, (double) maxbond, (double) nbond_total,
+                              use_table ? 1.0 : 0.0, (double) table.size()};
+  for (const auto &g : table)
+    list.insert(list.end(), {(double) g.itype, (double) g.jtype, g.r0, g.weight});
+  int n = (int) (list.size() * sizeof(double));
   fwrite(&n, sizeof(int), 1, fp);
-  fwrite(list, sizeof(double), 3, fp);
+  fwrite(list.data(), sizeof(double), list.size(), fp);
 }
 
 void FixPDFamily::restart(char *buf)
@@ -438,33 +597,23 @@ void FixPDFamily::restart(char *buf)
   built_flag = static_cast<int>(list[0]);
   maxbond = static_cast<int>(list[1]);
   nbond_total = static_cast<bigint>(list[2]);
+  use_table = list[3] != 0.0;
+  const int ntable = static_cast<int>(list[4]);
+  table.clear();
+  for (int k = 0; k < ntable; k++) {
+    const double *g = list + 5 + 4 * k;
+    table.push_back({(int) g[0], (int) g[1], g[2], g[3]});
+  }
+  version++;
   set_exchange_size();
   // rows are re-sized before the per-atom data is unpacked
-  memory->destroy(partner);
-  memory->destroy(partner_local);
-  memory->destroy(r0);
-  memory->destroy(weight);
-  memory->destroy(state);
-  partner = nullptr;
-  partner_local = nullptr;
-  r0 = nullptr;
-  weight = nullptr;
-  state = nullptr;
-  grow_arrays(atom->nmax);
+  allocate_rows(atom->nlocal + 1);
 }
 
 int FixPDFamily::pack_restart(int i, double *buf)
 {
   // first value: the number of values for this atom, counting itself
-  int m = 1;
-  buf[m++] = nbond[i];
-  buf[m++] = vfamily0[i];
-  for (int b = 0; b < nbond[i]; b++) {
-    buf[m++] = ubuf(partner[i][b]).d;
-    buf[m++] = r0[i][b];
-    buf[m++] = weight[i][b];
-    buf[m++] = state[i][b];
-  }
+  const int m = pack_exchange(i, buf + 1) + 1;
   buf[0] = m;
   return m;
 }
@@ -474,26 +623,17 @@ void FixPDFamily::unpack_restart(int nlocal, int nth)
   double **extra = atom->extra;
   int m = 0;
   for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
-  m++;
-  nbond[nlocal] = static_cast<int>(extra[nlocal][m++]);
-  vfamily0[nlocal] = extra[nlocal][m++];
-  for (int b = 0; b < nbond[nlocal]; b++) {
-    partner[nlocal][b] = (tagint) ubuf(extra[nlocal][m++]).i;
-    r0[nlocal][b] = extra[nlocal][m++];
-    weight[nlocal][b] = extra[nlocal][m++];
-    state[nlocal][b] = static_cast<unsigned char>(extra[nlocal][m++]);
-    partner_local[nlocal][b] = -1;
-  }
+  unpack_exchange(nlocal, &extra[nlocal][m + 1]);
 }
 
 int FixPDFamily::size_restart(int nlocal)
 {
-  return 3 + kPerBond * nbond[nlocal];
+  return 3 + values_per_bond() * nbond[nlocal];
 }
 
 int FixPDFamily::maxsize_restart()
 {
-  return 3 + kPerBond * maxbond;
+  return 3 + values_per_bond() * maxbond;
 }
 
 /* ---------------------------------------------------------------------- */

@@ -1,8 +1,11 @@
 /* -*- c++ -*- ----------------------------------------------------------
    PDFRAC: bond families of peridynamic nodes (internal fix, created by the pair style).
    Each bond is stored once, on the node from which its reference vector points into the
-   upper half space, with the partner's ID, the reference
-   length, a weight and a state; local indices of partners are cached at reneighbouring.
+   upper half space, with the partner's ID, the partner's local index (refreshed at
+   reneighbouring), a state, and its geometry: the types, reference length and weight.
+   On grids a family holds few distinct geometries, so they are kept in one global table
+   and a bond stores a 2-byte index into it (11 bytes per bond); node sets with more
+   distinct geometries store them per bond.
 ------------------------------------------------------------------------- */
 
 #ifdef FIX_CLASS
@@ -17,6 +20,9 @@ FixStyle(PD_FAMILY,FixPDFamily);
 #include "atom.h"
 #include "fix.h"
 
+#include <cstdint>
+#include <vector>
+
 namespace PDFRAC_NS {
 class PDBondModel;
 }
@@ -28,6 +34,15 @@ class FixPDFamily : public Fix {
   // bond state bits
   static constexpr unsigned char BROKEN = 1;
   static constexpr unsigned char NOFAIL = 2;
+
+  // what a bond is, apart from its end nodes; shared by all bonds with the same values
+  struct Geometry {
+    int itype, jtype;    // types of the storing node and of the partner at build time
+    double r0;           // reference length
+    double weight;       // partial volume x kernel shape x surface factor
+  };
+  // largest table: the index is 16 bits
+  static constexpr int kMaxTable = 65535;
 
   FixPDFamily(class LAMMPS *, int, char **);
   ~FixPDFamily() override;
@@ -58,16 +73,30 @@ class FixPDFamily : public Fix {
   int pack_reverse_comm(int, int, double *) override;
   void unpack_reverse_comm(int, int *, double *) override;
 
-  // per-atom bond storage (rows of length maxbond); partner_local valid since the last
-  // reneighbouring (-1 for a broken bond whose partner is not near)
+  // per-bond rows of length maxbond, for local atoms only; partner_local valid since the
+  // last reneighbouring (-1 for a broken bond whose partner is not near)
   int maxbond;
   int *nbond;
   tagint **partner;
   int **partner_local;
-  double **r0;
-  double **weight;
   unsigned char **state;
   double *vfamily0;    // initial family volume sum_j weight V_j of each node
+
+  // geometry: table index per bond (table storage) or the values per bond (direct)
+  bool table_storage() const { return use_table; }
+  const std::vector<Geometry> &geometry_table() const { return table; }
+  const std::uint16_t *const *geometry_index() const { return gindex; }
+  const double *const *direct_r0() const { return r0_direct; }
+  const double *const *direct_weight() const { return weight_direct; }
+  // changes whenever the table or the per-bond geometry is rebuilt (build, restart)
+  int geometry_version() const { return version; }
+
+  double r0(int i, int b) const { return use_table ? table[gindex[i][b]].r0 : r0_direct[i][b]; }
+  double weight(int i, int b) const
+  {
+    return use_table ? table[gindex[i][b]].weight : weight_direct[i][b];
+  }
+  double bytes_per_bond() const;
 
   bool built() const { return built_flag != 0; }
   // true until the first force computation after the families were built here
@@ -86,9 +115,15 @@ class FixPDFamily : public Fix {
 
  private:
   int built_flag;
-  int grown;    // rows initialised so far
+  int grown;    // per-atom entries initialised so far
+  int nrows;    // rows allocated (local atoms only, plus room to grow)
   class NeighList *list;
   bigint nbond_total;
+  bool use_table;
+  std::vector<Geometry> table;
+  std::uint16_t **gindex;
+  double **r0_direct, **weight_direct;
+  int version;
 
   double *comm_array;    // what forward/reverse communication moves
   int comm_width;
@@ -96,11 +131,16 @@ class FixPDFamily : public Fix {
   void build_families();
   template <class Visit> void scan_candidate_bonds(PDFRAC_NS::PDBondModel *model, Visit visit);
   void correct_surface_stiffness(PDFRAC_NS::PDBondModel *model);
+  void compress_geometry();
 
   void refresh_partner_indices();
   void compute_family_volumes();
   void apply_precracks_and_nofail();
   void set_exchange_size();
+  int values_per_bond() const { return use_table ? 3 : 4; }
+  void ensure_rows(int n);
+  void free_rows();
+  void allocate_rows(int n);
 };
 
 template <class Value> void FixPDFamily::sum_over_bonds(bool intact_only, double *sum, Value value)

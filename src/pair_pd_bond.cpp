@@ -9,6 +9,7 @@
 #include "atom.h"
 #include "citeme.h"
 #include "comm.h"
+#include "core/bond_kernel.h"
 #include "core/cell_overlap.h"
 #include "core/damage_law.h"
 #include "domain.h"
@@ -25,6 +26,7 @@
 
 #include <cfloat>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 using namespace LAMMPS_NS;
@@ -32,6 +34,7 @@ using MathConst::MY_PI;
 using pdfrac::CriticalStretch;
 using pdfrac::DamageRaisedCriticalStretch;
 using pdfrac::PmbCriticalStretch;
+using pdfrac::PmbFrozenCriticalStretch;
 
 static const char cite_pdfrac[] =
     "pair pd/bond (PDFRAC): doi:10.1016/j.compstruc.2004.11.026, doi:10.1007/s10704-010-9442-4\n\n"
@@ -57,11 +60,12 @@ PairPDBond::PairPDBond(LAMMPS *lmp) :
     Pair(lmp), model(pdfrac::Model::ThreeD), kernel(pdfrac::find_kernel("constant")),
     volume_rule(pdfrac::VolumeRule::HHB), thickness(1.0), compat_pmb(false), model_set(false),
     volume_set(false), thickness_set(false), contact_set(false), contact(CONTACT_NONE),
-    contact_cut(0.0), dt_stable(0.0), single_type(false), surface(false), damage_beta(0.0),
+    contact_cut(0.0), dt_stable(0.0), surface(false), storage(STORAGE_AUTO), damage_beta(0.0),
     damage_phic(0.0), youngs(nullptr), g0(nullptr), c0(nullptr), s00(nullptr), alpha(nullptr),
     delta(nullptr), cut_global(0.0), max_spacing(0.0), family(nullptr), s0_new(nullptr),
     stiffness(nullptr), node_damage(nullptr), intact_now(nullptr), nmax(0), nmax_stiffness(0),
-    nmax_damage(0)
+    nmax_damage(0), coef_version(-1), pmb_tracking(false), all_alpha_zero(false),
+    s0_track_next(true)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pdfrac);
   single_enable = 0;
@@ -124,6 +128,7 @@ void PairPDBond::settings(int narg, char **arg)
   const auto old_rule = volume_rule;
   const double old_thickness = thickness;
   const bool old_surface = surface;
+  const int old_storage = storage;
 
   // every pair_style command starts from the defaults
   model = domain->dimension == 2 ? pdfrac::Model::PlaneStress : pdfrac::Model::ThreeD;
@@ -133,16 +138,18 @@ void PairPDBond::settings(int narg, char **arg)
   compat_pmb = model_set = volume_set = thickness_set = contact_set = false;
   contact = CONTACT_NONE;
   surface = false;
+  storage = STORAGE_AUTO;
   damage_beta = damage_phic = 0.0;
 
   int iarg = 0;
   while (iarg < narg) {
     const std::string key = arg[iarg];
     if (key != "model" && key != "thickness" && key != "volume" && key != "kernel" &&
-        key != "compat" && key != "contact" && key != "surface" && key != "damage")
+        key != "compat" && key != "contact" && key != "surface" && key != "damage" &&
+        key != "storage")
       error->all(FLERR,
                  "Pair style pd/bond: unknown keyword '{}', expected model, thickness, "
-                 "volume, kernel, contact, surface, damage or compat",
+                 "volume, kernel, contact, surface, damage, storage or compat",
                  key);
     if (iarg + 2 > narg) error->all(FLERR, "Pair style pd/bond: keyword '{}' needs a value", key);
     const std::string val = arg[iarg + 1];
@@ -186,6 +193,16 @@ void PairPDBond::settings(int narg, char **arg)
       else
         error->all(FLERR,
                    "Pair style pd/bond: unknown surface correction '{}', expected energy or none",
+                   val);
+    } else if (key == "storage") {
+      if (val == "auto")
+        storage = STORAGE_AUTO;
+      else if (val == "table")
+        storage = STORAGE_TABLE;
+      else if (val == "bond")
+        storage = STORAGE_BOND;
+      else
+        error->all(FLERR, "Pair style pd/bond: unknown storage '{}', expected auto, table or bond",
                    val);
     } else if (key == "damage") {
       if (iarg + 3 > narg)
@@ -238,11 +255,11 @@ void PairPDBond::settings(int narg, char **arg)
   }
 
   if (was_built && (model != old_model || kernel != old_kernel || volume_rule != old_rule ||
-                    thickness != old_thickness || surface != old_surface))
+                    thickness != old_thickness || surface != old_surface || storage != old_storage))
     error->all(
         FLERR,
-        "Pair style pd/bond: model, kernel, volume rule, thickness and surface cannot change "
-        "after the bond families were built (use 'pair_style none' first to discard "
+        "Pair style pd/bond: model, kernel, volume rule, thickness, surface and storage cannot "
+        "change after the bond families were built (use 'pair_style none' first to discard "
         "them and build new ones)");
 
   // the families exist from now on, so thermo and variables can refer to PD_FAMILY
@@ -362,7 +379,6 @@ void PairPDBond::init_style()
   if (!force->newton_pair)
     error->all(FLERR, "Pair style pd/bond requires newton pair on (bonds are stored once)");
   check_model_fits_dimension();
-  single_type = atom->ntypes == 1;
 
   // node spacing for partial volumes comes from node volumes, no lattice needed
   double vmax = 0.0;
@@ -472,20 +488,72 @@ void PairPDBond::mix(int i, int j)
 
 /* ---------------------------------------------------------------------- */
 
+/* ----------------------------------------------------------------------
+   one step: begin_step (bookkeeping), the bond loop and the contact loop over all local
+   nodes into the LAMMPS arrays, end_step (communication of the bookkeeping)
+------------------------------------------------------------------------- */
+
 void PairPDBond::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
+  begin_step();
+  LoopOutput out = serial_output();
+  bond_loop(0, atom->nlocal, out);
+  contact_loop(0, (int) contact_pairs.size(), out);
+  eng_vdwl += out.eng;
+  for (int k = 0; k < 6; k++) virial[k] += out.virial[k];
+  end_step(out);
+}
 
-  if (compat_pmb) {
+PairPDBond::LoopOutput PairPDBond::serial_output()
+{
+  LoopOutput out;
+  out.f = atom->f;
+  out.eatom = eatom;
+  out.vatom = vatom;
+  out.s0next = s0_new;
+  out.intact = intact_now;
+  out.eng = 0.0;
+  for (double &v : out.virial) v = 0.0;
+  out.nbreak = 0;
+  out.nonfinite = 0;
+  return out;
+}
+
+void PairPDBond::begin_step()
+{
+  if (coef_version != family->geometry_version() || coefs.empty()) update_bond_coefficients();
+  const int nall = atom->nlocal + atom->nghost;
+  pmb_tracking = compat_pmb && (!all_alpha_zero || s0_track_next || family->fresh);
+  if (pmb_tracking) {
     if (atom->nmax > nmax) {
       memory->destroy(s0_new);
       nmax = atom->nmax;
       memory->create(s0_new, nmax, "pair:s0_new");
     }
-    const int nall = atom->nlocal + atom->nghost;
     for (int i = 0; i < nall; i++) s0_new[i] = -DBL_MAX;
-    bond_loop<PmbCriticalStretch>();
+  } else if (damage_beta > 0.0) {
+    grow_damage_arrays();
+    // node damage is stored by local index: after reneighbouring (sorting, migration)
+    // it is rebuilt from the bond states before it is used
+    if (neighbor->ago == 0) recount_node_damage();
+    for (int i = 0; i < nall; i++) intact_now[i] = 0.0;
+  }
+  if (contact != CONTACT_NONE && neighbor->ago == 0) find_contact_pairs();
+}
 
+void PairPDBond::end_step(const LoopOutput &total)
+{
+  tagint bad = total.nonfinite, bad_any = 0;
+  MPI_Allreduce(&bad, &bad_any, 1, MPI_LMP_TAGINT, MPI_MAX, world);
+  // an unstable run ends here with a reason, not as a silent NaN run
+  if (bad_any)
+    error->all(FLERR,
+               "Pair style pd/bond: non-finite force on atom {} at step {}: the run is "
+               "unstable (timestep {:.6g}, stable bound {:.6g})",
+               bad_any, update->ntimestep, update->dt, dt_stable);
+
+  if (pmb_tracking) {
     // each node's critical stretch for the next step: max over both ends of its bonds
     PDFRAC_COMPAT::reverse_comm(comm, this);
     double *s0 = atom->s0;
@@ -493,78 +561,120 @@ void PairPDBond::compute(int eflag, int vflag)
     // bonds do not exist yet: s0 stays unset (DBL_MAX), nothing breaks at step 1
     if (!family->fresh)
       for (int i = 0; i < atom->nlocal; i++) s0[i] = (s0_new[i] == -DBL_MAX) ? DBL_MAX : s0_new[i];
-  } else if (damage_beta > 0.0) {
-    grow_damage_arrays();
-    // node damage is stored by local index: after reneighbouring (sorting, migration)
-    // it is rebuilt from the bond states before it is used
-    if (neighbor->ago == 0) recount_node_damage();
-    const int nall = atom->nlocal + atom->nghost;
-    for (int i = 0; i < nall; i++) intact_now[i] = 0.0;
-    bond_loop<DamageRaisedCriticalStretch>();
+  } else if (damage_beta > 0.0)
     update_node_damage();
-  } else {
-    bond_loop<CriticalStretch>();
+  if (compat_pmb && all_alpha_zero) {
+    // s0 changes only after a bond broke (or when the bonds appear, after the fresh step)
+    bigint broke = total.nbreak, broke_all = 0;
+    MPI_Allreduce(&broke, &broke_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+    s0_track_next = broke_all > 0 || family->fresh;
   }
   family->fresh = false;
+}
 
-  if (contact == CONTACT_PMB) {
-    if (evflag)
-      contact_pmb<1>();
-    else
-      contact_pmb<0>();
-  }
+/* ----------------------------------------------------------------------
+   the loop's view of each table entry: 1/r0, c w, the pair's s0 and alpha
+------------------------------------------------------------------------- */
+
+void PairPDBond::update_bond_coefficients()
+{
+  coefs.clear();
+  for (const auto &g : family->geometry_table())
+    coefs.push_back({1.0 / g.r0, c0[g.itype][g.jtype] * g.weight, s00[g.itype][g.jtype],
+                     alpha[g.itype][g.jtype], g.r0, g.weight});
+  coef_version = family->geometry_version();
 }
 
 /* ----------------------------------------------------------------------
    peri/pmb's short-range contact: nodes closer than d = min(0.9 |xi0|, 1.35 lc) repel
    with 15 c V_j (d - r) / delta (EMU theory manual, Silling 2005). The force on j is
-   the opposite of the force on i, as in peri/pmb.
+   the opposite of the force on i, as in peri/pmb. Candidates are the pairs of the contact
+   list that can come closer than d before the next reneighbouring (no node moves more
+   than half the skin until then), with d and the stiffness found once.
 ------------------------------------------------------------------------- */
 
-template <int EVFLAG> void PairPDBond::contact_pmb()
+void PairPDBond::find_contact_pairs()
 {
+  contact_pairs.clear();
   double **x = atom->x;
   double **x0 = atom->x0;
-  double **f = atom->f;
-  const double *vfrac = atom->vfrac;
-  const int *type = atom->type;
-  const int nlocal = atom->nlocal;
   const bool periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
   const double dcap = 1.35 * max_spacing;
-  const double dcapsq = dcap * dcap;
-
+  const double reach = dcap + neighbor->skin;
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
-    const int itype = type[i];
     const int *jlist = list->firstneigh[i];
     for (int jj = 0; jj < list->numneigh[i]; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      const double delx = x[i][0] - x[j][0];
-      const double dely = x[i][1] - x[j][1];
-      const double delz = x[i][2] - x[j][2];
-      const double rsq = delx * delx + dely * dely + delz * delz;
-      if (rsq >= dcapsq) continue;
-      double delx0 = x0[i][0] - x0[j][0];
-      double dely0 = x0[i][1] - x0[j][1];
-      double delz0 = x0[i][2] - x0[j][2];
-      if (periodic) PDFRAC_COMPAT::minimum_image(domain, delx0, dely0, delz0);
-      const double rsq0 = delx0 * delx0 + dely0 * dely0 + delz0 * delz0;
-      const double d_ij = MIN(0.9 * sqrt(rsq0), dcap);
-      const double r = sqrt(rsq);
-      if (r >= d_ij) continue;
-      const int jtype = type[j];
-      const double dr = r - d_ij;
-      const double rk = (15.0 * c0[itype][jtype] * vfrac[j]) * (dr / delta[itype][jtype]);
-      const double fpair = r > 0.0 ? -(rk / r) : 0.0;
-      f[i][0] += delx * fpair;
-      f[i][1] += dely * fpair;
-      f[i][2] += delz * fpair;
-      f[j][0] -= delx * fpair;
-      f[j][1] -= dely * fpair;
-      f[j][2] -= delz * fpair;
-      if (EVFLAG)
-        ev_tally(i, j, nlocal, 1, eflag_either ? 0.5 * rk * dr : 0.0, 0.0, fpair * vfrac[i], delx,
-                 dely, delz);
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double rsq = dx * dx + dy * dy + dz * dz;
+      if (rsq >= reach * reach) continue;
+      double dx0 = x0[i][0] - x0[j][0], dy0 = x0[i][1] - x0[j][1], dz0 = x0[i][2] - x0[j][2];
+      if (periodic) PDFRAC_COMPAT::minimum_image(domain, dx0, dy0, dz0);
+      const double d = MIN(0.9 * sqrt(dx0 * dx0 + dy0 * dy0 + dz0 * dz0), dcap);
+      const double dmax = d + neighbor->skin;
+      if (rsq >= dmax * dmax) continue;
+      contact_pairs.push_back({i, j, d});
+    }
+  }
+}
+
+void PairPDBond::contact_loop(int kfrom, int kto, LoopOutput &out)
+{
+  if (contact == CONTACT_NONE) return;
+  if (evflag)
+    contact_eval<1>(kfrom, kto, out);
+  else
+    contact_eval<0>(kfrom, kto, out);
+}
+
+template <int EVFLAG> void PairPDBond::contact_eval(int kfrom, int kto, LoopOutput &out)
+{
+  double *const *const x = atom->x;
+  double *const *const f = out.f;
+  const double *const vfrac = atom->vfrac;
+  const int *const type = atom->type;
+  const ContactPair *pairs = contact_pairs.data();
+
+  for (int k = kfrom; k < kto; k++) {
+    const int i = pairs[k].i, j = pairs[k].j;
+    const double d = pairs[k].d;
+    const double delx = x[i][0] - x[j][0];
+    const double dely = x[i][1] - x[j][1];
+    const double delz = x[i][2] - x[j][2];
+    const double rsq = delx * delx + dely * dely + delz * delz;
+    if (rsq >= d * d) continue;
+    const double r = sqrt(rsq);
+    const double dr = r - d;
+    const int itype = type[i], jtype = type[j];
+    const double rk = (15.0 * c0[itype][jtype] * vfrac[j]) * (dr / delta[itype][jtype]);
+    const double fpair = r > 0.0 ? -(rk / r) : 0.0;
+    f[i][0] += delx * fpair;
+    f[i][1] += dely * fpair;
+    f[i][2] += delz * fpair;
+    f[j][0] -= delx * fpair;
+    f[j][1] -= dely * fpair;
+    f[j][2] -= delz * fpair;
+    if (EVFLAG) {
+      // as peri/pmb tallies it: energy rk dr / 2, virial of fpair V_i
+      const double evdwl = 0.5 * rk * dr;
+      if (eflag_global) out.eng += evdwl;
+      if (eflag_atom) {
+        out.eatom[i] += 0.5 * evdwl;
+        out.eatom[j] += 0.5 * evdwl;
+      }
+      if (vflag_either) {
+        const double fv = fpair * vfrac[i];
+        const double v[6] = {delx * delx * fv, dely * dely * fv, delz * delz * fv,
+                             delx * dely * fv, delx * delz * fv, dely * delz * fv};
+        if (vflag_global)
+          for (int m = 0; m < 6; m++) out.virial[m] += v[m];
+        if (vflag_atom)
+          for (int m = 0; m < 6; m++) {
+            out.vatom[i][m] += 0.5 * v[m];
+            out.vatom[j][m] += 0.5 * v[m];
+          }
+      }
     }
   }
 }
@@ -576,6 +686,12 @@ template <int EVFLAG> void PairPDBond::contact_pmb()
 
 void PairPDBond::setup()
 {
+  update_bond_coefficients();
+  all_alpha_zero = true;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = 1; j <= atom->ntypes; j++)
+      if (alpha[i][j] != 0.0) all_alpha_zero = false;
+  s0_track_next = true;
   dt_stable = stable_timestep(false);
   family->dt_stable = dt_stable;
   if (comm->me != 0 || update->whichflag != 1 || dt_stable <= 0.0) return;
@@ -602,7 +718,7 @@ double PairPDBond::stable_timestep(bool intact_only)
   const int nlocal = atom->nlocal;
   const int *type = atom->type;
   family->sum_over_bonds(intact_only, stiffness, [&](int i, int j, int b) {
-    return c0[type[i]][type[j]] * family->weight[i][b] / family->r0[i][b];
+    return c0[type[i]][type[j]] * family->weight(i, b) / family->r0(i, b);
   });
   double dtmin = DBL_MAX;
   for (int i = 0; i < nlocal; i++)
@@ -612,150 +728,358 @@ double PairPDBond::stable_timestep(bool intact_only)
   return all == DBL_MAX ? 0.0 : all;
 }
 
-template <class Law> void PairPDBond::bond_loop()
+/* ----------------------------------------------------------------------
+   choice of the loop: law, geometry storage, dimension, energy/virial
+------------------------------------------------------------------------- */
+
+namespace {
+// geometry of bond b of node i from the family's table
+struct TableGeometry {
+  const PairPDBond::BondCoef *coefs;
+  const std::uint16_t *const *index;
+  const PairPDBond::BondCoef &get(int i, int b, int, int) const { return coefs[index[i][b]]; }
+};
+
+// geometry stored per bond (node sets with too many distinct bonds for the table)
+struct DirectGeometry {
+  const double *const *r0;
+  const double *const *weight;
+  double *const *c0;
+  double *const *s00;
+  double *const *alpha;
+  const int *type;
+  PairPDBond::BondCoef get(int i, int b, int itype, int j) const
+  {
+    const int jtype = type[j];
+    const double r = r0[i][b], w = weight[i][b];
+    return {1.0 / r, c0[itype][jtype] * w, s00[itype][jtype], alpha[itype][jtype], r, w};
+  }
+};
+}    // namespace
+
+void PairPDBond::bond_loop(int ifrom, int ito, LoopOutput &out)
 {
-  if (domain->dimension == 2)
-    dispatch_ev<2, Law>();
+  if (compat_pmb && pmb_tracking)
+    bond_loop_law<PmbCriticalStretch>(ifrom, ito, out);
+  else if (compat_pmb)
+    bond_loop_law<PmbFrozenCriticalStretch>(ifrom, ito, out);
+  else if (damage_beta > 0.0)
+    bond_loop_law<DamageRaisedCriticalStretch>(ifrom, ito, out);
   else
-    dispatch_ev<3, Law>();
+    bond_loop_law<CriticalStretch>(ifrom, ito, out);
 }
 
-template <int DIM, class Law> void PairPDBond::dispatch_ev()
+template <class Law> void PairPDBond::bond_loop_law(int ifrom, int ito, LoopOutput &out)
 {
-  if (evflag)
-    single_type ? eval<DIM, Law, 1, 1>() : eval<DIM, Law, 1, 0>();
-  else
-    single_type ? eval<DIM, Law, 0, 1>() : eval<DIM, Law, 0, 0>();
+  if (family->table_storage()) {
+    const TableGeometry geometry{coefs.data(), family->geometry_index()};
+    bond_loop_geometry<Law>(ifrom, ito, out, geometry);
+  } else {
+    const DirectGeometry geometry{family->direct_r0(), family->direct_weight(), c0, s00, alpha,
+                                  atom->type};
+    bond_loop_geometry<Law>(ifrom, ito, out, geometry);
+  }
+}
+
+template <class Law, class Geometry>
+void PairPDBond::bond_loop_geometry(int ifrom, int ito, LoopOutput &out, const Geometry &geometry)
+{
+  static const bool scalar = getenv("PDFRAC_SCALAR") != nullptr;
+  if (scalar) {
+    if (domain->dimension == 2) {
+      if (evflag)
+        eval_scalar<2, Law, Geometry, 1>(ifrom, ito, out, geometry);
+      else
+        eval_scalar<2, Law, Geometry, 0>(ifrom, ito, out, geometry);
+    } else {
+      if (evflag)
+        eval_scalar<3, Law, Geometry, 1>(ifrom, ito, out, geometry);
+      else
+        eval_scalar<3, Law, Geometry, 0>(ifrom, ito, out, geometry);
+    }
+    return;
+  }
+  if (domain->dimension == 2) {
+    if (evflag)
+      eval<2, Law, Geometry, 1>(ifrom, ito, out, geometry);
+    else
+      eval<2, Law, Geometry, 0>(ifrom, ito, out, geometry);
+  } else {
+    if (evflag)
+      eval<3, Law, Geometry, 1>(ifrom, ito, out, geometry);
+    else
+      eval<3, Law, Geometry, 0>(ifrom, ito, out, geometry);
+  }
 }
 
 /* ----------------------------------------------------------------------
    the bond loop. Force densities: f_i += c w s V_j e, f_j -= c w s V_i e
-   (w: partial volume x kernel shape). Energy: W_i gets w omega V_j / 2 with
-   omega = c s^2 r0 / 2; the virial is that of the bond force times V_i V_j.
+   (w: partial volume x kernel shape, e = (x_j - x_i)/r). Energy: W_i gets w omega V_j / 2
+   with omega = c s^2 r0 / 2; the virial is that of the bond force times V_i V_j.
+   Per node, chunks of intact bonds are gathered (scalar), their stretches and forces
+   computed by a vectorised kernel (src/core/bond_kernel.h), and scattered (scalar).
 ------------------------------------------------------------------------- */
 
-template <int DIM, class Law, int EVFLAG, int SINGLE> void PairPDBond::eval()
+template <int DIM, class Law, class Geometry, int EVFLAG>
+void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geometry)
 {
-  double **x = atom->x;
-  double **f = atom->f;
-  const double *vfrac = atom->vfrac;
-  const double *s0node = atom->s0;
-  const int *type = atom->type;
-  const int nlocal = atom->nlocal;
-
-  const int *nbond = family->nbond;
-  int **plocal = family->partner_local;
-  double **r0 = family->r0;
-  double **weight = family->weight;
-  unsigned char **state = family->state;
+  constexpr int K = pdfrac::BondChunk::kSize;
+  constexpr bool kTracksS0 = Law::tracks_node_s0;
+  constexpr bool kPmbOrder = !Law::breaks_before_force;
+  double *const *const x = atom->x;
+  double *const *const f = out.f;
+  const double *const vfrac = atom->vfrac;
+  const double *const s0node = atom->s0;
+  const int *const type = atom->type;
+  const int *const nbond = family->nbond;
+  int *const *const plocal = family->partner_local;
+  unsigned char *const *const state = family->state;
   const bool may_break_pmb = !family->fresh;
-  const double *phi = node_damage;
-  // members into locals: the compiler cannot keep them in registers across the
-  // force stores otherwise
-  double *const s0next = s0_new;
-  double *const intact = intact_now;
+  const double *const phi = node_damage;
+  double *const s0next = out.s0next;
+  double *const intact = out.intact;
   const double beta = damage_beta, phic = damage_phic;
 
-  for (int i = 0; i < nlocal; i++) {
+  pdfrac::BondChunk ch;
+  double dx[K], dy[K], dz[K], vj[K];
+  double r0q[K], s00q[K], alphaq[K], wq[K];
+  int jq[K], bq[K];
+  double eng = 0.0;
+  double vir[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  bigint nbreak = 0;
+
+  for (int i = ifrom; i < ito; i++) {
+    const int n = nbond[i];
+    if (n == 0) continue;
     const double xi = x[i][0], yi = x[i][1], zi = DIM == 3 ? x[i][2] : 0.0;
     const double vi = vfrac[i];
     const int itype = type[i];
-    const double *ci = c0[itype];
-    const double *s0i = s00[itype];
-    const double *alphai = alpha[itype];
-    double s0next_i = Law::breaks_before_force ? 0.0 : s0next[i];
-    const int *pj = plocal[i];
-    const double *r0i = r0[i];
-    const double *wi = weight[i];
-    unsigned char *sti = state[i];
+    const int *const pj = plocal[i];
+    unsigned char *const sti = state[i];
     double fxi = 0.0, fyi = 0.0, fzi = 0.0;
+    double s0next_i = kTracksS0 ? s0next[i] : 0.0;
+    double intact_i = 0.0;
 
-    for (int b = 0; b < nbond[i]; b++) {
-      if (sti[b] & FixPDFamily::BROKEN) continue;
-      const int j = pj[b];
-      // one atom type (most scenes): no per-bond type lookups
-      const int jtype = SINGLE ? 1 : type[j];
-      const double delx = xi - x[j][0];
-      const double dely = yi - x[j][1];
-      const double delz = DIM == 3 ? zi - x[j][2] : 0.0;
-      const double rsq = delx * delx + dely * dely + delz * delz;
-      const double r = sqrt(rsq);
-      const double r0b = r0i[b];
-      double dr = r - r0b;
-      if (!Law::breaks_before_force && fabs(dr) < 2.2204e-016) dr = 0.0;
-      // one division gives both the stretch dr/r0 and 1/r (coincident nodes: no force)
-      const double inv_rr0 = r > 0.0 ? 1.0 / (r * r0b) : 0.0;
-      const double s = r > 0.0 ? dr * r * inv_rr0 : dr / r0b;
-      const double inv_r = r0b * inv_rr0;
-
-      if (Law::breaks_before_force) {
-        double s0b = s0i[jtype];
-        if (Law::uses_damage)
-          s0b = DamageRaisedCriticalStretch::threshold(s0b, MAX(phi[i], phi[j]), beta, phic);
-        if (CriticalStretch::breaks(s, s0b) && !(sti[b] & FixPDFamily::NOFAIL)) {
-          sti[b] |= FixPDFamily::BROKEN;
-          continue;
+    int b = 0;
+    while (b < n) {
+      // gather: the next chunk of intact bonds
+      int k = 0;
+      for (; b < n && k < K; b++) {
+        const unsigned char st = sti[b];
+        if (st & FixPDFamily::BROKEN) continue;
+        const int j = pj[b];
+        const double ddx = x[j][0] - xi, ddy = x[j][1] - yi;
+        const double ddz = DIM == 3 ? x[j][2] - zi : 0.0;
+        dx[k] = ddx;
+        dy[k] = ddy;
+        if (DIM == 3) dz[k] = ddz;
+        ch.rsq[k] = DIM == 3 ? ddx * ddx + ddy * ddy + ddz * ddz : ddx * ddx + ddy * ddy;
+        const PairPDBond::BondCoef &e = geometry.get(i, b, itype, j);
+        ch.inv_r0[k] = e.inv_r0;
+        ch.coef[k] = e.coef;
+        double threshold;
+        if (kPmbOrder)
+          threshold = may_break_pmb ? MIN(s0node[i], s0node[j]) : HUGE_VAL;
+        else if (Law::uses_damage)
+          threshold = DamageRaisedCriticalStretch::threshold(e.s0, MAX(phi[i], phi[j]), beta, phic);
+        else
+          threshold = e.s0;
+        ch.s0[k] = (st & FixPDFamily::NOFAIL) ? HUGE_VAL : threshold;
+        vj[k] = vfrac[j];
+        if (EVFLAG) r0q[k] = e.r0;
+        if (kTracksS0) {
+          s00q[k] = e.s0;
+          alphaq[k] = e.alpha;
         }
+        if (Law::uses_damage) wq[k] = e.weight;
+        jq[k] = j;
+        bq[k] = b;
+        k++;
       }
-      if (Law::uses_damage) {
-        intact[i] += wi[b] * vfrac[j];
-        intact[j] += wi[b] * vi;
-      }
+      if (k == 0) break;
 
-      const double cws = ci[jtype] * wi[b] * s;
-      const double fbond = -cws * inv_r;    // per unit volume of both nodes
-      const double fj = fbond * vfrac[j];
-      fxi += delx * fj;
-      fyi += dely * fj;
-      if (DIM == 3) fzi += delz * fj;
-      f[j][0] -= delx * fbond * vi;
-      f[j][1] -= dely * fbond * vi;
-      if (DIM == 3) f[j][2] -= delz * fbond * vi;
-
-      if (EVFLAG) {
-        const double omega_half = 0.25 * cws * dr;    // omega/2 per unit volume
-        if (eflag_global) eng_vdwl += omega_half * (vfrac[j] + vi);
-        if (eflag_atom) {
-          eatom[i] += omega_half * vfrac[j];
-          eatom[j] += omega_half * vi;
-        }
-        if (vflag_either) {
-          const double fv = fbond * vi * vfrac[j];
-          const double v[6] = {delx * delx * fv, dely * dely * fv, delz * delz * fv,
-                               delx * dely * fv, delx * delz * fv, dely * delz * fv};
-          if (vflag_global)
-            for (int k = 0; k < 6; k++) virial[k] += v[k];
-          if (vflag_atom)
-            for (int k = 0; k < 6; k++) {
-              vatom[i][k] += 0.5 * v[k];
-              vatom[j][k] += 0.5 * v[k];
-            }
-        }
+      // stretch and force: the vectorised kernel
+      const int nb = Law::breaks_before_force ? pdfrac::chunk_critical_stretch(k, ch)
+                                              : pdfrac::chunk_pmb_stretch(k, ch);
+      if (nb) {
+        for (int q = 0; q < k; q++)
+          if (ch.stretch[q] > ch.s0[q]) sti[bq[q]] |= FixPDFamily::BROKEN;
+        nbreak += nb;
       }
 
-      if (!Law::breaks_before_force) {
-        if (may_break_pmb && PmbCriticalStretch::breaks(s, s0node[i], s0node[j]) &&
-            !(sti[b] & FixPDFamily::NOFAIL))
-          sti[b] |= FixPDFamily::BROKEN;
-        const double cand = PmbCriticalStretch::node_s0_candidate(s0i[jtype], alphai[jtype], s);
-        s0next_i = MAX(s0next_i, cand);
-        s0next[j] = MAX(s0next[j], cand);
+      // scatter
+      for (int q = 0; q < k; q++) {
+        const int j = jq[q];
+        const double fs = ch.fscale[q];
+        const double fi = fs * vj[q], fj = fs * vi;
+        fxi += dx[q] * fi;
+        fyi += dy[q] * fi;
+        if (DIM == 3) fzi += dz[q] * fi;
+        f[j][0] -= dx[q] * fj;
+        f[j][1] -= dy[q] * fj;
+        if (DIM == 3) f[j][2] -= dz[q] * fj;
+
+        if (kTracksS0) {
+          const double cand =
+              PmbCriticalStretch::node_s0_candidate(s00q[q], alphaq[q], ch.stretch[q]);
+          s0next_i = MAX(s0next_i, cand);
+          s0next[j] = MAX(s0next[j], cand);
+        }
+        const bool gone = Law::breaks_before_force && ch.stretch[q] > ch.s0[q];
+        if (Law::uses_damage && !gone) {
+          intact_i += wq[q] * vj[q];
+          intact[j] += wq[q] * vi;
+        }
+        if (EVFLAG && !gone) {
+          const double s = ch.stretch[q];
+          const double omega_half = 0.25 * ch.coef[q] * s * s * r0q[q];    // per unit volume
+          if (eflag_global) eng += omega_half * (vj[q] + vi);
+          if (eflag_atom) {
+            out.eatom[i] += omega_half * vj[q];
+            out.eatom[j] += omega_half * vi;
+          }
+          if (vflag_either) {
+            const double fv = -fs * vi * vj[q];
+            const double dzq = DIM == 3 ? dz[q] : 0.0;
+            const double v[6] = {dx[q] * dx[q] * fv, dy[q] * dy[q] * fv, dzq * dzq * fv,
+                                 dx[q] * dy[q] * fv, dx[q] * dzq * fv,   dy[q] * dzq * fv};
+            if (vflag_global)
+              for (int m = 0; m < 6; m++) vir[m] += v[m];
+            if (vflag_atom)
+              for (int m = 0; m < 6; m++) {
+                out.vatom[i][m] += 0.5 * v[m];
+                out.vatom[j][m] += 0.5 * v[m];
+              }
+          }
+        }
       }
     }
-    if (!Law::breaks_before_force) s0next[i] = MAX(s0next[i], s0next_i);
+    if (kTracksS0) s0next[i] = MAX(s0next[i], s0next_i);
+    if (Law::uses_damage) intact[i] += intact_i;
     f[i][0] += fxi;
     f[i][1] += fyi;
     if (DIM == 3) f[i][2] += fzi;
-    // an unstable run ends here with a reason, not as a silent NaN run
-    if (!std::isfinite(fxi + fyi + fzi))
-      error->one(FLERR,
-                 "Pair style pd/bond: non-finite force on atom {} at step {}: the run is "
-                 "unstable (timestep {:.6g}, stable bound {:.6g})",
-                 atom->tag[i], update->ntimestep, update->dt, dt_stable);
+    if (!std::isfinite(fxi + fyi + fzi) && !out.nonfinite) out.nonfinite = atom->tag[i];
   }
+  out.eng += eng;
+  for (int m = 0; m < 6; m++) out.virial[m] += vir[m];
+  out.nbreak += nbreak;
 }
 
-/* ---------------------------------------------------------------------- */
+template <int DIM, class Law, class Geometry, int EVFLAG>
+void PairPDBond::eval_scalar(int ifrom, int ito, LoopOutput &out, const Geometry &geometry)
+{
+  constexpr bool kTracksS0 = Law::tracks_node_s0;
+  constexpr bool kPmbOrder = !Law::breaks_before_force;
+  const double *__restrict const x = atom->x[0];
+  double *__restrict const f = out.f[0];
+  const double *__restrict const vfrac = atom->vfrac;
+  const double *__restrict const s0node = atom->s0;
+  const int *const type = atom->type;
+  const int *const nbond = family->nbond;
+  int *const *const plocal = family->partner_local;
+  unsigned char *const *const state = family->state;
+  const bool may_break_pmb = !family->fresh;
+  const double *const phi = node_damage;
+  double *__restrict const s0next = out.s0next;
+  double *__restrict const intact = out.intact;
+  const double beta = damage_beta, phic = damage_phic;
+  double eng = 0.0;
+  double vir[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  bigint nbreak = 0;
+
+  for (int i = ifrom; i < ito; i++) {
+    const int n = nbond[i];
+    if (n == 0) continue;
+    const double xi = x[3 * i], yi = x[3 * i + 1], zi = DIM == 3 ? x[3 * i + 2] : 0.0;
+    const double vi = vfrac[i];
+    const int itype = type[i];
+    const int *__restrict const pj = plocal[i];
+    unsigned char *__restrict const sti = state[i];
+    double fxi = 0.0, fyi = 0.0, fzi = 0.0;
+    double s0next_i = kTracksS0 ? s0next[i] : 0.0;
+    double intact_i = 0.0;
+    const double s0i = kPmbOrder ? s0node[i] : 0.0;
+
+    for (int b = 0; b < n; b++) {
+      const unsigned char st = sti[b];
+      if (st & FixPDFamily::BROKEN) continue;
+      const int j = pj[b];
+      const double dx = x[3 * j] - xi, dy = x[3 * j + 1] - yi;
+      const double dz = DIM == 3 ? x[3 * j + 2] - zi : 0.0;
+      const double rsq = DIM == 3 ? dx * dx + dy * dy + dz * dz : dx * dx + dy * dy;
+      const PairPDBond::BondCoef &e = geometry.get(i, b, itype, j);
+      const double r = sqrt(rsq);
+      double s = r * e.inv_r0 - 1.0;
+      if (kPmbOrder) s = fabs(s) < 2.2204e-016 * e.inv_r0 ? 0.0 : s;
+      double threshold;
+      if (kPmbOrder)
+        threshold = may_break_pmb ? MIN(s0i, s0node[j]) : HUGE_VAL;
+      else if (Law::uses_damage)
+        threshold = DamageRaisedCriticalStretch::threshold(e.s0, MAX(phi[i], phi[j]), beta, phic);
+      else
+        threshold = e.s0;
+      const bool over = s > threshold && !(st & FixPDFamily::NOFAIL);
+      if (Law::breaks_before_force && over) {
+        sti[b] |= FixPDFamily::BROKEN;
+        nbreak++;
+        continue;
+      }
+      const double inv_r = r > 0.0 ? 1.0 / r : 0.0;
+      const double fs = e.coef * s * inv_r;
+      const double vj = vfrac[j];
+      const double fi = fs * vj, fj = fs * vi;
+      fxi += dx * fi;
+      fyi += dy * fi;
+      if (DIM == 3) fzi += dz * fi;
+      f[3 * j] -= dx * fj;
+      f[3 * j + 1] -= dy * fj;
+      if (DIM == 3) f[3 * j + 2] -= dz * fj;
+      if (kPmbOrder && over) {
+        sti[b] |= FixPDFamily::BROKEN;
+        nbreak++;
+      }
+      if (kTracksS0) {
+        const double cand = PmbCriticalStretch::node_s0_candidate(e.s0, e.alpha, s);
+        s0next_i = MAX(s0next_i, cand);
+        s0next[j] = MAX(s0next[j], cand);
+      }
+      if (Law::uses_damage) {
+        intact_i += e.weight * vj;
+        intact[j] += e.weight * vi;
+      }
+      if (EVFLAG) {
+        const double omega_half = 0.25 * e.coef * s * s * e.r0;    // per unit volume
+        if (eflag_global) eng += omega_half * (vj + vi);
+        if (eflag_atom) {
+          out.eatom[i] += omega_half * vj;
+          out.eatom[j] += omega_half * vi;
+        }
+        if (vflag_either) {
+          const double fv = -fs * vi * vj;
+          const double v[6] = {dx * dx * fv, dy * dy * fv, dz * dz * fv,
+                               dx * dy * fv, dx * dz * fv, dy * dz * fv};
+          if (vflag_global)
+            for (int m = 0; m < 6; m++) vir[m] += v[m];
+          if (vflag_atom)
+            for (int m = 0; m < 6; m++) {
+              out.vatom[i][m] += 0.5 * v[m];
+              out.vatom[j][m] += 0.5 * v[m];
+            }
+        }
+      }
+    }
+    if (kTracksS0) s0next[i] = MAX(s0next[i], s0next_i);
+    if (Law::uses_damage) intact[i] += intact_i;
+    f[3 * i] += fxi;
+    f[3 * i + 1] += fyi;
+    if (DIM == 3) f[3 * i + 2] += fzi;
+    if (!std::isfinite(fxi + fyi + fzi) && !out.nonfinite) out.nonfinite = atom->tag[i];
+  }
+  out.eng += eng;
+  for (int m = 0; m < 6; m++) out.virial[m] += vir[m];
+  out.nbreak += nbreak;
+}
 
 /* ----------------------------------------------------------------------
    damage of every node after this step's breaking, for the next step's thresholds
@@ -773,7 +1097,7 @@ void PairPDBond::grow_damage_arrays()
 
 void PairPDBond::recount_node_damage()
 {
-  family->sum_over_bonds(true, intact_now, [&](int i, int, int b) { return family->weight[i][b]; });
+  family->sum_over_bonds(true, intact_now, [&](int i, int, int b) { return family->weight(i, b); });
   finish_node_damage();
 }
 
@@ -819,7 +1143,10 @@ void *PairPDBond::extract(const char *str, int &dim)
 
 double PairPDBond::memory_usage()
 {
-  return (double) (nmax + nmax_stiffness) * sizeof(double);
+  double bytes = (double) (nmax + nmax_stiffness + 2 * nmax_damage) * sizeof(double);
+  bytes += (double) coefs.capacity() * sizeof(BondCoef);
+  bytes += (double) contact_pairs.capacity() * sizeof(ContactPair);
+  return bytes;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -834,25 +1161,26 @@ void PairPDBond::write_restart_settings(FILE *fp)
                   kernel_index, contact};
   fwrite(flags, sizeof(int), 5, fp);
   fwrite(&thickness, sizeof(double), 1, fp);
-  const double more[3] = {surface ? 1.0 : 0.0, damage_beta, damage_phic};
-  fwrite(more, sizeof(double), 3, fp);
+  const double more[4] = {surface ? 1.0 : 0.0, damage_beta, damage_phic, (double) storage};
+  fwrite(more, sizeof(double), 4, fp);
 }
 
 void PairPDBond::read_restart_settings(FILE *fp)
 {
   int flags[5];
-  double more[3] = {0.0, 0.0, 0.0};
+  double more[4] = {0.0, 0.0, 0.0, 0.0};
   if (comm->me == 0) {
     utils::sfread(FLERR, flags, sizeof(int), 5, fp, nullptr, error);
     utils::sfread(FLERR, &thickness, sizeof(double), 1, fp, nullptr, error);
-    utils::sfread(FLERR, more, sizeof(double), 3, fp, nullptr, error);
+    utils::sfread(FLERR, more, sizeof(double), 4, fp, nullptr, error);
   }
   MPI_Bcast(flags, 5, MPI_INT, 0, world);
   MPI_Bcast(&thickness, 1, MPI_DOUBLE, 0, world);
-  MPI_Bcast(more, 3, MPI_DOUBLE, 0, world);
+  MPI_Bcast(more, 4, MPI_DOUBLE, 0, world);
   surface = more[0] != 0.0;
   damage_beta = more[1];
   damage_phic = more[2];
+  storage = static_cast<int>(more[3]);
   model = static_cast<pdfrac::Model>(flags[0]);
   volume_rule = static_cast<pdfrac::VolumeRule>(flags[1]);
   compat_pmb = flags[2] != 0;

@@ -17,6 +17,8 @@ PairStyle(pd/bond,PairPDBond);
 #include "pair.h"
 #include "pd_bond_model.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
@@ -46,6 +48,8 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   double bond_stiffness(int itype, int jtype) const override;
   double bulk_stiffness(int itype) const override;
   bool surface_correction() const override { return surface; }
+  int geometry_storage() const override { return storage; }
+  bool keeps_atom_x0() const override { return compat_pmb; }
 
   // the node spacing implied by a node volume
   double node_spacing(double volume) const;
@@ -65,8 +69,8 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   int contact;
   double contact_cut;    // largest contact distance (1.35 x node spacing, as peri/pmb)
   double dt_stable;
-  bool single_type;    // one atom type: the bond loop skips the per-bond type lookups
-  bool surface;        // energy-based surface correction at build time
+  bool surface;                       // energy-based surface correction at build time
+  int storage;                        // PDBondModel::Storage
   double damage_beta, damage_phic;    // damage-raised critical stretch (beta = 0: off)
 
   // per type pair
@@ -82,6 +86,36 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   double *intact_now;     // and this step's intact family volume
   int nmax, nmax_stiffness, nmax_damage;
 
+ public:
+  // what the bond loop needs of a bond besides its end nodes: one entry per distinct
+  // geometry of the family's table, rebuilt when the geometry or the coefficients change
+  struct BondCoef {
+    double inv_r0, coef, s0, alpha, r0, weight;
+  };
+  // where one bond loop (a thread's share, or all of it) puts its results
+  struct LoopOutput {
+    double **f;
+    double *eatom;
+    double **vatom;
+    double *s0next;    // compat pmb: running max of the next critical stretch
+    double *intact;    // damage law: intact family volume
+    double eng, virial[6];
+    bigint nbreak;
+    tagint nonfinite;    // ID of a node with a non-finite force (0: none)
+  };
+  // a contact candidate pair found at reneighbouring: nodes and contact distance
+  struct ContactPair {
+    int i, j;
+    double d;
+  };
+
+ protected:
+  std::vector<BondCoef> coefs;
+  int coef_version;
+  // compat pmb: is the node s0 bookkeeping needed this step (alpha != 0, or a bond broke)?
+  bool pmb_tracking, all_alpha_zero, s0_track_next;
+  std::vector<ContactPair> contact_pairs;
+
   void allocate();
   void mix(int i, int j);
   void grow_damage_arrays();
@@ -89,10 +123,24 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   void recount_node_damage();
   void finish_node_damage();
   void check_model_fits_dimension();
-  template <int DIM, class Law, int EVFLAG, int SINGLE> void eval();
-  template <class Law> void bond_loop();
-  template <int DIM, class Law> void dispatch_ev();
-  template <int EVFLAG> void contact_pmb();
+  void update_bond_coefficients();
+
+  // one step, split so that a threaded variant reuses all but the loops
+  void begin_step();
+  void end_step(const LoopOutput &total);
+  LoopOutput serial_output();
+  void bond_loop(int ifrom, int ito, LoopOutput &out);
+  void contact_loop(int kfrom, int kto, LoopOutput &out);
+  void find_contact_pairs();
+
+  template <class Law> void bond_loop_law(int ifrom, int ito, LoopOutput &out);
+  template <class Law, class Geometry>
+  void bond_loop_geometry(int ifrom, int ito, LoopOutput &out, const Geometry &geometry);
+  template <int DIM, class Law, class Geometry, int EVFLAG>
+  void eval(int ifrom, int ito, LoopOutput &out, const Geometry &geometry);
+  template <int DIM, class Law, class Geometry, int EVFLAG>
+  void eval_scalar(int ifrom, int ito, LoopOutput &out, const Geometry &geometry);
+  template <int EVFLAG> void contact_eval(int kfrom, int kto, LoopOutput &out);
 };
 
 }    // namespace LAMMPS_NS

@@ -26,6 +26,15 @@ class PDBondModel {
 
   // Silling-Askari stable time step of the families (intact bonds only, or all)
   virtual double stable_timestep(bool intact_only) = 0;
+
+  // how bond geometries are stored: a shared table when they fit (AUTO), always per bond,
+  // or a table or an error
+  enum Storage { STORAGE_AUTO = 0, STORAGE_TABLE = 1, STORAGE_BOND = 2 };
+  virtual int geometry_storage() const { return STORAGE_AUTO; }
+
+  // keep atom_style peri's x0 as LAMMPS set it (creation or data file), as peri/pmb does,
+  // instead of taking the positions at the family build as the reference
+  virtual bool keeps_atom_x0() const { return false; }
 };
 
 }    // namespace PDFRAC_NS

@@ -10,6 +10,7 @@ namespace pdfrac {
 struct CriticalStretch {
   static constexpr bool breaks_before_force = true;
   static constexpr bool uses_damage = false;
+  static constexpr bool tracks_node_s0 = false;
   static bool breaks(double s, double s0) { return s > s0; }
 };
 
@@ -19,8 +20,15 @@ struct CriticalStretch {
 struct PmbCriticalStretch {
   static constexpr bool breaks_before_force = false;
   static constexpr bool uses_damage = false;
+  static constexpr bool tracks_node_s0 = true;
   static bool breaks(double s, double s0i, double s0j) { return s > (s0i < s0j ? s0i : s0j); }
   static double node_s0_candidate(double s00, double alpha, double s) { return s00 - alpha * s; }
+};
+
+// the same law on a step where no node's s0 can change: with alpha = 0 a node's s0 is the
+// largest s00 of its intact bonds, so it only changes after a bond broke
+struct PmbFrozenCriticalStretch : PmbCriticalStretch {
+  static constexpr bool tracks_node_s0 = false;
 };
 
 // critical stretch raised by damage, in the spirit of the Bobaru group's damage-dependent
@@ -30,6 +38,7 @@ struct PmbCriticalStretch {
 struct DamageRaisedCriticalStretch {
   static constexpr bool breaks_before_force = true;
   static constexpr bool uses_damage = true;
+  static constexpr bool tracks_node_s0 = false;
   static double threshold(double s0, double phi, double beta, double phi_c)
   {
     return phi > phi_c ? s0 * (1.0 + beta * (phi - phi_c)) : s0;

@@ -6,5 +6,6 @@ add_library(pdfracplugin MODULE pdfrac_plugin.cpp ${PDFRAC_STYLE_SOURCES} ${PDFR
 target_include_directories(pdfracplugin PRIVATE ${PDFRAC_DIR}/src)
 target_compile_definitions(pdfracplugin PRIVATE LAMMPS_VERSION_NUMBER=${LAMMPS_VERSION_NUMBER})
 target_link_libraries(pdfracplugin PRIVATE lammps)
+target_compile_options(pdfracplugin PRIVATE ${PDFRAC_CXX_FLAGS})
 set_target_properties(pdfracplugin PROPERTIES PREFIX "" SUFFIX ".so"
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

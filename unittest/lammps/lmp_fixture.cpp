@@ -8,6 +8,8 @@
 #include "modify.h"
 #include "variable.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -21,11 +23,17 @@ LAMMPS *open_lammps(MPI_Comm comm)
 {
   // PDTEST_SCREEN=1 shows LAMMPS's output, for debugging a test
   const bool screen = getenv("PDTEST_SCREEN") != nullptr;
-  const char *args[] = {"pdtest", "-log", "none", "-echo", screen ? "screen" : "none",
-                        "-screen", screen ? "stdout" : "none", "-nocite"};
+  const char *args[] = {"pdtest",
+                        "-log",
+                        "none",
+                        "-echo",
+                        screen ? "screen" : "none",
+                        "-screen",
+                        screen ? "stdout" : "none",
+                        "-nocite"};
   int argc = sizeof(args) / sizeof(args[0]);
   if (screen) argc -= 1;
-  return new LAMMPS(argc, (char **)args, comm);
+  return new LAMMPS(argc, (char **) args, comm);
 }
 
 std::string format(const char *fmt, double a, double b, double c, double d, double e, double f)
@@ -53,8 +61,8 @@ MPI_Comm rank0_alone()
 
 LAMMPS *open_lammps_logged(const std::string &logfile)
 {
-  const char *args[] = {"pdtest", "-log", logfile.c_str(), "-echo", "none", "-screen", "none",
-                        "-nocite"};
+  const char *args[] = {"pdtest", "-log",    logfile.c_str(), "-echo",
+                        "none",   "-screen", "none",          "-nocite"};
   int argc = sizeof(args) / sizeof(args[0]);
   return new LAMMPS(argc, (char **) args, MPI_COMM_WORLD);
 }
@@ -95,7 +103,7 @@ namespace {
     MPI_Comm world = lmp->world;
     int nprocs;
     MPI_Comm_size(world, &nprocs);
-    int count = (int)mine_tags.size();
+    int count = (int) mine_tags.size();
     std::vector<int> counts(nprocs), displs(nprocs), vcounts(nprocs), vdispls(nprocs);
     MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
     int total = 0;
@@ -106,7 +114,7 @@ namespace {
       total += counts[p];
     }
     std::vector<long> tags(total);
-    std::vector<double> vals((size_t)total * n);
+    std::vector<double> vals((size_t) total * n);
     MPI_Allgatherv(mine_tags.data(), count, MPI_LONG, tags.data(), counts.data(), displs.data(),
                    MPI_LONG, world);
     MPI_Allgatherv(mine_vals.data(), count * n, MPI_DOUBLE, vals.data(), vcounts.data(),
@@ -114,7 +122,7 @@ namespace {
     std::map<long, std::vector<double>> out;
     for (int k = 0; k < total; k++)
       out[tags[k]] =
-          std::vector<double>(vals.begin() + (size_t)k * n, vals.begin() + (size_t)(k + 1) * n);
+          std::vector<double>(vals.begin() + (size_t) k * n, vals.begin() + (size_t) (k + 1) * n);
     return out;
   }
 
@@ -123,7 +131,7 @@ namespace {
     std::vector<double> vals;
     std::vector<long> tags;
     for (int i = 0; i < lmp->atom->nlocal; i++) {
-      tags.push_back((long)lmp->atom->tag[i]);
+      tags.push_back((long) lmp->atom->tag[i]);
       for (int d = 0; d < 3; d++) vals.push_back(a[i][d]);
     }
     return gather(lmp, 3, vals, tags);
@@ -163,12 +171,33 @@ std::map<long, double> per_atom_compute(LAMMPS *lmp, const std::string &id)
   std::vector<double> vals;
   std::vector<long> tags;
   for (int i = 0; i < lmp->atom->nlocal; i++) {
-    tags.push_back((long)lmp->atom->tag[i]);
+    tags.push_back((long) lmp->atom->tag[i]);
     vals.push_back(c->vector_atom[i]);
   }
   std::map<long, double> out;
   for (const auto &kv : gather(lmp, 1, vals, tags)) out[kv.first] = kv.second[0];
   return out;
+}
+
+double max_difference(const std::map<long, std::vector<double>> &a,
+                      const std::map<long, std::vector<double>> &b)
+{
+  double diff = 0.0;
+  for (const auto &kv : a) {
+    const auto &other = b.at(kv.first);
+    for (size_t d = 0; d < kv.second.size(); d++)
+      diff = std::max(diff, std::fabs(kv.second[d] - other[d]));
+  }
+  return diff;
+}
+
+double max_relative_difference(const std::map<long, std::vector<double>> &a,
+                               const std::map<long, std::vector<double>> &b)
+{
+  double scale = 0.0;
+  for (const auto &kv : a)
+    for (double v : kv.second) scale = std::max(scale, std::fabs(v));
+  return max_difference(a, b) / scale;
 }
 
 }    // namespace pdtest

@@ -61,6 +61,12 @@ std::map<long, std::vector<double>> positions(LAMMPS_NS::LAMMPS *lmp);
 std::map<long, std::vector<double>> reference_positions(LAMMPS_NS::LAMMPS *lmp);
 std::map<long, double> per_atom_compute(LAMMPS_NS::LAMMPS *lmp, const std::string &id);
 
+// max over atoms and components of |a - b|, absolute, and relative to max |a|
+double max_difference(const std::map<long, std::vector<double>> &a,
+                      const std::map<long, std::vector<double>> &b);
+double max_relative_difference(const std::map<long, std::vector<double>> &a,
+                               const std::map<long, std::vector<double>> &b);
+
 }    // namespace pdtest
 
 #endif

@@ -97,7 +97,7 @@ std::string write_peri_data(const std::string &tag, const double volumes[4])
 {
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  long pid = (long)getpid();    // rank 0's, so that all ranks name the same file
+  long pid = (long) getpid();    // rank 0's, so that all ranks name the same file
   MPI_Bcast(&pid, 1, MPI_LONG, 0, MPI_COMM_WORLD);
   const std::string path = "/tmp/pdfrac_test_errors_" + tag + "_" + std::to_string(pid) + ".data";
   if (rank == 0) {
@@ -105,7 +105,7 @@ std::string write_peri_data(const std::string &tag, const double volumes[4])
     out << "PDFRAC test nodes\n\n4 atoms\n1 atom types\n\n"
         << "-1 5 xlo xhi\n-1 2 ylo yhi\n-1 2 zlo zhi\n\nAtoms # peri\n\n";
     for (int k = 0; k < 4; k++)
-      out << k + 1 << " 1 " << volumes[k] << " 1.0 " << (double)k << " 0.0 0.0\n";
+      out << k + 1 << " 1 " << volumes[k] << " 1.0 " << (double) k << " 0.0 0.0\n";
   }
   MPI_Barrier(MPI_COMM_WORLD);
   return path;
@@ -234,8 +234,17 @@ TEST(PairStyle, UnknownKeyword)
   Lmp l;
   const std::string msg = l.err(k3D + "pair_style pd/bond bogus 1");
   EXPECT_NE(msg.find("unknown keyword 'bogus'"), std::string::npos) << msg;
-  EXPECT_TRUE(has(msg, "model, thickness, volume, kernel, contact, surface, damage or compat"))
+  EXPECT_TRUE(
+      has(msg, "model, thickness, volume, kernel, contact, surface, damage, storage or compat"))
       << msg;
+}
+
+TEST(PairStyle, UnknownStorage)
+{
+  Lmp l;
+  const std::string msg = l.err(k3D + "pair_style pd/bond storage compact");
+  EXPECT_TRUE(has(msg, "unknown storage 'compact'")) << msg;
+  EXPECT_TRUE(has(msg, "auto, table or bond")) << msg;
 }
 
 // an unknown keyword as the last word must be reported as unknown, not as missing a value

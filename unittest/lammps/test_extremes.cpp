@@ -392,8 +392,8 @@ CrackCount crack_energy(int dim, double m, const char *kernel, double thickness)
         const double r =
             std::sqrt((xj[0] - xi[0]) * (xj[0] - xi[0]) + (xj[1] - xi[1]) * (xj[1] - xi[1]) +
                       (xj[2] - xi[2]) * (xj[2] - xi[2]));
-        EXPECT_NEAR(fam->r0[i][b], r, 1e-12 * r);
-        const double omega0 = 0.5 * c0 * fam->weight[i][b] * s0 * s0 * fam->r0[i][b];
+        EXPECT_NEAR(fam->r0(i, b), r, 1e-12 * r);
+        const double omega0 = 0.5 * c0 * fam->weight(i, b) * s0 * s0 * fam->r0(i, b);
         energy += omega0 * atom->vfrac[i] * volume;
         crossing++;
       }

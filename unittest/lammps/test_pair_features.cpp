@@ -80,10 +80,9 @@ TEST(StableTimestep, EqualsLatticeSumOfInteriorNode)
   for (int m : {3, 4}) {
     const double delta = m * dx;
     LAMMPS *lmp = pdtest::open_lammps();
-    run(lmp, grid2d(dx, 4 * m + 4, 4 * m + 4, false) +
-                 format("set group all density %.17g\n", rho) +
-                 format("pair_style pd/bond\npair_coeff * * %.17g 3.8 %.17g\n", E, delta) +
-                 "run 0\n");
+    run(lmp,
+        grid2d(dx, 4 * m + 4, 4 * m + 4, false) + format("set group all density %.17g\n", rho) +
+            format("pair_style pd/bond\npair_coeff * * %.17g 3.8 %.17g\n", E, delta) + "run 0\n");
     const double dt = evaluate(lmp, "f_PD_FAMILY[3]");
     int dim = -1;
     const double *extracted =
@@ -198,7 +197,8 @@ TEST(StableTimestep, TwiceTheBoundStopsWithAnError)
 
 // the same run without reneighbouring (nodes are never re-sorted, nothing but the bond loop
 // sees the coordinates): the positions overflow and the bond loop's own check ends the run
-// with pd/bond's ERROR (error->one, so LAMMPSAbortException), naming the instability
+// with pd/bond's ERROR on all ranks together (error->all, so LAMMPSException, not the
+// abort of a single rank), naming the instability
 TEST(StableTimestep, NonFiniteForceEndsTheRunWithPairError)
 {
   LAMMPS *lmp = pdtest::open_lammps();
@@ -208,20 +208,19 @@ TEST(StableTimestep, NonFiniteForceEndsTheRunWithPairError)
                   "atom_modify sort 0 0.0",
                   2.0 * bound));
   std::string message;
-  bool abort_exception = false;
+  bool collective = false;
   // one run: a setup would re-sort and re-wrap the nodes
   try {
     run(lmp, "run 1000 post no");
   } catch (LAMMPS_NS::LAMMPSAbortException &e) {
-    abort_exception = true;
     message = e.message;
   } catch (LAMMPS_NS::LAMMPSException &e) {
+    collective = true;
     message = e.message;
   }
-  const int steps = (int)lmp->update->ntimestep;
-  report("2 x bound, no reneighbouring: stopped at step " + std::to_string(steps) + ": " +
-         message);
-  EXPECT_TRUE(abort_exception);
+  const int steps = (int) lmp->update->ntimestep;
+  report("2 x bound, no reneighbouring: stopped at step " + std::to_string(steps) + ": " + message);
+  EXPECT_TRUE(collective);
   EXPECT_NE(message.find("non-finite force"), std::string::npos) << message;
   EXPECT_NE(message.find("unstable"), std::string::npos) << message;
   pdtest::close_lammps(lmp);
@@ -271,7 +270,7 @@ PlateEnergy plate_energy(const char *surface, int m, int n)
     out.min = std::min(out.min, ratio);
     out.max = std::max(out.max, ratio);
     if (ex < dx && ey < dx) out.corner = ratio;
-    const int ix = (int)std::floor(kv.second[0] / dx), iy = (int)std::floor(kv.second[1] / dx);
+    const int ix = (int) std::floor(kv.second[0] / dx), iy = (int) std::floor(kv.second[1] / dx);
     out.ratio[{ix, iy}] = ratio;
     if (iy == 0 && ix == n / 2) out.edge_mid = ratio;
     if (ex > deep && ey > deep) {
@@ -355,7 +354,8 @@ TEST(SurfaceCorrection, EnergyMethodEvensOutTheSkinEffect)
   const auto lattice = corrected_plate_lattice(m, n);
   ASSERT_EQ(fixed.ratio.size(), lattice.size());
   double worst = 0.0;
-  for (const auto &kv : lattice) worst = std::max(worst, std::fabs(fixed.ratio.at(kv.first) - kv.second));
+  for (const auto &kv : lattice)
+    worst = std::max(worst, std::fabs(fixed.ratio.at(kv.first) - kv.second));
   report(format("surface energy vs lattice: max |difference| %.3g", worst));
   EXPECT_LT(worst, 1e-9);
 }
@@ -371,9 +371,8 @@ double periodic_bulk_ratio(const char *rule, int m)
   const double dx = 1.0e-3, E = 72.0e9, eps = 1.0e-4, delta = m * dx;
   const int n = 2 * (m + 2) + 1;    // periodic length > 2 (delta + dx/sqrt 2)
   LAMMPS *lmp = pdtest::open_lammps();
-  run(lmp, grid2d(dx, n, n, true) + "set group all density 2440\n" +
-               "pair_style pd/bond volume " + rule + "\n" +
-               format("pair_coeff * * %.17g 3.8 %.17g\n", E, delta) +
+  run(lmp, grid2d(dx, n, n, true) + "set group all density 2440\n" + "pair_style pd/bond volume " +
+               rule + "\n" + format("pair_coeff * * %.17g 3.8 %.17g\n", E, delta) +
                "thermo_style custom step pe\nrun 0\n" +
                format("change_box all x scale %.17g y scale %.17g remap\nrun 0\n", 1.0 + eps,
                       1.0 + eps));
@@ -399,9 +398,10 @@ TEST(VolumePAAC, BulkEnergyMatchesLatticeSumAndIsCloserToClassicalThanFull)
         const double r = dx * std::sqrt(double(i * i + j * j));
         w += 0.25 * c * r * pdfrac::paac_fraction(i * dx, j * dx, dx, delta) * dx * dx;
       }
-    const double lattice = w / pdfrac::classical_isotropic_energy(pdfrac::Model::PlaneStress, 1.0, 1.0);
-    report(format("paac m=%g: W/W_classical %.6f (lattice %.6f), full %.6f", m, ratio, lattice,
-                  full));
+    const double lattice =
+        w / pdfrac::classical_isotropic_energy(pdfrac::Model::PlaneStress, 1.0, 1.0);
+    report(
+        format("paac m=%g: W/W_classical %.6f (lattice %.6f), full %.6f", m, ratio, lattice, full));
     EXPECT_NEAR(ratio, lattice, 1e-9) << "m=" << m;
     EXPECT_LT(std::fabs(ratio - 1.0), std::fabs(full - 1.0)) << "m=" << m;
     EXPECT_NEAR(ratio, 1.0, 0.02) << "m=" << m;
@@ -570,8 +570,8 @@ TEST(DamageRaisedStretch, ThresholdRisesWithNeighbourDamage)
   EXPECT_EQ(plain[0], 1.0);
   EXPECT_EQ(plain[1], 2.0);
   // below phi_c nothing changes: phi_c = 0.6 > 1/2 breaks A-B at 1.3 s0 like the plain law
-  const auto high_phic = broken_after("pair_style pd/bond volume full damage 2.0 0.6",
-                                      {0.99 * s0, 1.3 * s0});
+  const auto high_phic =
+      broken_after("pair_style pd/bond volume full damage 2.0 0.6", {0.99 * s0, 1.3 * s0});
   EXPECT_EQ(high_phic[0], 1.0);
   EXPECT_EQ(high_phic[1], 2.0);
 }
@@ -658,8 +658,9 @@ TEST(CompatPMB, AlphaTrajectoryWithBreakingMatchesPeriPmb)
   EXPECT_LT(df / fscale, 1e-9);
   // alpha matters: the same run with alpha = 0 breaks a different number of bonds
   LAMMPS *zero = pdtest::open_lammps();
-  run(zero, stretched_block(
-                "pair_style pd/bond compat pmb\npair_coeff * * raw 1.6863e22 0.0015001 0.0004 0.0"));
+  run(zero,
+      stretched_block(
+          "pair_style pd/bond compat pmb\npair_coeff * * raw 1.6863e22 0.0015001 0.0004 0.0"));
   EXPECT_NE(evaluate(zero, "f_PD_FAMILY[2]"), broken);
   pdtest::close_lammps(zero);
   pdtest::close_lammps(pmb);

@@ -25,7 +25,6 @@ using pdtest::run;
 
 namespace {
 
-
 class PDBond : public ::testing::Test {
  protected:
   LAMMPS *lmp = nullptr;
@@ -439,19 +438,6 @@ run 0
 )";
 }
 
-double max_relative_difference(const std::map<long, std::vector<double>> &a,
-                               const std::map<long, std::vector<double>> &b)
-{
-  double diff = 0.0, scale = 0.0;
-  for (const auto &kv : a) {
-    const auto &other = b.at(kv.first);
-    for (int d = 0; d < 3; d++) {
-      diff = std::max(diff, std::fabs(kv.second[d] - other[d]));
-      scale = std::max(scale, std::fabs(kv.second[d]));
-    }
-  }
-  return diff / scale;
-}
 }    // namespace
 
 TEST(CompatPMB, ForcesEnergyAndPressureMatchPeriPmb)
@@ -465,7 +451,7 @@ TEST(CompatPMB, ForcesEnergyAndPressureMatchPeriPmb)
                   0.0002));
   const auto fa = pdtest::forces(pmb), fb = pdtest::forces(pd);
   ASSERT_EQ(fa.size(), 1000u);
-  EXPECT_LT(max_relative_difference(fa, fb), 1e-10);
+  EXPECT_LT(pdtest::max_relative_difference(fa, fb), 1e-10);
   const double pe = evaluate(pmb, "pe");
   EXPECT_GT(pe, 0.0);
   EXPECT_NEAR(evaluate(pd, "pe"), pe, 1e-10 * pe);
@@ -489,9 +475,9 @@ TEST(CompatPMB, ContactForcesMatchPeriPmbUnderCompression)
       block_input("pair_style pd/bond compat pmb contact none\npair_coeff * * raw " + coeff,
                   -0.12));
   const auto fa = pdtest::forces(pmb), fb = pdtest::forces(pd), fc = pdtest::forces(nocontact);
-  EXPECT_LT(max_relative_difference(fa, fb), 1e-10);
+  EXPECT_LT(pdtest::max_relative_difference(fa, fb), 1e-10);
   // the contact forces are a large part of the total here, so the test sees them
-  EXPECT_GT(max_relative_difference(fa, fc), 1e-2);
+  EXPECT_GT(pdtest::max_relative_difference(fa, fc), 1e-2);
   const double pe = evaluate(pmb, "pe");
   EXPECT_NEAR(evaluate(pd, "pe"), pe, 1e-10 * std::fabs(pe));
   const double press = evaluate(pmb, "press");
@@ -522,7 +508,7 @@ TEST(CompatPMB, TrajectoryWithBreakingMatchesPeriPmb)
   EXPECT_GT(maxdmg, 0.0);
   const auto xa = pdtest::positions(pmb), xb = pdtest::positions(pd);
   const auto fa = pdtest::forces(pmb), fb = pdtest::forces(pd);
-  EXPECT_LT(max_relative_difference(fa, fb), 1e-9);
+  EXPECT_LT(pdtest::max_relative_difference(fa, fb), 1e-9);
   double dx = 0.0;
   for (const auto &kv : xa)
     for (int d = 0; d < 3; d++) dx = std::max(dx, std::fabs(kv.second[d] - xb.at(kv.first)[d]));

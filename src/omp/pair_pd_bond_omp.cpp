@@ -1,0 +1,128 @@
+/* ----------------------------------------------------------------------
+   PDFRAC: pair_style pd/bond/omp
+------------------------------------------------------------------------- */
+
+#include "pair_pd_bond_omp.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "memory.h"
+#include "suffix.h"
+
+#include <cfloat>
+
+#include "omp_compat.h"
+
+using namespace LAMMPS_NS;
+
+PairPDBondOMP::PairPDBondOMP(LAMMPS *lmp) :
+    PairPDBond(lmp), ThrOMP(lmp, THR_PAIR), thread_sums(nullptr), nthread_sums(0)
+{
+  suffix_flag |= Suffix::OMP;
+  respa_enable = 0;
+}
+
+PairPDBondOMP::~PairPDBondOMP()
+{
+  memory->destroy(thread_sums);
+}
+
+/* ----------------------------------------------------------------------
+   the serial step with the two loops shared out: bonds by storing node, contact pairs by
+   index. Per-node sums that the loops scatter besides forces (the next critical stretch
+   of compat pmb, the intact volume of the damage law) go to per-thread arrays that are
+   combined before end_step communicates them.
+------------------------------------------------------------------------- */
+
+void PairPDBondOMP::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  begin_step();
+
+  const int nall = atom->nlocal + atom->nghost;
+  const int nlocal = atom->nlocal;
+  const int ncontact = (int) contact_pairs.size();
+  const int nthreads = comm->nthreads;
+  // which per-node sum the loop scatters this step, and how it combines
+  const bool max_sum = pmb_tracking;
+  const bool add_sum = !compat_pmb && damage_beta > 0.0;
+  double *const shared_sum = max_sum ? s0_new : (add_sum ? intact_now : nullptr);
+  if (shared_sum && (bigint) (nthreads - 1) * nall > nthread_sums) {
+    memory->destroy(thread_sums);
+    nthread_sums = (bigint) (nthreads - 1) * atom->nmax;
+    memory->create(thread_sums, nthread_sums, "pair:thread_sums");
+  }
+
+  LoopOutput total = serial_output();
+  bigint nbreak = 0;
+  tagint nonfinite = 0;
+
+#if defined(_OPENMP)
+#pragma omp parallel
+#endif
+  {
+    int ifrom, ito, tid;
+    loop_setup_thr(ifrom, ito, tid, nlocal, nthreads);
+    ThrData *thr = fix->get_thr(tid);
+    thr->timer(Timer::START);
+    ev_setup_thr(eflag, vflag, nall, eatom, vatom, nullptr, thr);
+
+    LoopOutput out = serial_output();
+    out.f = thr->get_f();
+    out.eatom = eflag_atom ? eatom + (bigint) tid * nall : nullptr;
+    out.vatom = vflag_atom ? vatom + (bigint) tid * nall : nullptr;
+    if (shared_sum && tid > 0) {
+      double *mine = thread_sums + (bigint) (tid - 1) * nall;
+      const double start = max_sum ? -DBL_MAX : 0.0;
+      for (int i = 0; i < nall; i++) mine[i] = start;
+      if (max_sum)
+        out.s0next = mine;
+      else
+        out.intact = mine;
+    }
+
+    bond_loop(ifrom, ito, out);
+    int kfrom, kto, ktid;
+    loop_setup_thr(kfrom, kto, ktid, ncontact, nthreads);
+    contact_loop(kfrom, kto, out);
+
+#if defined(_OPENMP)
+#pragma omp critical
+#endif
+    {
+      eng_vdwl += out.eng;
+      for (int k = 0; k < 6; k++) virial[k] += out.virial[k];
+      nbreak += out.nbreak;
+      if (out.nonfinite && !nonfinite) nonfinite = out.nonfinite;
+    }
+
+    if (shared_sum && nthreads > 1) {
+#if defined(_OPENMP)
+#pragma omp barrier
+#pragma omp for
+#endif
+      for (int i = 0; i < nall; i++)
+        for (int t = 0; t < nthreads - 1; t++) {
+          const double v = thread_sums[(bigint) t * nall + i];
+          if (max_sum)
+            shared_sum[i] = MAX(shared_sum[i], v);
+          else
+            shared_sum[i] += v;
+        }
+    }
+    thr->timer(Timer::PAIR);
+    reduce_thr(this, eflag, vflag, thr);
+  }
+
+  total.nbreak = nbreak;
+  total.nonfinite = nonfinite;
+  end_step(total);
+}
+
+double PairPDBondOMP::memory_usage()
+{
+  double bytes = memory_usage_thr();
+  bytes += PairPDBond::memory_usage();
+  bytes += (double) nthread_sums * sizeof(double);
+  return bytes;
+}

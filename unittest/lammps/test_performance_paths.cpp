@@ -1,0 +1,323 @@
+/* PDFRAC tests: the fast paths give the results of the plain ones.
+   OpenMP threads vs one thread, the geometry table vs per-bond storage, the memory per
+   bond, and contact pairs cached between reneighbourings vs peri/pmb. */
+
+#include "lmp_fixture.h"
+
+#include "atom.h"
+#include "fix_pd_family.h"
+#include "force.h"
+#include "lammps.h"
+#include "modify.h"
+#include "pdfrac_compat.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+using LAMMPS_NS::LAMMPS;
+using pdtest::evaluate;
+using pdtest::format;
+using pdtest::report;
+using pdtest::run;
+
+namespace {
+LAMMPS_NS::FixPDFamily *family_of(LAMMPS *lmp)
+{
+  return dynamic_cast<LAMMPS_NS::FixPDFamily *>(PDFRAC_COMPAT::fix_by_id(lmp->modify, "PD_FAMILY"));
+}
+
+// a plate with a pre-crack pulled apart: bonds break along a growing crack
+std::string cracked_plate(const std::string &pair_style)
+{
+  return R"(
+units si
+dimension 2
+boundary s s p
+atom_style peri
+atom_modify map array
+lattice sq 0.0005 origin 0.5 0.5 0
+region plate block 0 50 0 26 -0.5 0.5
+create_box 1 plate
+create_atoms 1 region plate
+set group all volume 2.5e-7
+set group all density 2440
+)" + pair_style +
+         R"(
+pair_coeff * * 72.0e9 3.8 0.0015
+fix crack all pd/precrack segment 0.0 0.0065 0.012 0.0065
+region top block INF INF 25 26 INF INF
+region bottom block INF INF 0 1 INF INF
+group top region top
+group bottom region bottom
+fix pull_top top addforce 0.0 5.0e10 0.0
+fix pull_bottom bottom addforce 0.0 -5.0e10 0.0
+fix nve all nve
+compute bonds all pd/bonds
+compute pea all pe/atom
+compute pesum all reduce sum c_pea
+thermo_style custom step pe ke press c_bonds[2] c_pesum
+timestep 5.0e-8
+)";
+}
+
+// a periodic sc block, deformed so that bonds break (compat pmb, peri/pmb's numbers)
+std::string breaking_block(const std::string &pair_lines)
+{
+  return R"(
+units si
+boundary p p p
+atom_style peri
+atom_modify map array
+lattice sc 0.0005
+region box block 0 9 0 9 0 9
+create_box 1 box
+create_atoms 1 box
+set group all volume 1.25e-10
+set group all density 2200
+)" + pair_lines +
+         R"(
+neighbor 0.0001 bin
+thermo_style custom step pe press
+run 0
+variable ux atom 0.00001*sin(2*PI*x/lx)+0.000003*cos(2*PI*y/ly)*sin(4*PI*z/lz)
+displace_atoms all move v_ux 0 0 units box
+change_box all x scale 1.0005 remap
+fix nve all nve
+timestep 1.0e-8
+)";
+}
+
+// the same commands with one thread and with two (package omp 2, suffix omp)
+struct ThreadPair {
+  LAMMPS *one = nullptr, *two = nullptr;
+  ThreadPair()
+  {
+    one = pdtest::open_lammps();
+    two = pdtest::open_lammps();
+    run(two, "package omp 2\nsuffix omp");
+  }
+  ~ThreadPair()
+  {
+    pdtest::close_lammps(one);
+    pdtest::close_lammps(two);
+  }
+  void both(const std::string &commands)
+  {
+    run(one, commands);
+    run(two, commands);
+  }
+};
+
+void expect_same_state(LAMMPS *a, LAMMPS *b, double spacing)
+{
+  EXPECT_EQ(evaluate(a, "f_PD_FAMILY[2]"), evaluate(b, "f_PD_FAMILY[2]"));
+  const double dx = pdtest::max_difference(pdtest::positions(a), pdtest::positions(b));
+  const double df = pdtest::max_relative_difference(pdtest::forces(a), pdtest::forces(b));
+  report(format("broken bonds %.0f; max |x1 - x2| = %.3g spacings, forces %.3g relative",
+                evaluate(a, "f_PD_FAMILY[2]"), dx / spacing, df));
+  EXPECT_LT(dx, 1e-10 * spacing);
+  EXPECT_LT(df, 1e-9);
+  const double pe = evaluate(a, "pe");
+  EXPECT_NEAR(evaluate(b, "pe"), pe, 1e-10 * std::fabs(pe));
+  const double press = evaluate(a, "press");
+  EXPECT_NEAR(evaluate(b, "press"), press, 1e-10 * std::fabs(press));
+}
+}    // namespace
+
+/* ----------------------------------------------------------------------
+   threads
+------------------------------------------------------------------------- */
+
+TEST(Threads, TwoThreadsFollowOneThreadThroughCrackGrowth)
+{
+  ThreadPair t;
+  t.both(cracked_plate("pair_style pd/bond") + "run 400");
+  EXPECT_EQ(std::string(t.two->force->pair_style), "pd/bond/omp");
+  EXPECT_EQ(std::string(t.one->force->pair_style), "pd/bond");
+  EXPECT_GT(evaluate(t.one, "f_PD_FAMILY[2]"), 200.0) << "the crack must grow";
+  expect_same_state(t.one, t.two, 0.0005);
+  // per-atom energy, summed over the threads' own arrays
+  const auto e1 = pdtest::per_atom_compute(t.one, "pea");
+  const auto e2 = pdtest::per_atom_compute(t.two, "pea");
+  double de = 0.0, emax = 0.0;
+  for (const auto &kv : e1) {
+    de = std::max(de, std::fabs(kv.second - e2.at(kv.first)));
+    emax = std::max(emax, std::fabs(kv.second));
+  }
+  EXPECT_GT(emax, 0.0);
+  EXPECT_LT(de, 1e-10 * emax);
+}
+
+TEST(Threads, CompatPmbWithAlphaTwoThreadsMatchOneThread)
+{
+  // alpha > 0: every step sums the next critical stretch over both ends of the bonds
+  ThreadPair t;
+  t.both(breaking_block("pair_style pd/bond compat pmb\n"
+                        "pair_coeff * * raw 1.6863e22 0.0015001 0.0004 0.25") +
+         "run 60");
+  EXPECT_GT(evaluate(t.one, "f_PD_FAMILY[2]"), 0.0) << "the test needs broken bonds";
+  expect_same_state(t.one, t.two, 0.0005);
+  // the node s0 that the next step uses
+  double ds = 0.0;
+  const double *s1 = t.one->atom->s0, *s2 = t.two->atom->s0;
+  const auto *tag1 = t.one->atom->tag, *tag2 = t.two->atom->tag;
+  std::map<long, double> s0_one;
+  for (int i = 0; i < t.one->atom->nlocal; i++) s0_one[tag1[i]] = s1[i];
+  for (int i = 0; i < t.two->atom->nlocal; i++)
+    ds = std::max(ds, std::fabs(s2[i] - s0_one.at(tag2[i])));
+  EXPECT_LT(ds, 1e-15);
+}
+
+TEST(Threads, DamageLawTwoThreadsMatchOneThread)
+{
+  ThreadPair t;
+  t.both(cracked_plate("pair_style pd/bond damage 2.0 0.2") + "run 400");
+  EXPECT_GT(evaluate(t.one, "f_PD_FAMILY[2]"), 100.0);
+  expect_same_state(t.one, t.two, 0.0005);
+}
+
+/* ----------------------------------------------------------------------
+   geometry storage
+------------------------------------------------------------------------- */
+
+TEST(Storage, TableAndPerBondStorageGiveTheSameCrack)
+{
+  LAMMPS *table = pdtest::open_lammps();
+  LAMMPS *bond = pdtest::open_lammps();
+  run(table, cracked_plate("pair_style pd/bond surface energy") + "run 300");
+  run(bond, cracked_plate("pair_style pd/bond surface energy storage bond") + "run 300");
+  auto ft = family_of(table), fb = family_of(bond);
+  ASSERT_TRUE(ft && fb);
+  EXPECT_TRUE(ft->table_storage());
+  EXPECT_FALSE(fb->table_storage());
+  report(format("surface-corrected plate: %.0f distinct geometries for %.0f bonds",
+                (double) ft->geometry_table().size(), evaluate(table, "f_PD_FAMILY[1]")));
+  EXPECT_GT(evaluate(table, "f_PD_FAMILY[2]"), 100.0);
+  EXPECT_EQ(evaluate(table, "f_PD_FAMILY[2]"), evaluate(bond, "f_PD_FAMILY[2]"));
+  // the same numbers in a different place: the same trajectory bit for bit
+  EXPECT_EQ(pdtest::max_difference(pdtest::positions(table), pdtest::positions(bond)), 0.0);
+  pdtest::close_lammps(table);
+  pdtest::close_lammps(bond);
+}
+
+TEST(Storage, GridBlockNeedsAtMost12BytesPerBond)
+{
+  LAMMPS *lmp = pdtest::open_lammps();
+  run(lmp, breaking_block("pair_style pd/bond compat pmb\n"
+                          "pair_coeff * * raw 1.6863e22 0.0015001 0.0004 0.25"));
+  auto fam = family_of(lmp);
+  ASSERT_TRUE(fam);
+  const double bonds = evaluate(lmp, "f_PD_FAMILY[1]");
+  const double per_bond = fam->memory_usage() / bonds;
+  report(format("%.0f bonds, %.0f distinct geometries, %.0f bytes per bond stored, "
+                "%.2f bytes per bond with the per-atom arrays",
+                bonds, (double) fam->geometry_table().size(), fam->bytes_per_bond(), per_bond));
+  EXPECT_TRUE(fam->table_storage());
+  EXPECT_EQ(fam->bytes_per_bond(), sizeof(LAMMPS_NS::tagint) + 7.0);
+  if (sizeof(LAMMPS_NS::tagint) == 4) EXPECT_LE(per_bond, 12.0);
+  pdtest::close_lammps(lmp);
+}
+
+TEST(Storage, IrregularNodesFallBackToPerBondStorageAndMatchPeriPmb)
+{
+  // every node moved off the grid at random: (nearly) every bond has its own length
+  const std::string block = R"(
+units si
+boundary p p p
+atom_style peri
+atom_modify map array
+lattice sc 0.0005
+region box block 0 22 0 22 0 22
+create_box 1 box
+create_atoms 1 box
+set group all volume 1.25e-10
+set group all density 2200
+displace_atoms all random 0.00004 0.00004 0.00004 4711 units box
+)";
+  LAMMPS *pmb = pdtest::open_lammps();
+  LAMMPS *pd = pdtest::open_lammps();
+  const std::string tail = R"(
+neighbor 0.0001 bin
+run 0
+variable ux atom 0.00001*sin(2*PI*x/lx)
+displace_atoms all move v_ux 0 0 units box
+run 0
+)";
+  run(pmb, block + "pair_style peri/pmb\npair_coeff * * 1.6863e22 0.0015001 0.0005 0.0" + tail);
+  run(pd, block + "pair_style pd/bond compat pmb\npair_coeff * * raw 1.6863e22 0.0015001 0.0005" +
+              tail);
+  auto fam = family_of(pd);
+  ASSERT_TRUE(fam);
+  EXPECT_FALSE(fam->table_storage());
+  EXPECT_EQ(fam->bytes_per_bond(), sizeof(LAMMPS_NS::tagint) + 21.0);
+  const double df = pdtest::max_relative_difference(pdtest::forces(pmb), pdtest::forces(pd));
+  report(format("irregular block, %.0f bonds stored per bond: forces vs peri/pmb %.3g",
+                evaluate(pd, "f_PD_FAMILY[1]"), df));
+  EXPECT_LT(df, 1e-10);
+  // asking for the table is an error that says why
+  LAMMPS *strict = pdtest::open_lammps();
+  const std::string msg =
+      pdtest::error_of(strict, block + "pair_style pd/bond compat pmb storage table\n"
+                                       "pair_coeff * * raw 1.6863e22 0.0015001 0.0005\nrun 0");
+  EXPECT_NE(msg.find("storage table"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("distinct bond geometries"), std::string::npos) << msg;
+  pdtest::close_lammps(strict);
+  pdtest::close_lammps(pmb);
+  pdtest::close_lammps(pd);
+}
+
+/* ----------------------------------------------------------------------
+   contact pairs found at reneighbouring, used until the next one
+------------------------------------------------------------------------- */
+
+TEST(Contact, CachedPairsFollowPeriPmbThroughACompression)
+{
+  // a free block squeezed along x at a rate that brings neighbours inside the contact
+  // distance 0.9 a within the run; reneighbouring only when a node moved half the skin
+  const std::string block = R"(
+units si
+boundary s s s
+atom_style peri
+atom_modify map array
+lattice sc 0.0005
+region box block 0 8 0 8 0 8
+create_box 1 box
+create_atoms 1 box
+set group all volume 1.25e-10
+set group all density 2200
+)";
+  const std::string tail = R"(
+neighbor 0.0002 bin
+neigh_modify every 1 delay 0 check yes
+run 0
+variable vx atom -400.0*(x-0.002)/0.002
+velocity all set v_vx 0 0 units box
+fix nve all nve
+timestep 2.0e-8
+thermo_style custom step pe
+run 400
+)";
+  LAMMPS *pmb = pdtest::open_lammps();
+  LAMMPS *pd = pdtest::open_lammps();
+  LAMMPS *none = pdtest::open_lammps();
+  run(pmb, block + "pair_style peri/pmb\npair_coeff * * 1.6863e22 0.0015001 0.5 0.0" + tail);
+  run(pd,
+      block + "pair_style pd/bond compat pmb\npair_coeff * * raw 1.6863e22 0.0015001 0.5" + tail);
+  run(none, block +
+                "pair_style pd/bond compat pmb contact none\n"
+                "pair_coeff * * raw 1.6863e22 0.0015001 0.5" +
+                tail);
+  const auto xp = pdtest::positions(pmb), xd = pdtest::positions(pd);
+  const double dx = pdtest::max_difference(xp, xd);
+  const double dnone = pdtest::max_difference(xp, pdtest::positions(none));
+  report(format("compressed block, 400 steps: |x_pd - x_pmb| = %.3g m, without contact "
+                "%.3g m",
+                dx, dnone));
+  EXPECT_GT(dnone, 1e-9) << "contact must be engaged in this run";
+  EXPECT_LT(dx, 1e-13);
+  pdtest::close_lammps(pmb);
+  pdtest::close_lammps(pd);
+  pdtest::close_lammps(none);
+}
