@@ -55,7 +55,7 @@ void ComputePDDamageAtom::compute_peratom()
 
   const int nlocal = atom->nlocal;
   if (family->built())
-    family->sum_over_bonds(true, intact, [&](int i, int, int b) { return family->weight(i, b); });
+    family->sum_over_bonds(intact, [&](int i, int, int b) { return family->weight(i, b); });
   else
     for (int i = 0; i < nlocal; i++) intact[i] = 0.0;
 

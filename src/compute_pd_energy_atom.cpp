@@ -61,7 +61,7 @@ void ComputePDEnergyAtom::compute_peratom()
     double **x = atom->x;
     const int *type = atom->type;
     // omega w / 2 = c w s^2 r0 / 4, times the other node's volume on each end
-    family->sum_over_bonds(true, energy, [&](int i, int j, int b) {
+    family->sum_over_bonds(energy, [&](int i, int j, int b) {
       const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
       const double r0 = family->r0(i, b);
       const double s = (sqrt(dx * dx + dy * dy + dz * dz) - r0) / r0;

@@ -20,8 +20,8 @@
 #include "pdfrac_compat.h"
 #include "update.h"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <set>
 
@@ -47,10 +47,11 @@ bool geometry_equal(const FixPDFamily::Geometry &a, const FixPDFamily::Geometry 
 /* ---------------------------------------------------------------------- */
 
 FixPDFamily::FixPDFamily(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), maxbond(0), nbond(nullptr), partner(nullptr), partner_local(nullptr),
-    state(nullptr), vfamily0(nullptr), fresh(false), dt_stable(0.0), built_flag(0), grown(0),
-    nrows(0), list(nullptr), nbond_total(0), use_table(false), gindex(nullptr), r0_direct(nullptr),
-    weight_direct(nullptr), version(0), comm_array(nullptr), comm_width(1)
+    Fix(lmp, narg, arg), maxbond(0), nbond(nullptr), nbroken(nullptr), partner(nullptr),
+    vfamily0(nullptr), fresh(false), dt_stable(0.0), dt_reference(0.0), built_flag(0), grown(0),
+    nrows(0), local_mode(false), list(nullptr), nbond_total(0), use_table(false), gindex(nullptr),
+    r0_direct(nullptr), weight_direct(nullptr), nofail_direct(nullptr), version(0),
+    comm_array(nullptr), comm_width(1)
 {
   if (narg != 3) error->all(FLERR, "Illegal fix PD_FAMILY command: takes no arguments");
 
@@ -75,6 +76,7 @@ FixPDFamily::~FixPDFamily()
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(nbond);
+  memory->destroy(nbroken);
   memory->destroy(vfamily0);
   free_rows();
 }
@@ -87,16 +89,14 @@ FixPDFamily::~FixPDFamily()
 void FixPDFamily::free_rows()
 {
   memory->destroy(partner);
-  memory->destroy(partner_local);
-  memory->destroy(state);
   memory->destroy(gindex);
   memory->destroy(r0_direct);
   memory->destroy(weight_direct);
+  memory->destroy(nofail_direct);
   partner = nullptr;
-  partner_local = nullptr;
-  state = nullptr;
   gindex = nullptr;
   r0_direct = weight_direct = nullptr;
+  nofail_direct = nullptr;
   nrows = 0;
 }
 
@@ -114,24 +114,53 @@ void FixPDFamily::ensure_rows(int n)
   nrows = MAX(n, nrows + nrows / 64 + 16);
   const int width = MAX(maxbond, 1);
   memory->grow(partner, nrows, width, "pd_family:partner");
-  memory->grow(partner_local, nrows, width, "pd_family:partner_local");
-  memory->grow(state, nrows, width, "pd_family:state");
   if (use_table)
     memory->grow(gindex, nrows, width, "pd_family:geometry_index");
   else {
     memory->grow(r0_direct, nrows, width, "pd_family:r0");
     memory->grow(weight_direct, nrows, width, "pd_family:weight");
+    memory->grow(nofail_direct, nrows, width, "pd_family:nofail");
   }
+}
+
+void FixPDFamily::copy_bond(int i, int from, int to)
+{
+  partner[i][to] = partner[i][from];
+  if (use_table)
+    gindex[i][to] = gindex[i][from];
+  else {
+    r0_direct[i][to] = r0_direct[i][from];
+    weight_direct[i][to] = weight_direct[i][from];
+    nofail_direct[i][to] = nofail_direct[i][from];
+  }
+}
+
+void FixPDFamily::remove_bonds(int i, const int *b, int n)
+{
+  // from the back, each replaced by the row's last bond
+  for (int k = n - 1; k >= 0; k--) {
+    copy_bond(i, nbond[i] - 1, b[k]);
+    nbond[i]--;
+    nbroken[i]++;
+  }
+}
+
+void FixPDFamily::set_nofail(int i, int b, bool on)
+{
+  if (use_table)
+    gindex[i][b] = on ? (gindex[i][b] | NOFAIL_BIT) : (gindex[i][b] & ~NOFAIL_BIT);
+  else
+    nofail_direct[i][b] = on ? 1 : 0;
 }
 
 int FixPDFamily::setmask()
 {
-  return POST_NEIGHBOR | MIN_POST_NEIGHBOR;
+  return PRE_EXCHANGE | MIN_PRE_EXCHANGE | POST_NEIGHBOR | MIN_POST_NEIGHBOR | POST_RUN;
 }
 
 void FixPDFamily::set_exchange_size()
 {
-  maxexchange = 2 + values_per_bond() * maxbond;
+  maxexchange = 3 + values_per_bond() * maxbond;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -143,6 +172,14 @@ void FixPDFamily::init()
   if (!atom->peri_flag) error->all(FLERR, "Fix PD_FAMILY requires atom_style peri");
   if (atom->map_style == Atom::MAP_NONE)
     error->all(FLERR, "Fix PD_FAMILY requires an atom map, see atom_modify");
+  // partners are local indices until this fix's pre_exchange: a fix that moves, deletes or
+  // inserts atoms in its pre_exchange must come after it
+  for (auto f : PDFRAC_COMPAT::pre_exchange_fixes_before(modify, this))
+    error->all(FLERR,
+               "Fix {} (style {}) is defined before pair_style pd/bond: fixes that move, "
+               "insert or delete atoms when atoms migrate must be defined after the pair "
+               "style (its bond families are fix {})",
+               f->id, f->style, id);
   if (!built_flag)
     PDFRAC_COMPAT::request_neighbors(neighbor, this, instance_me,
                                      PDFRAC_COMPAT::REQ_FULL_OCCASIONAL, true);
@@ -151,6 +188,67 @@ void FixPDFamily::init()
 void FixPDFamily::init_list(int, NeighList *ptr)
 {
   list = ptr;
+}
+
+/* ----------------------------------------------------------------------
+   partners: local indices from reneighbouring to the next exchange, atom IDs otherwise
+------------------------------------------------------------------------- */
+
+void FixPDFamily::setup_pre_exchange()
+{
+  if (local_mode) to_tags();
+}
+
+void FixPDFamily::pre_exchange()
+{
+  if (local_mode) to_tags();
+}
+
+void FixPDFamily::post_run()
+{
+  if (local_mode) to_tags();
+}
+
+void FixPDFamily::ensure_local()
+{
+  if (!local_mode) to_local();
+}
+
+void FixPDFamily::to_tags()
+{
+  const tagint *tag = atom->tag;
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int b = 0; b < nbond[i]; b++) partner[i][b] = tag[partner[i][b]];
+  local_mode = false;
+}
+
+// the image of each partner closest to its node; an intact bond whose partner is not on
+// this rank is an error
+void FixPDFamily::to_local()
+{
+  const int nlocal = atom->nlocal;
+  bigint lost = 0;
+  for (int i = 0; i < nlocal; i++)
+    for (int b = 0; b < nbond[i]; b++) {
+      int j = atom->map(partner[i][b]);
+      if (j >= 0) j = domain->closest_image(i, j);
+      if (j < 0) {
+        lost++;
+        j = i;    // harmless until the error below
+      }
+      partner[i][b] = j;
+    }
+  local_mode = true;
+  bigint lost_all = 0;
+  MPI_Allreduce(&lost, &lost_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (lost_all)
+    error->all(FLERR,
+               "Fix PD_FAMILY: {} intact bonds lost their partner node (it moved beyond the "
+               "ghost cutoff {:.6g}): increase the neighbor skin or comm_modify cutoff, or, if "
+               "the run went unstable, lower the timestep (now {:.3g} of the stable bound "
+               "{:.6g})",
+               lost_all, neighbor->cutneighmax, dt_stable > 0.0 ? update->dt / dt_stable : 0.0,
+               dt_stable);
 }
 
 /* ----------------------------------------------------------------------
@@ -163,14 +261,14 @@ void FixPDFamily::setup_post_neighbor()
     build_families();
     built_flag = 1;
     fresh = true;
-  }
-  refresh_partner_indices();
+  } else
+    to_local();
   apply_precracks_and_nofail();
 }
 
 void FixPDFamily::post_neighbor()
 {
-  refresh_partner_indices();
+  to_local();
 }
 
 /* ---------------------------------------------------------------------- */
@@ -199,7 +297,8 @@ void FixPDFamily::build_families()
   for (int c : count) mymax = MAX(mymax, c);
   MPI_Allreduce(&mymax, &maxbond, 1, MPI_INT, MPI_MAX, world);
 
-  // per-bond geometry first; compress_geometry() moves it into the table
+  // per-bond geometry first; compress_geometry() moves it into the table. The list's
+  // partner is the image within the horizon: the rows start with local indices.
   use_table = false;
   table.clear();
   const int nlocal = atom->nlocal;
@@ -207,15 +306,15 @@ void FixPDFamily::build_families()
   set_exchange_size();
 
   double **x = atom->x;
-  tagint *tag = atom->tag;
-  for (int i = 0; i < nlocal; i++) nbond[i] = 0;
+  for (int i = 0; i < nlocal; i++) nbond[i] = nbroken[i] = 0;
   scan_candidate_bonds(model, [&](int i, int j, double r, double w) {
     const int b = nbond[i]++;
-    partner[i][b] = tag[j];
+    partner[i][b] = j;
     r0_direct[i][b] = r;
     weight_direct[i][b] = w;
-    state[i][b] = 0;
+    nofail_direct[i][b] = 0;
   });
+  local_mode = true;
   bigint mine = 0;
   for (int i = 0; i < nlocal; i++) mine += nbond[i];
   MPI_Allreduce(&mine, &nbond_total, 1, MPI_LMP_BIGINT, MPI_SUM, world);
@@ -229,10 +328,10 @@ void FixPDFamily::build_families()
     forward_array(x0[0], 3);
   }
 
-  refresh_partner_indices();
   if (model->surface_correction()) correct_surface_stiffness(model);
   compress_geometry();
   compute_family_volumes();
+  dt_reference = 0.0;
   version++;
 
   if (comm->me == 0) {
@@ -247,11 +346,38 @@ void FixPDFamily::build_families()
                      table.size(), bytes_per_bond());
     else
       utils::logmesg(lmp, "PD_FAMILY: bond geometries stored per bond ({}): {} bytes per bond\n",
-                     dynamic_cast<PDBondModel *>(force->pair)->geometry_storage() ==
-                             PDBondModel::STORAGE_BOND
+                     model->geometry_storage() == PDBondModel::STORAGE_BOND
                          ? std::string("storage bond")
                          : fmt::format("more than {} distinct", kMaxTable),
                      bytes_per_bond());
+  }
+}
+
+/* ----------------------------------------------------------------------
+   every pair of nodes of the full list that makes a bond, seen from its owner: the node
+   from which the reference bond vector points into the upper half space (lexicographic
+   sign of x_j - x_i). Exactly one node of each pair owns the bond, and on a grid each
+   node owns about half of its family, whatever the atom IDs.
+------------------------------------------------------------------------- */
+
+template <class Visit> void FixPDFamily::scan_candidate_bonds(PDBondModel *model, Visit visit)
+{
+  double **x = atom->x;
+  double *vfrac = atom->vfrac;
+  int *type = atom->type;
+  double w;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double xi[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
+      const bool owner =
+          xi[0] > 0.0 || (xi[0] == 0.0 && (xi[1] > 0.0 || (xi[1] == 0.0 && xi[2] > 0.0)));
+      if (!owner) continue;
+      const double r = sqrt(xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
+      if (model->make_bond(type[i], type[j], xi, r, vfrac[i], vfrac[j], w)) visit(i, j, r, w);
+    }
   }
 }
 
@@ -272,8 +398,7 @@ void FixPDFamily::compress_geometry()
   bool overflow = false;
   for (int i = 0; i < nlocal && !overflow; i++)
     for (int b = 0; b < nbond[i]; b++) {
-      const int j = partner_local[i][b];
-      distinct.insert({type[i], type[j], r0_direct[i][b], weight_direct[i][b]});
+      distinct.insert({type[i], type[partner[i][b]], r0_direct[i][b], weight_direct[i][b]});
       if (distinct.size() > (size_t) kMaxTable) {
         overflow = true;
         break;
@@ -281,6 +406,7 @@ void FixPDFamily::compress_geometry()
     }
   std::vector<Geometry> mine(distinct.begin(), distinct.end());
   distinct.clear();
+
   int too_many = overflow ? 1 : 0, any = 0;
   MPI_Allreduce(&too_many, &any, 1, MPI_INT, MPI_MAX, world);
   if (any && storage == PDBondModel::STORAGE_TABLE)
@@ -317,13 +443,16 @@ void FixPDFamily::compress_geometry()
   memory->create(gindex, nrows, MAX(maxbond, 1), "pd_family:geometry_index");
   for (int i = 0; i < nlocal; i++)
     for (int b = 0; b < nbond[i]; b++) {
-      const Geometry g{type[i], type[partner_local[i][b]], r0_direct[i][b], weight_direct[i][b]};
+      const Geometry g{type[i], type[partner[i][b]], r0_direct[i][b], weight_direct[i][b]};
       const auto it = std::lower_bound(all.begin(), all.end(), g, geometry_less);
-      gindex[i][b] = static_cast<std::uint16_t>(it - all.begin());
+      gindex[i][b] = static_cast<std::uint16_t>(2 * (it - all.begin()) +
+                                                (nofail_direct[i][b] ? NOFAIL_BIT : 0));
     }
   memory->destroy(r0_direct);
   memory->destroy(weight_direct);
+  memory->destroy(nofail_direct);
   r0_direct = weight_direct = nullptr;
+  nofail_direct = nullptr;
   table.swap(all);
   use_table = true;
   set_exchange_size();
@@ -331,36 +460,8 @@ void FixPDFamily::compress_geometry()
 
 double FixPDFamily::bytes_per_bond() const
 {
-  return sizeof(tagint) + sizeof(int) + sizeof(unsigned char) +
-         (use_table ? sizeof(std::uint16_t) : 2 * sizeof(double));
-}
-
-/* ----------------------------------------------------------------------
-   every pair of nodes of the full list that makes a bond, seen from its owner: the node
-   from which the reference bond vector points into the upper half space (lexicographic
-   sign of x_j - x_i). Exactly one node of each pair owns the bond, and on a grid each
-   node owns about half of its family, whatever the atom IDs.
-------------------------------------------------------------------------- */
-
-template <class Visit> void FixPDFamily::scan_candidate_bonds(PDBondModel *model, Visit visit)
-{
-  double **x = atom->x;
-  double *vfrac = atom->vfrac;
-  int *type = atom->type;
-  double w;
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    const int *jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double xi[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
-      const bool owner =
-          xi[0] > 0.0 || (xi[0] == 0.0 && (xi[1] > 0.0 || (xi[1] == 0.0 && xi[2] > 0.0)));
-      if (!owner) continue;
-      const double r = sqrt(xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
-      if (model->make_bond(type[i], type[j], xi, r, vfrac[i], vfrac[j], w)) visit(i, j, r, w);
-    }
-  }
+  return sizeof(tagint) +
+         (use_table ? sizeof(std::uint16_t) : 2 * sizeof(double) + sizeof(unsigned char));
 }
 
 /* ----------------------------------------------------------------------
@@ -375,7 +476,7 @@ void FixPDFamily::correct_surface_stiffness(PDBondModel *model)
   const int nlocal = atom->nlocal;
   const int *type = atom->type;
   std::vector<double> factor(atom->nmax, 0.0);
-  sum_over_bonds(false, factor.data(), [&](int i, int j, int b) {
+  sum_over_bonds(factor.data(), [&](int i, int j, int b) {
     return model->bond_stiffness(type[i], type[j]) * weight_direct[i][b] * r0_direct[i][b];
   });
   for (int i = 0; i < nlocal; i++)
@@ -383,7 +484,7 @@ void FixPDFamily::correct_surface_stiffness(PDBondModel *model)
   forward_array(factor.data(), 1);
   for (int i = 0; i < nlocal; i++)
     for (int b = 0; b < nbond[i]; b++)
-      weight_direct[i][b] *= 0.5 * (factor[i] + factor[partner_local[i][b]]);
+      weight_direct[i][b] *= 0.5 * (factor[i] + factor[partner[i][b]]);
 }
 
 /* ----------------------------------------------------------------------
@@ -392,35 +493,7 @@ void FixPDFamily::correct_surface_stiffness(PDBondModel *model)
 
 void FixPDFamily::compute_family_volumes()
 {
-  sum_over_bonds(false, vfamily0, [&](int i, int, int b) { return weight(i, b); });
-}
-
-/* ----------------------------------------------------------------------
-   local index of every partner, the image closest to the owner
-   an intact bond whose partner is not on this rank is an error
-------------------------------------------------------------------------- */
-
-void FixPDFamily::refresh_partner_indices()
-{
-  const int nlocal = atom->nlocal;
-  bigint lost = 0;
-  for (int i = 0; i < nlocal; i++)
-    for (int b = 0; b < nbond[i]; b++) {
-      int j = atom->map(partner[i][b]);
-      if (j >= 0) j = domain->closest_image(i, j);
-      partner_local[i][b] = j;
-      if (j < 0 && !(state[i][b] & BROKEN)) lost++;
-    }
-  bigint lost_all = 0;
-  MPI_Allreduce(&lost, &lost_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
-  if (lost_all)
-    error->all(FLERR,
-               "Fix PD_FAMILY: {} intact bonds lost their partner node (it moved beyond the "
-               "ghost cutoff {:.6g}): increase the neighbor skin or comm_modify cutoff, or, if "
-               "the run went unstable, lower the timestep (now {:.3g} of the stable bound "
-               "{:.6g})",
-               lost_all, neighbor->cutneighmax, dt_stable > 0.0 ? update->dt / dt_stable : 0.0,
-               dt_stable);
+  sum_over_bonds(vfamily0, [&](int i, int, int b) { return weight(i, b); });
 }
 
 /* ----------------------------------------------------------------------
@@ -440,26 +513,26 @@ void FixPDFamily::apply_precracks_and_nofail()
   int *mask = atom->mask;
   double **x0 = atom->x0;
   bigint cut = 0;
-  for (int i = 0; i < nlocal; i++)
+  std::vector<int> gone;
+  for (int i = 0; i < nlocal; i++) {
+    gone.clear();
     for (int b = 0; b < nbond[i]; b++) {
-      const int j = partner_local[i][b];
-      if (j < 0) continue;
+      const int j = (int) partner[i][b];
       const int jmask = mask[j];
-      if ((mask[i] | jmask) & nofail_bits)
-        state[i][b] |= NOFAIL;
-      else
-        state[i][b] &= ~NOFAIL;
-      if ((state[i][b] & BROKEN) || cracks.empty()) continue;
+      set_nofail(i, b, ((mask[i] | jmask) & nofail_bits) != 0);
+      if (cracks.empty()) continue;
       double xi[3] = {x0[j][0] - x0[i][0], x0[j][1] - x0[i][1], x0[j][2] - x0[i][2]};
       PDFRAC_COMPAT::minimum_image(domain, xi[0], xi[1], xi[2]);
       const double q[3] = {x0[i][0] + xi[0], x0[i][1] + xi[1], x0[i][2] + xi[2]};
       for (auto crack : cracks)
         if (crack->cuts(mask[i], jmask, x0[i], q)) {
-          state[i][b] |= BROKEN;
-          cut++;
+          gone.push_back(b);
           break;
         }
     }
+    if (!gone.empty()) remove_bonds(i, gone.data(), (int) gone.size());
+    cut += gone.size();
+  }
   if (!cracks.empty()) {
     bigint cut_all = 0;
     MPI_Allreduce(&cut, &cut_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
@@ -473,9 +546,7 @@ void FixPDFamily::apply_precracks_and_nofail()
 bigint FixPDFamily::count_broken() const
 {
   bigint mine = 0, all = 0;
-  for (int i = 0; i < atom->nlocal; i++)
-    for (int b = 0; b < nbond[i]; b++)
-      if (state[i][b] & BROKEN) mine++;
+  for (int i = 0; i < atom->nlocal; i++) mine += nbroken[i];
   MPI_Allreduce(&mine, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
   return all;
 }
@@ -484,7 +555,7 @@ double FixPDFamily::compute_vector(int n)
 {
   if (n == 0) {
     bigint mine = 0, all = 0;
-    for (int i = 0; i < atom->nlocal; i++) mine += nbond[i];
+    for (int i = 0; i < atom->nlocal; i++) mine += nbond[i] + nbroken[i];
     MPI_Allreduce(&mine, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
     return (double) all;
   }
@@ -494,7 +565,7 @@ double FixPDFamily::compute_vector(int n)
 
 double FixPDFamily::memory_usage()
 {
-  double bytes = (double) atom->nmax * (sizeof(int) + sizeof(double));
+  double bytes = (double) atom->nmax * (2 * sizeof(int) + sizeof(double));
   bytes += (double) nrows * MAX(maxbond, 1) * bytes_per_bond();
   bytes += (double) table.capacity() * sizeof(Geometry);
   return bytes;
@@ -505,6 +576,7 @@ double FixPDFamily::memory_usage()
 void FixPDFamily::grow_arrays(int nmax)
 {
   memory->grow(nbond, nmax, "pd_family:nbond");
+  memory->grow(nbroken, nmax, "pd_family:nbroken");
   memory->grow(vfamily0, nmax, "pd_family:vfamily0");
   for (int i = grown; i < nmax; i++) set_arrays(i);
   grown = MAX(grown, nmax);
@@ -512,55 +584,68 @@ void FixPDFamily::grow_arrays(int nmax)
 
 void FixPDFamily::set_arrays(int i)
 {
-  nbond[i] = 0;
+  nbond[i] = nbroken[i] = 0;
   vfamily0[i] = 0.0;
 }
 
 void FixPDFamily::copy_arrays(int i, int j, int)
 {
+  // local indices would point to the wrong atoms after atoms moved in memory
+  if (local_mode && nbond[i])
+    error->one(FLERR,
+               "Fix PD_FAMILY: atoms were moved in memory while bond partners were local "
+               "indices (an internal error, or a fix that moves atoms outside pre_exchange)");
   nbond[j] = nbond[i];
+  nbroken[j] = nbroken[i];
   vfamily0[j] = vfamily0[i];
   if (!nbond[i]) return;
   ensure_rows(j + 1);
   const int n = nbond[i];
   memcpy(partner[j], partner[i], n * sizeof(tagint));
-  memcpy(partner_local[j], partner_local[i], n * sizeof(int));
-  memcpy(state[j], state[i], n * sizeof(unsigned char));
   if (use_table)
     memcpy(gindex[j], gindex[i], n * sizeof(std::uint16_t));
   else {
     memcpy(r0_direct[j], r0_direct[i], n * sizeof(double));
     memcpy(weight_direct[j], weight_direct[i], n * sizeof(double));
+    memcpy(nofail_direct[j], nofail_direct[i], n * sizeof(unsigned char));
   }
 }
 
 /* ----------------------------------------------------------------------
    exchange and restart carry the same per-atom record:
-   nbond, vfamily0, then per bond: partner, geometry (index, or r0 and weight), state
+   nbond, nbroken, vfamily0, then per bond: partner ID, geometry (index, or r0, weight and
+   no-fail flag)
 ------------------------------------------------------------------------- */
 
 int FixPDFamily::pack_exchange(int i, double *buf)
 {
+  const tagint *tag = atom->tag;
   int m = 0;
   buf[m++] = nbond[i];
+  buf[m++] = nbroken[i];
   buf[m++] = vfamily0[i];
   for (int b = 0; b < nbond[i]; b++) {
-    buf[m++] = ubuf(partner[i][b]).d;
+    buf[m++] = ubuf(local_mode ? tag[partner[i][b]] : partner[i][b]).d;
     if (use_table)
       buf[m++] = gindex[i][b];
     else {
       buf[m++] = r0_direct[i][b];
       buf[m++] = weight_direct[i][b];
+      buf[m++] = nofail_direct[i][b];
     }
-    buf[m++] = state[i][b];
   }
   return m;
 }
 
 int FixPDFamily::unpack_exchange(int i, double *buf)
 {
+  if (local_mode && nbond[i] >= 0 && atom->nlocal > 1 && maxbond > 0 && built_flag)
+    error->one(FLERR,
+               "Fix PD_FAMILY: atoms arrived while bond partners were local indices (an "
+               "internal error, or a fix that migrates atoms before PD_FAMILY's pre_exchange)");
   int m = 0;
   nbond[i] = static_cast<int>(buf[m++]);
+  nbroken[i] = static_cast<int>(buf[m++]);
   vfamily0[i] = buf[m++];
   if (nbond[i]) ensure_rows(i + 1);
   for (int b = 0; b < nbond[i]; b++) {
@@ -570,9 +655,8 @@ int FixPDFamily::unpack_exchange(int i, double *buf)
     else {
       r0_direct[i][b] = buf[m++];
       weight_direct[i][b] = buf[m++];
+      nofail_direct[i][b] = static_cast<unsigned char>(buf[m++]);
     }
-    state[i][b] = static_cast<unsigned char>(buf[m++]);
-    partner_local[i][b] = -1;
   }
   return m;
 }
@@ -582,8 +666,8 @@ int FixPDFamily::unpack_exchange(int i, double *buf)
 void FixPDFamily::write_restart(FILE *fp)
 {
   if (comm->me != 0) return;
-  std::vector<double> list = {(double) built_flag, (double) maxbond, (double) nbond_total,
-                              use_table ? 1.0 : 0.0, (double) table.size()};
+  std::vector<double> list = {(double) built_flag,   (double) maxbond,      (double) nbond_total,
+                              use_table ? 1.0 : 0.0, (double) table.size(), dt_reference};
   for (const auto &g : table)
     list.insert(list.end(), {(double) g.itype, (double) g.jtype, g.r0, g.weight});
   int n = (int) (list.size() * sizeof(double));
@@ -599,12 +683,14 @@ void FixPDFamily::restart(char *buf)
   nbond_total = static_cast<bigint>(list[2]);
   use_table = list[3] != 0.0;
   const int ntable = static_cast<int>(list[4]);
+  dt_reference = list[5];
   table.clear();
   for (int k = 0; k < ntable; k++) {
-    const double *g = list + 5 + 4 * k;
+    const double *g = list + 6 + 4 * k;
     table.push_back({(int) g[0], (int) g[1], g[2], g[3]});
   }
   version++;
+  local_mode = false;
   set_exchange_size();
   // rows are re-sized before the per-atom data is unpacked
   allocate_rows(atom->nlocal + 1);
@@ -628,12 +714,12 @@ void FixPDFamily::unpack_restart(int nlocal, int nth)
 
 int FixPDFamily::size_restart(int nlocal)
 {
-  return 3 + values_per_bond() * nbond[nlocal];
+  return 4 + values_per_bond() * nbond[nlocal];
 }
 
 int FixPDFamily::maxsize_restart()
 {
-  return 3 + values_per_bond() * maxbond;
+  return 4 + values_per_bond() * maxbond;
 }
 
 /* ---------------------------------------------------------------------- */

@@ -1,11 +1,13 @@
 /* -*- c++ -*- ----------------------------------------------------------
    PDFRAC: bond families of peridynamic nodes (internal fix, created by the pair style).
    Each bond is stored once, on the node from which its reference vector points into the
-   upper half space, with the partner's ID, the partner's local index (refreshed at
-   reneighbouring), a state, and its geometry: the types, reference length and weight.
-   On grids a family holds few distinct geometries, so they are kept in one global table
-   and a bond stores a 2-byte index into it (11 bytes per bond); node sets with more
-   distinct geometries store them per bond.
+   upper half space, as its partner and its geometry (types, reference length, weight,
+   no-fail flag). On grids a family holds few distinct geometries: they are kept in one
+   global table and a bond stores a 2-byte index into it; node sets with more distinct
+   geometries store them per bond. A broken bond is removed from its row (the node keeps
+   the count). During a run a bond's partner is its local index; from the last
+   reneighbouring of a run to the first of the next, and whenever nodes migrate, it is
+   the partner's atom ID: 6 bytes per bond in all with the table (4-byte IDs).
 ------------------------------------------------------------------------- */
 
 #ifdef FIX_CLASS
@@ -31,28 +33,29 @@ namespace LAMMPS_NS {
 
 class FixPDFamily : public Fix {
  public:
-  // bond state bits
-  static constexpr unsigned char BROKEN = 1;
-  static constexpr unsigned char NOFAIL = 2;
-
   // what a bond is, apart from its end nodes; shared by all bonds with the same values
   struct Geometry {
     int itype, jtype;    // types of the storing node and of the partner at build time
     double r0;           // reference length
     double weight;       // partial volume x kernel shape x surface factor
   };
-  // largest table: the index is 16 bits
-  static constexpr int kMaxTable = 65535;
+  // largest table: 16-bit index = 2 x entry + no-fail bit
+  static constexpr int kMaxTable = 32767;
+  static constexpr std::uint16_t NOFAIL_BIT = 1;
 
   FixPDFamily(class LAMMPS *, int, char **);
   ~FixPDFamily() override;
   int setmask() override;
   void init() override;
   void init_list(int, class NeighList *) override;
+  void setup_pre_exchange() override;
+  void pre_exchange() override;
+  void min_pre_exchange() override { pre_exchange(); }
   void setup_post_neighbor() override;
   void post_neighbor() override;
   void min_setup(int) override {}
   void min_post_neighbor() override { post_neighbor(); }
+  void post_run() override;
 
   double compute_vector(int) override;
   double memory_usage() override;
@@ -73,14 +76,20 @@ class FixPDFamily : public Fix {
   int pack_reverse_comm(int, int, double *) override;
   void unpack_reverse_comm(int, int *, double *) override;
 
-  // per-bond rows of length maxbond, for local atoms only; partner_local valid since the
-  // last reneighbouring (-1 for a broken bond whose partner is not near)
+  // rows of length maxbond, for local atoms only: the intact bonds of each node
   int maxbond;
-  int *nbond;
-  tagint **partner;
-  int **partner_local;
-  unsigned char **state;
+  int *nbond;          // intact bonds stored on the node
+  int *nbroken;        // bonds stored on the node that broke (and were removed)
+  tagint **partner;    // local index in local mode, atom ID otherwise
   double *vfamily0;    // initial family volume sum_j weight V_j of each node
+
+  // partners as local indices (during runs, after reneighbouring) or atom IDs
+  bool local_indices() const { return local_mode; }
+  void ensure_local();
+  tagint partner_tag(int i, int b) const
+  {
+    return local_mode ? atom->tag[partner[i][b]] : partner[i][b];
+  }
 
   // geometry: table index per bond (table storage) or the values per bond (direct)
   bool table_storage() const { return use_table; }
@@ -88,26 +97,38 @@ class FixPDFamily : public Fix {
   const std::uint16_t *const *geometry_index() const { return gindex; }
   const double *const *direct_r0() const { return r0_direct; }
   const double *const *direct_weight() const { return weight_direct; }
+  const unsigned char *const *direct_nofail() const { return nofail_direct; }
   // changes whenever the table or the per-bond geometry is rebuilt (build, restart)
   int geometry_version() const { return version; }
 
-  double r0(int i, int b) const { return use_table ? table[gindex[i][b]].r0 : r0_direct[i][b]; }
+  double r0(int i, int b) const
+  {
+    return use_table ? table[gindex[i][b] >> 1].r0 : r0_direct[i][b];
+  }
   double weight(int i, int b) const
   {
-    return use_table ? table[gindex[i][b]].weight : weight_direct[i][b];
+    return use_table ? table[gindex[i][b] >> 1].weight : weight_direct[i][b];
+  }
+  bool nofail(int i, int b) const
+  {
+    return use_table ? (gindex[i][b] & NOFAIL_BIT) != 0 : nofail_direct[i][b] != 0;
   }
   double bytes_per_bond() const;
+
+  // bonds of node i that broke: removed (indices ascending), the node counts them
+  void remove_bonds(int i, const int *b, int n);
 
   bool built() const { return built_flag != 0; }
   // true until the first force computation after the families were built here
   bool fresh;
-  double dt_stable;    // stable time step of the families, set by the pair at setup
+  double dt_stable;       // stable time step of the families, set by the pair at setup
+  double dt_reference;    // the same for the families as built (0: not yet known)
 
   bigint count_broken() const;
 
-  // sum[i] = sum over the bonds of node i (stored on either end, intact ones only if asked)
-  // of value(i, j, b) times the other node's volume; ghost parts summed onto their owners
-  template <class Value> void sum_over_bonds(bool intact_only, double *sum, Value value);
+  // sum[i] = sum over the bonds of node i (stored on either end) of value(i, j, b) times
+  // the other node's volume; ghost parts summed onto their owners
+  template <class Value> void sum_over_bonds(double *sum, Value value);
 
   // ghost communication of any per-atom array (local + ghost entries)
   void forward_array(double *values, int width);
@@ -117,12 +138,14 @@ class FixPDFamily : public Fix {
   int built_flag;
   int grown;    // per-atom entries initialised so far
   int nrows;    // rows allocated (local atoms only, plus room to grow)
+  bool local_mode;
   class NeighList *list;
   bigint nbond_total;
   bool use_table;
   std::vector<Geometry> table;
   std::uint16_t **gindex;
   double **r0_direct, **weight_direct;
+  unsigned char **nofail_direct;
   int version;
 
   double *comm_array;    // what forward/reverse communication moves
@@ -132,32 +155,37 @@ class FixPDFamily : public Fix {
   template <class Visit> void scan_candidate_bonds(PDFRAC_NS::PDBondModel *model, Visit visit);
   void correct_surface_stiffness(PDFRAC_NS::PDBondModel *model);
   void compress_geometry();
+  void set_nofail(int i, int b, bool on);
 
-  void refresh_partner_indices();
+  void to_local();
+  void to_tags();
   void compute_family_volumes();
   void apply_precracks_and_nofail();
   void set_exchange_size();
-  int values_per_bond() const { return use_table ? 3 : 4; }
+  int values_per_bond() const { return use_table ? 2 : 4; }
   void ensure_rows(int n);
   void free_rows();
   void allocate_rows(int n);
+  void copy_bond(int i, int from, int to);
 };
 
-template <class Value> void FixPDFamily::sum_over_bonds(bool intact_only, double *sum, Value value)
+template <class Value> void FixPDFamily::sum_over_bonds(double *sum, Value value)
 {
+  // between runs the partners are IDs: local indices for this sum only
+  const bool ids = !local_mode;
+  if (ids) to_local();
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   const double *vfrac = atom->vfrac;
   for (int i = 0; i < nall; i++) sum[i] = 0.0;
   for (int i = 0; i < nlocal; i++)
     for (int b = 0; b < nbond[i]; b++) {
-      if (intact_only && (state[i][b] & BROKEN)) continue;
-      const int j = partner_local[i][b];
-      if (j < 0) continue;
+      const int j = (int) partner[i][b];
       const double v = value(i, j, b);
       sum[i] += v * vfrac[j];
       sum[j] += v * vfrac[i];
     }
+  if (ids) to_tags();
   reverse_sum_array(sum);
 }
 

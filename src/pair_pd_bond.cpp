@@ -522,9 +522,12 @@ PairPDBond::LoopOutput PairPDBond::serial_output()
 
 void PairPDBond::begin_step()
 {
-  if (coef_version != family->geometry_version() || coefs.empty()) update_bond_coefficients();
+  // a run without setup ('run N pre no') finds the partners as IDs
+  family->ensure_local();
+  if (coef_version != family->geometry_version()) update_bond_coefficients();
   const int nall = atom->nlocal + atom->nghost;
   pmb_tracking = compat_pmb && (!all_alpha_zero || s0_track_next || family->fresh);
+  threshold_is_s00 = uniform_s00 && all_alpha_zero && s0_from_bonds;
   if (pmb_tracking) {
     if (atom->nmax > nmax) {
       memory->destroy(s0_new);
@@ -559,8 +562,10 @@ void PairPDBond::end_step(const LoopOutput &total)
     double *s0 = atom->s0;
     // the compute right after the families were built is peri/pmb's setup, when its
     // bonds do not exist yet: s0 stays unset (DBL_MAX), nothing breaks at step 1
-    if (!family->fresh)
+    if (!family->fresh) {
       for (int i = 0; i < atom->nlocal; i++) s0[i] = (s0_new[i] == -DBL_MAX) ? DBL_MAX : s0_new[i];
+      s0_from_bonds = true;
+    }
   } else if (damage_beta > 0.0)
     update_node_damage();
   if (compat_pmb && all_alpha_zero) {
@@ -578,10 +583,17 @@ void PairPDBond::end_step(const LoopOutput &total)
 
 void PairPDBond::update_bond_coefficients()
 {
+  // entry 2k: geometry k of the family's table; 2k + 1: the same for a no-fail bond
   coefs.clear();
-  for (const auto &g : family->geometry_table())
-    coefs.push_back({1.0 / g.r0, c0[g.itype][g.jtype] * g.weight, s00[g.itype][g.jtype],
-                     alpha[g.itype][g.jtype], g.r0, g.weight});
+  for (const auto &g : family->geometry_table()) {
+    const double cw = c0[g.itype][g.jtype] * g.weight;
+    const BondCoef e{
+        1.0 / g.r0, cw,       cw * uniform_v, s00[g.itype][g.jtype], alpha[g.itype][g.jtype],
+        g.r0,       g.weight, false};
+    coefs.push_back(e);
+    coefs.push_back(e);
+    coefs.back().nofail = true;
+  }
   coef_version = family->geometry_version();
 }
 
@@ -686,12 +698,27 @@ template <int EVFLAG> void PairPDBond::contact_eval(int kfrom, int kto, LoopOutp
 
 void PairPDBond::setup()
 {
+  // equal node volumes go into the bond coefficients
+  double vrange[2] = {DBL_MAX, DBL_MAX};    // min V, -max V
+  for (int i = 0; i < atom->nlocal; i++) {
+    vrange[0] = MIN(vrange[0], atom->vfrac[i]);
+    vrange[1] = MIN(vrange[1], -atom->vfrac[i]);
+  }
+  double vall[2];
+  MPI_Allreduce(vrange, vall, 2, MPI_DOUBLE, MPI_MIN, world);
+  uniform_volume = vall[0] == -vall[1];
+  uniform_v = uniform_volume ? vall[0] : 1.0;
   update_bond_coefficients();
-  all_alpha_zero = true;
+
+  all_alpha_zero = uniform_s00 = true;
   for (int i = 1; i <= atom->ntypes; i++)
-    for (int j = 1; j <= atom->ntypes; j++)
+    for (int j = 1; j <= atom->ntypes; j++) {
       if (alpha[i][j] != 0.0) all_alpha_zero = false;
+      if (s00[i][j] != s00[1][1]) uniform_s00 = false;
+    }
+  // the node s0 of a restart or of the previous run are used until a step recomputes them
   s0_track_next = true;
+  s0_from_bonds = false;
   dt_stable = stable_timestep(false);
   family->dt_stable = dt_stable;
   if (comm->me != 0 || update->whichflag != 1 || dt_stable <= 0.0) return;
@@ -710,6 +737,8 @@ void PairPDBond::setup()
 double PairPDBond::stable_timestep(bool intact_only)
 {
   if (!family || !family->built()) return 0.0;
+  // broken bonds leave the families: the bound of the families as built is kept
+  if (!intact_only && family->dt_reference > 0.0) return family->dt_reference;
   if (atom->nmax > nmax_stiffness) {
     memory->destroy(stiffness);
     nmax_stiffness = atom->nmax;
@@ -717,7 +746,7 @@ double PairPDBond::stable_timestep(bool intact_only)
   }
   const int nlocal = atom->nlocal;
   const int *type = atom->type;
-  family->sum_over_bonds(intact_only, stiffness, [&](int i, int j, int b) {
+  family->sum_over_bonds(stiffness, [&](int i, int j, int b) {
     return c0[type[i]][type[j]] * family->weight(i, b) / family->r0(i, b);
   });
   double dtmin = DBL_MAX;
@@ -725,7 +754,9 @@ double PairPDBond::stable_timestep(bool intact_only)
     if (stiffness[i] > 0.0) dtmin = MIN(dtmin, sqrt(2.0 * atom->rmass[i] / stiffness[i]));
   double all;
   MPI_Allreduce(&dtmin, &all, 1, MPI_DOUBLE, MPI_MIN, world);
-  return all == DBL_MAX ? 0.0 : all;
+  all = all == DBL_MAX ? 0.0 : all;
+  if (!intact_only) family->dt_reference = all;
+  return all;
 }
 
 /* ----------------------------------------------------------------------
@@ -737,22 +768,38 @@ namespace {
 struct TableGeometry {
   const PairPDBond::BondCoef *coefs;
   const std::uint16_t *const *index;
-  const PairPDBond::BondCoef &get(int i, int b, int, int) const { return coefs[index[i][b]]; }
+  typedef const std::uint16_t *Row;    // 2 x table entry + no-fail bit = coefficient entry
+  Row row(int i) const { return index[i]; }
+  const PairPDBond::BondCoef &get(Row row, int b, int, int) const { return coefs[row[b]]; }
 };
 
 // geometry stored per bond (node sets with too many distinct bonds for the table)
 struct DirectGeometry {
   const double *const *r0;
   const double *const *weight;
+  const unsigned char *const *nofail;
   double *const *c0;
   double *const *s00;
   double *const *alpha;
   const int *type;
-  PairPDBond::BondCoef get(int i, int b, int itype, int j) const
+  double v;    // the volume of every node, if they are equal
+  struct Row {
+    const double *r0, *weight;
+    const unsigned char *nofail;
+  };
+  Row row(int i) const { return {r0[i], weight[i], nofail[i]}; }
+  PairPDBond::BondCoef get(const Row &row, int b, int itype, int j) const
   {
     const int jtype = type[j];
-    const double r = r0[i][b], w = weight[i][b];
-    return {1.0 / r, c0[itype][jtype] * w, s00[itype][jtype], alpha[itype][jtype], r, w};
+    const double r = row.r0[b], w = row.weight[b];
+    return {1.0 / r,
+            c0[itype][jtype] * w,
+            c0[itype][jtype] * w * v,
+            s00[itype][jtype],
+            alpha[itype][jtype],
+            r,
+            w,
+            row.nofail[b] != 0};
   }
 };
 }    // namespace
@@ -775,8 +822,14 @@ template <class Law> void PairPDBond::bond_loop_law(int ifrom, int ito, LoopOutp
     const TableGeometry geometry{coefs.data(), family->geometry_index()};
     bond_loop_geometry<Law>(ifrom, ito, out, geometry);
   } else {
-    const DirectGeometry geometry{family->direct_r0(), family->direct_weight(), c0, s00, alpha,
-                                  atom->type};
+    const DirectGeometry geometry{family->direct_r0(),
+                                  family->direct_weight(),
+                                  family->direct_nofail(),
+                                  c0,
+                                  s00,
+                                  alpha,
+                                  atom->type,
+                                  uniform_v};
     bond_loop_geometry<Law>(ifrom, ito, out, geometry);
   }
 }
@@ -784,31 +837,22 @@ template <class Law> void PairPDBond::bond_loop_law(int ifrom, int ito, LoopOutp
 template <class Law, class Geometry>
 void PairPDBond::bond_loop_geometry(int ifrom, int ito, LoopOutput &out, const Geometry &geometry)
 {
-  static const bool scalar = getenv("PDFRAC_SCALAR") != nullptr;
-  if (scalar) {
-    if (domain->dimension == 2) {
-      if (evflag)
-        eval_scalar<2, Law, Geometry, 1>(ifrom, ito, out, geometry);
-      else
-        eval_scalar<2, Law, Geometry, 0>(ifrom, ito, out, geometry);
-    } else {
-      if (evflag)
-        eval_scalar<3, Law, Geometry, 1>(ifrom, ito, out, geometry);
-      else
-        eval_scalar<3, Law, Geometry, 0>(ifrom, ito, out, geometry);
-    }
-    return;
-  }
-  if (domain->dimension == 2) {
-    if (evflag)
-      eval<2, Law, Geometry, 1>(ifrom, ito, out, geometry);
+  // the common case without branches in the loop: equal volumes, no energy/virial
+  if (uniform_volume && !evflag) {
+    if (domain->dimension == 2)
+      eval<2, Law, Geometry, 0, 1>(ifrom, ito, out, geometry);
     else
-      eval<2, Law, Geometry, 0>(ifrom, ito, out, geometry);
+      eval<3, Law, Geometry, 0, 1>(ifrom, ito, out, geometry);
+  } else if (domain->dimension == 2) {
+    if (evflag)
+      eval<2, Law, Geometry, 1, 0>(ifrom, ito, out, geometry);
+    else
+      eval<2, Law, Geometry, 0, 0>(ifrom, ito, out, geometry);
   } else {
     if (evflag)
-      eval<3, Law, Geometry, 1>(ifrom, ito, out, geometry);
+      eval<3, Law, Geometry, 1, 0>(ifrom, ito, out, geometry);
     else
-      eval<3, Law, Geometry, 0>(ifrom, ito, out, geometry);
+      eval<3, Law, Geometry, 0, 0>(ifrom, ito, out, geometry);
   }
 }
 
@@ -820,155 +864,87 @@ void PairPDBond::bond_loop_geometry(int ifrom, int ito, LoopOutput &out, const G
    computed by a vectorised kernel (src/core/bond_kernel.h), and scattered (scalar).
 ------------------------------------------------------------------------- */
 
-template <int DIM, class Law, class Geometry, int EVFLAG>
+namespace {
+// what the gather of one node's chunk reads (set per loop, xi/s0i/vi per node)
+struct GatherInput {
+  const double *x;
+  const tagint *pj;
+  const double *s0node;
+  const double *phi;    // damage law: node damage at the previous step
+  const double *vfrac;
+  double xi, yi, zi, s0i, beta, phic;
+  int i, itype;
+  bool may_break_pmb, s00_threshold;
+};
+
+// gather and scatter are functions of their own: inlined into the node loop, the
+// accumulators of the scatter were spilled to the stack (a chain through memory per bond)
+template <int DIM, class Law, class Geometry, int UNIFORM>
+PDFRAC_NOINLINE int gather_chunk(const GatherInput &in, const Geometry &geometry,
+                                 const typename Geometry::Row &row, int b0, int b1,
+                                 pdfrac::BondChunk &__restrict ch, long *__restrict off,
+                                 double *__restrict vj)
+{
+  const double *__restrict const x = in.x;
+  const tagint *__restrict const pj = in.pj;
+  const double xi = in.xi, yi = in.yi, zi = in.zi;
+  int m = 0;
+  for (int b = b0; b < b1; b++) {
+    const int j = (int) pj[b];
+    const long o = 3 * (long) j;
+    const PairPDBond::BondCoef &e = geometry.get(row, b, in.itype, j);
+    ch.dx[m] = x[o] - xi;
+    ch.dy[m] = x[o + 1] - yi;
+    if (DIM == 3) ch.dz[m] = x[o + 2] - zi;
+    ch.inv_r0[m] = e.inv_r0;
+    ch.coef[m] = UNIFORM ? e.coef_v : e.coef;
+    double threshold;
+    if (!Law::breaks_before_force)
+      threshold = in.may_break_pmb ? (in.s00_threshold ? e.s0 : MIN(in.s0i, in.s0node[j]))
+                                   : pdfrac::BondChunk::kNever;
+    else if (Law::uses_damage)
+      threshold = DamageRaisedCriticalStretch::threshold(e.s0, MAX(in.phi[in.i], in.phi[j]),
+                                                         in.beta, in.phic);
+    else
+      threshold = e.s0;
+    ch.s0[m] = e.nofail ? pdfrac::BondChunk::kNever : threshold;
+    if (!UNIFORM) vj[m] = in.vfrac[j];
+    off[m] = o;
+    m++;
+  }
+  return m;
+}
+
+// f_i += F, f_j -= F for the chunk's bonds (times the other node's volume unless the
+// volumes are in the coefficients); returns the sum for node i in fi
+template <int DIM, int UNIFORM>
+PDFRAC_NOINLINE void scatter_chunk(int m, const pdfrac::BondChunk &__restrict ch,
+                                   const long *__restrict off, const double *__restrict vj,
+                                   double vi, double *__restrict f, double *__restrict fi)
+{
+  double sx = 0.0, sy = 0.0, sz = 0.0;
+  for (int q = 0; q < m; q++) {
+    double *__restrict const fj = f + off[q];
+    const double wi = UNIFORM ? 1.0 : vj[q], wj = UNIFORM ? 1.0 : vi;
+    sx += ch.fx[q] * wi;
+    sy += ch.fy[q] * wi;
+    fj[0] -= ch.fx[q] * wj;
+    fj[1] -= ch.fy[q] * wj;
+    if (DIM == 3) {
+      sz += ch.fz[q] * wi;
+      fj[2] -= ch.fz[q] * wj;
+    }
+  }
+  fi[0] += sx;
+  fi[1] += sy;
+  fi[2] += sz;
+}
+}    // namespace
+
+template <int DIM, class Law, class Geometry, int EVFLAG, int UNIFORM>
 void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geometry)
 {
   constexpr int K = pdfrac::BondChunk::kSize;
-  constexpr bool kTracksS0 = Law::tracks_node_s0;
-  constexpr bool kPmbOrder = !Law::breaks_before_force;
-  double *const *const x = atom->x;
-  double *const *const f = out.f;
-  const double *const vfrac = atom->vfrac;
-  const double *const s0node = atom->s0;
-  const int *const type = atom->type;
-  const int *const nbond = family->nbond;
-  int *const *const plocal = family->partner_local;
-  unsigned char *const *const state = family->state;
-  const bool may_break_pmb = !family->fresh;
-  const double *const phi = node_damage;
-  double *const s0next = out.s0next;
-  double *const intact = out.intact;
-  const double beta = damage_beta, phic = damage_phic;
-
-  pdfrac::BondChunk ch;
-  double dx[K], dy[K], dz[K], vj[K];
-  double r0q[K], s00q[K], alphaq[K], wq[K];
-  int jq[K], bq[K];
-  double eng = 0.0;
-  double vir[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  bigint nbreak = 0;
-
-  for (int i = ifrom; i < ito; i++) {
-    const int n = nbond[i];
-    if (n == 0) continue;
-    const double xi = x[i][0], yi = x[i][1], zi = DIM == 3 ? x[i][2] : 0.0;
-    const double vi = vfrac[i];
-    const int itype = type[i];
-    const int *const pj = plocal[i];
-    unsigned char *const sti = state[i];
-    double fxi = 0.0, fyi = 0.0, fzi = 0.0;
-    double s0next_i = kTracksS0 ? s0next[i] : 0.0;
-    double intact_i = 0.0;
-
-    int b = 0;
-    while (b < n) {
-      // gather: the next chunk of intact bonds
-      int k = 0;
-      for (; b < n && k < K; b++) {
-        const unsigned char st = sti[b];
-        if (st & FixPDFamily::BROKEN) continue;
-        const int j = pj[b];
-        const double ddx = x[j][0] - xi, ddy = x[j][1] - yi;
-        const double ddz = DIM == 3 ? x[j][2] - zi : 0.0;
-        dx[k] = ddx;
-        dy[k] = ddy;
-        if (DIM == 3) dz[k] = ddz;
-        ch.rsq[k] = DIM == 3 ? ddx * ddx + ddy * ddy + ddz * ddz : ddx * ddx + ddy * ddy;
-        const PairPDBond::BondCoef &e = geometry.get(i, b, itype, j);
-        ch.inv_r0[k] = e.inv_r0;
-        ch.coef[k] = e.coef;
-        double threshold;
-        if (kPmbOrder)
-          threshold = may_break_pmb ? MIN(s0node[i], s0node[j]) : HUGE_VAL;
-        else if (Law::uses_damage)
-          threshold = DamageRaisedCriticalStretch::threshold(e.s0, MAX(phi[i], phi[j]), beta, phic);
-        else
-          threshold = e.s0;
-        ch.s0[k] = (st & FixPDFamily::NOFAIL) ? HUGE_VAL : threshold;
-        vj[k] = vfrac[j];
-        if (EVFLAG) r0q[k] = e.r0;
-        if (kTracksS0) {
-          s00q[k] = e.s0;
-          alphaq[k] = e.alpha;
-        }
-        if (Law::uses_damage) wq[k] = e.weight;
-        jq[k] = j;
-        bq[k] = b;
-        k++;
-      }
-      if (k == 0) break;
-
-      // stretch and force: the vectorised kernel
-      const int nb = Law::breaks_before_force ? pdfrac::chunk_critical_stretch(k, ch)
-                                              : pdfrac::chunk_pmb_stretch(k, ch);
-      if (nb) {
-        for (int q = 0; q < k; q++)
-          if (ch.stretch[q] > ch.s0[q]) sti[bq[q]] |= FixPDFamily::BROKEN;
-        nbreak += nb;
-      }
-
-      // scatter
-      for (int q = 0; q < k; q++) {
-        const int j = jq[q];
-        const double fs = ch.fscale[q];
-        const double fi = fs * vj[q], fj = fs * vi;
-        fxi += dx[q] * fi;
-        fyi += dy[q] * fi;
-        if (DIM == 3) fzi += dz[q] * fi;
-        f[j][0] -= dx[q] * fj;
-        f[j][1] -= dy[q] * fj;
-        if (DIM == 3) f[j][2] -= dz[q] * fj;
-
-        if (kTracksS0) {
-          const double cand =
-              PmbCriticalStretch::node_s0_candidate(s00q[q], alphaq[q], ch.stretch[q]);
-          s0next_i = MAX(s0next_i, cand);
-          s0next[j] = MAX(s0next[j], cand);
-        }
-        const bool gone = Law::breaks_before_force && ch.stretch[q] > ch.s0[q];
-        if (Law::uses_damage && !gone) {
-          intact_i += wq[q] * vj[q];
-          intact[j] += wq[q] * vi;
-        }
-        if (EVFLAG && !gone) {
-          const double s = ch.stretch[q];
-          const double omega_half = 0.25 * ch.coef[q] * s * s * r0q[q];    // per unit volume
-          if (eflag_global) eng += omega_half * (vj[q] + vi);
-          if (eflag_atom) {
-            out.eatom[i] += omega_half * vj[q];
-            out.eatom[j] += omega_half * vi;
-          }
-          if (vflag_either) {
-            const double fv = -fs * vi * vj[q];
-            const double dzq = DIM == 3 ? dz[q] : 0.0;
-            const double v[6] = {dx[q] * dx[q] * fv, dy[q] * dy[q] * fv, dzq * dzq * fv,
-                                 dx[q] * dy[q] * fv, dx[q] * dzq * fv,   dy[q] * dzq * fv};
-            if (vflag_global)
-              for (int m = 0; m < 6; m++) vir[m] += v[m];
-            if (vflag_atom)
-              for (int m = 0; m < 6; m++) {
-                out.vatom[i][m] += 0.5 * v[m];
-                out.vatom[j][m] += 0.5 * v[m];
-              }
-          }
-        }
-      }
-    }
-    if (kTracksS0) s0next[i] = MAX(s0next[i], s0next_i);
-    if (Law::uses_damage) intact[i] += intact_i;
-    f[i][0] += fxi;
-    f[i][1] += fyi;
-    if (DIM == 3) f[i][2] += fzi;
-    if (!std::isfinite(fxi + fyi + fzi) && !out.nonfinite) out.nonfinite = atom->tag[i];
-  }
-  out.eng += eng;
-  for (int m = 0; m < 6; m++) out.virial[m] += vir[m];
-  out.nbreak += nbreak;
-}
-
-template <int DIM, class Law, class Geometry, int EVFLAG>
-void PairPDBond::eval_scalar(int ifrom, int ito, LoopOutput &out, const Geometry &geometry)
-{
   constexpr bool kTracksS0 = Law::tracks_node_s0;
   constexpr bool kPmbOrder = !Law::breaks_before_force;
   const double *__restrict const x = atom->x[0];
@@ -977,13 +953,33 @@ void PairPDBond::eval_scalar(int ifrom, int ito, LoopOutput &out, const Geometry
   const double *__restrict const s0node = atom->s0;
   const int *const type = atom->type;
   const int *const nbond = family->nbond;
-  int *const *const plocal = family->partner_local;
-  unsigned char *const *const state = family->state;
+  const tagint *const *const partner = family->partner;
   const bool may_break_pmb = !family->fresh;
+  // UNIFORM: the volumes are equal and in the coefficients; otherwise the loop may still
+  // find them equal (with energy/virial) and fold them the same way
+  const bool uniform = UNIFORM || uniform_volume;
+  const bool s00_threshold = threshold_is_s00;
   const double *const phi = node_damage;
   double *__restrict const s0next = out.s0next;
   double *__restrict const intact = out.intact;
   const double beta = damage_beta, phic = damage_phic;
+
+  GatherInput gin;
+  gin.x = x;
+  gin.s0node = s0node;
+  gin.phi = phi;
+  gin.vfrac = vfrac;
+  gin.beta = beta;
+  gin.phic = phic;
+  gin.may_break_pmb = may_break_pmb;
+  gin.s00_threshold = s00_threshold;
+  pdfrac::BondChunk ch;
+  ch.clear();
+  long off[K];    // 3 j: where x_j and f_j are
+  std::vector<int> gone_buffer(MAX(family->maxbond, 1));
+  int *const gone_bonds = gone_buffer.data();
+  int ngone = 0;
+  double vj[K];
   double eng = 0.0;
   double vir[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   bigint nbreak = 0;
@@ -994,90 +990,99 @@ void PairPDBond::eval_scalar(int ifrom, int ito, LoopOutput &out, const Geometry
     const double xi = x[3 * i], yi = x[3 * i + 1], zi = DIM == 3 ? x[3 * i + 2] : 0.0;
     const double vi = vfrac[i];
     const int itype = type[i];
-    const int *__restrict const pj = plocal[i];
-    unsigned char *__restrict const sti = state[i];
-    double fxi = 0.0, fyi = 0.0, fzi = 0.0;
+    const tagint *__restrict const pj = partner[i];
+    const typename Geometry::Row grow = geometry.row(i);
+    const double s0i = kPmbOrder ? s0node[i] : 0.0;
+    double fi[3] = {0.0, 0.0, 0.0};
     double s0next_i = kTracksS0 ? s0next[i] : 0.0;
     double intact_i = 0.0;
-    const double s0i = kPmbOrder ? s0node[i] : 0.0;
+    gin.pj = pj;
+    gin.xi = xi;
+    gin.yi = yi;
+    gin.zi = zi;
+    gin.s0i = s0i;
+    gin.i = i;
+    gin.itype = itype;
 
-    for (int b = 0; b < n; b++) {
-      const unsigned char st = sti[b];
-      if (st & FixPDFamily::BROKEN) continue;
-      const int j = pj[b];
-      const double dx = x[3 * j] - xi, dy = x[3 * j + 1] - yi;
-      const double dz = DIM == 3 ? x[3 * j + 2] - zi : 0.0;
-      const double rsq = DIM == 3 ? dx * dx + dy * dy + dz * dz : dx * dx + dy * dy;
-      const PairPDBond::BondCoef &e = geometry.get(i, b, itype, j);
-      const double r = sqrt(rsq);
-      double s = r * e.inv_r0 - 1.0;
-      if (kPmbOrder) s = fabs(s) < 2.2204e-016 * e.inv_r0 ? 0.0 : s;
-      double threshold;
-      if (kPmbOrder)
-        threshold = may_break_pmb ? MIN(s0i, s0node[j]) : HUGE_VAL;
-      else if (Law::uses_damage)
-        threshold = DamageRaisedCriticalStretch::threshold(e.s0, MAX(phi[i], phi[j]), beta, phic);
+    for (int b0 = 0; b0 < n; b0 += K) {
+      const int b1 = MIN(b0 + K, n);
+      const int m =
+          uniform ? gather_chunk<DIM, Law, Geometry, 1>(gin, geometry, grow, b0, b1, ch, off, vj)
+                  : gather_chunk<DIM, Law, Geometry, 0>(gin, geometry, grow, b0, b1, ch, off, vj);
+      if (m == 0) continue;
+
+      // stretch and force: the vectorised kernel
+      const int m8 = ch.padded(m);
+      const int nb = Law::breaks_before_force ? pdfrac::chunk_critical_stretch(m8, ch)
+                                              : pdfrac::chunk_pmb_stretch(m8, ch);
+
+      if (uniform)
+        scatter_chunk<DIM, 1>(m, ch, off, vj, vi, f, fi);
       else
-        threshold = e.s0;
-      const bool over = s > threshold && !(st & FixPDFamily::NOFAIL);
-      if (Law::breaks_before_force && over) {
-        sti[b] |= FixPDFamily::BROKEN;
-        nbreak++;
-        continue;
-      }
-      const double inv_r = r > 0.0 ? 1.0 / r : 0.0;
-      const double fs = e.coef * s * inv_r;
-      const double vj = vfrac[j];
-      const double fi = fs * vj, fj = fs * vi;
-      fxi += dx * fi;
-      fyi += dy * fi;
-      if (DIM == 3) fzi += dz * fi;
-      f[3 * j] -= dx * fj;
-      f[3 * j + 1] -= dy * fj;
-      if (DIM == 3) f[3 * j + 2] -= dz * fj;
-      if (kPmbOrder && over) {
-        sti[b] |= FixPDFamily::BROKEN;
-        nbreak++;
-      }
-      if (kTracksS0) {
-        const double cand = PmbCriticalStretch::node_s0_candidate(e.s0, e.alpha, s);
-        s0next_i = MAX(s0next_i, cand);
-        s0next[j] = MAX(s0next[j], cand);
-      }
-      if (Law::uses_damage) {
-        intact_i += e.weight * vj;
-        intact[j] += e.weight * vi;
-      }
-      if (EVFLAG) {
-        const double omega_half = 0.25 * e.coef * s * s * e.r0;    // per unit volume
-        if (eflag_global) eng += omega_half * (vj + vi);
-        if (eflag_atom) {
-          out.eatom[i] += omega_half * vj;
-          out.eatom[j] += omega_half * vi;
-        }
-        if (vflag_either) {
-          const double fv = -fs * vi * vj;
-          const double v[6] = {dx * dx * fv, dy * dy * fv, dz * dz * fv,
-                               dx * dy * fv, dx * dz * fv, dy * dz * fv};
-          if (vflag_global)
-            for (int m = 0; m < 6; m++) vir[m] += v[m];
-          if (vflag_atom)
-            for (int m = 0; m < 6; m++) {
-              out.vatom[i][m] += 0.5 * v[m];
-              out.vatom[j][m] += 0.5 * v[m];
+        scatter_chunk<DIM, 0>(m, ch, off, vj, vi, f, fi);
+
+      // bookkeeping that only some laws and steps need
+      if (kTracksS0 || Law::uses_damage || EVFLAG || nb) {
+        for (int q = 0; q < m; q++) {
+          const int b = b0 + q;
+          const int j = (int) (off[q] / 3);
+          const double s = ch.stretch[q];
+          const bool over = s > ch.s0[q];
+          if (over) gone_bonds[ngone++] = b;
+          const bool gone = Law::breaks_before_force && over;    // carries no force
+          const PairPDBond::BondCoef &e = geometry.get(grow, b, itype, j);
+          const double vjq = uniform ? vi : vj[q];
+          if (kTracksS0) {
+            const double cand = PmbCriticalStretch::node_s0_candidate(e.s0, e.alpha, s);
+            s0next_i = MAX(s0next_i, cand);
+            s0next[j] = MAX(s0next[j], cand);
+          }
+          if (Law::uses_damage && !gone) {
+            intact_i += e.weight * vjq;
+            intact[j] += e.weight * vi;
+          }
+          if (EVFLAG && !gone) {
+            const double omega_half = 0.25 * e.coef * s * s * e.r0;    // per unit volume
+            if (eflag_global) eng += omega_half * (vjq + vi);
+            if (eflag_atom) {
+              out.eatom[i] += omega_half * vjq;
+              out.eatom[j] += omega_half * vi;
             }
+            if (vflag_either) {
+              // fx = del coef s / r (times V when uniform): the pair force is fx V_i V_j
+              const double scale = -(uniform ? vi : vi * vjq);
+              const double fxq = ch.fx[q] * scale, fyq = ch.fy[q] * scale;
+              const double fzq = DIM == 3 ? ch.fz[q] * scale : 0.0;
+              const double dxq = ch.dx[q], dyq = ch.dy[q], dzq = DIM == 3 ? ch.dz[q] : 0.0;
+              const double v[6] = {dxq * fxq, dyq * fyq, dzq * fzq,
+                                   dxq * fyq, dxq * fzq, dyq * fzq};
+              if (vflag_global)
+                for (int k = 0; k < 6; k++) vir[k] += v[k];
+              if (vflag_atom)
+                for (int k = 0; k < 6; k++) {
+                  out.vatom[i][k] += 0.5 * v[k];
+                  out.vatom[j][k] += 0.5 * v[k];
+                }
+            }
+          }
         }
+        nbreak += nb;
       }
+    }
+    // broken bonds leave the row once all of it was seen
+    if (ngone) {
+      family->remove_bonds(i, gone_bonds, ngone);
+      ngone = 0;
     }
     if (kTracksS0) s0next[i] = MAX(s0next[i], s0next_i);
     if (Law::uses_damage) intact[i] += intact_i;
-    f[3 * i] += fxi;
-    f[3 * i + 1] += fyi;
-    if (DIM == 3) f[3 * i + 2] += fzi;
-    if (!std::isfinite(fxi + fyi + fzi) && !out.nonfinite) out.nonfinite = atom->tag[i];
+    f[3 * i] += fi[0];
+    f[3 * i + 1] += fi[1];
+    if (DIM == 3) f[3 * i + 2] += fi[2];
+    if (!std::isfinite(fi[0] + fi[1] + fi[2]) && !out.nonfinite) out.nonfinite = atom->tag[i];
   }
   out.eng += eng;
-  for (int m = 0; m < 6; m++) out.virial[m] += vir[m];
+  for (int k = 0; k < 6; k++) out.virial[k] += vir[k];
   out.nbreak += nbreak;
 }
 
@@ -1097,7 +1102,7 @@ void PairPDBond::grow_damage_arrays()
 
 void PairPDBond::recount_node_damage()
 {
-  family->sum_over_bonds(true, intact_now, [&](int i, int, int b) { return family->weight(i, b); });
+  family->sum_over_bonds(intact_now, [&](int i, int, int b) { return family->weight(i, b); });
   finish_node_damage();
 }
 

@@ -90,7 +90,8 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   // what the bond loop needs of a bond besides its end nodes: one entry per distinct
   // geometry of the family's table, rebuilt when the geometry or the coefficients change
   struct BondCoef {
-    double inv_r0, coef, s0, alpha, r0, weight;
+    double inv_r0, coef, coef_v, s0, alpha, r0, weight;    // coef = c w, coef_v = c w V
+    bool nofail;
   };
   // where one bond loop (a thread's share, or all of it) puts its results
   struct LoopOutput {
@@ -114,6 +115,12 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   int coef_version;
   // compat pmb: is the node s0 bookkeeping needed this step (alpha != 0, or a bond broke)?
   bool pmb_tracking, all_alpha_zero, s0_track_next;
+  // alpha = 0 and one s00 for all type pairs: once the node s0 come from the bonds, the
+  // threshold of every intact bond is s00 (both its nodes have an intact bond)
+  bool uniform_s00, s0_from_bonds, threshold_is_s00;
+  // all nodes have the same volume: it goes into the coefficients (uniform_v)
+  bool uniform_volume;
+  double uniform_v;
   std::vector<ContactPair> contact_pairs;
 
   void allocate();
@@ -136,10 +143,8 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   template <class Law> void bond_loop_law(int ifrom, int ito, LoopOutput &out);
   template <class Law, class Geometry>
   void bond_loop_geometry(int ifrom, int ito, LoopOutput &out, const Geometry &geometry);
-  template <int DIM, class Law, class Geometry, int EVFLAG>
+  template <int DIM, class Law, class Geometry, int EVFLAG, int UNIFORM>
   void eval(int ifrom, int ito, LoopOutput &out, const Geometry &geometry);
-  template <int DIM, class Law, class Geometry, int EVFLAG>
-  void eval_scalar(int ifrom, int ito, LoopOutput &out, const Geometry &geometry);
   template <int EVFLAG> void contact_eval(int kfrom, int kto, LoopOutput &out);
 };
 

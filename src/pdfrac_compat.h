@@ -14,6 +14,13 @@
 #include "modify.h"
 #include "neighbor.h"
 
+// keep a function out of its caller (own register allocation for a hot loop)
+#if defined(__GNUC__)
+#define PDFRAC_NOINLINE __attribute__((noinline))
+#else
+#define PDFRAC_NOINLINE
+#endif
+
 #if !defined(LAMMPS_VERSION_NUMBER)
 #error "LAMMPS_VERSION_NUMBER must be defined by the build (see CMakeLists.txt)"
 #endif
@@ -103,6 +110,18 @@ inline std::vector<LAMMPS_NS::Fix *> fixes_by_style(LAMMPS_NS::Modify *modify, c
   std::vector<LAMMPS_NS::Fix *> found;
   for (int i = 0; i < modify->nfix; ++i)
     if (strcmp(modify->fix[i]->style, style) == 0) found.push_back(modify->fix[i]);
+  return found;
+}
+
+// fixes defined before `self` that act in pre_exchange (they move, insert or delete atoms)
+inline std::vector<LAMMPS_NS::Fix *> pre_exchange_fixes_before(LAMMPS_NS::Modify *modify,
+                                                               LAMMPS_NS::Fix *self)
+{
+  std::vector<LAMMPS_NS::Fix *> found;
+  for (int k = 0; k < modify->nfix; k++) {
+    if (modify->fix[k] == self) break;
+    if (modify->fmask[k] & LAMMPS_NS::FixConst::PRE_EXCHANGE) found.push_back(modify->fix[k]);
+  }
   return found;
 }
 

@@ -20,6 +20,13 @@
 //             a row are set in a second, rare pass) and marked "#pragma GCC ivdep" (the
 //             partners of one node are distinct), so that the compiler may vectorise it
 //             (it does with -march=native -fno-math-errno: AVX-512 gathers/scatters)
+//   split-* : the loop the package is moving to: 7 bytes per bond (int32 partner, uint16 index
+//             into a small table of {1/r0, c w V, s0}, uint8 state); per node, chunks of up to
+//             64 bonds: A gathers del and the table entry into local arrays (scalar), B does
+//             the stretch/force math on those arrays only (vectorised by gcc at -O3
+//             -fno-math-errno; -fmv: multiversioned with target_clones), C accumulates f_i and
+//             scatters f_j (scalar). -c16/-c32 chunk sizes, -v3/-v4 one clone forced, -AC B
+//             trivial (timing only), -B B alone on L1-resident chunk arrays (timing only)
 // and two laws:
 //   def     : the package's default law (CriticalStretch): skip broken, s > s0 breaks the bond
 //             before its force is added
@@ -34,7 +41,8 @@
 // the start and at the end; optionally the LAMMPS dumps of bench/block_bench.py --keep
 // (pd-0.f0: deformed state; pd-0.f1: after N steps) are compared too (--f0 FILE, --f1 FILE).
 //
-// Build: g++ -O3 [-march=native] [-fno-math-errno] -std=c++11 -o ideal_loop ideal_loop.cpp
+// Build: g++ -O3 -fno-math-errno [-march=native] -std=c++11 -o ideal_loop ideal_loop.cpp
+// (-fno-math-errno is needed for phase B of split-* to vectorise: with errno, sqrt is a call)
 // Usage: ideal_loop [-n STEPS] [-r REPEAT] [--f0 FILE] [--f1 FILE] [--only NAME[,NAME]]
 
 #include <algorithm>
@@ -204,9 +212,20 @@ double secs(Clock::time_point a, Clock::time_point b)
   return std::chrono::duration<double>(b - a).count();
 }
 
+// fastest bond loop of one step in the current run (reset by each run_*)
+double g_tmin = 1e300;
+inline void add_time(double &tf, Clock::time_point t0)
+{
+  const double dt = secs(t0, Clock::now());
+  tf += dt;
+  g_tmin = std::min(g_tmin, dt);
+}
+
 struct Result {
   std::string name;
   double t_step = 0.0, t_force = 0.0;    // totals over the timed steps
+  double t_force_min = 0.0;              // fastest single step's bond loop (robust to a
+                                         // shared machine: most steps are not preempted)
   std::vector<double> f_first, f_last;   // 3 per local node, force densities
   long broken = 0;
 };
@@ -393,7 +412,7 @@ template <Law LAW> void pkg_force(PkgData &d, bool may_break, double &tf)
     for (int i = 0; i < d.nall; i++) d.s0_new[i] = -1.0e300;
   auto t0 = Clock::now();
   pkg_eval<LAW>(d, may_break);
-  tf += secs(t0, Clock::now());
+  add_time(tf, t0);
   for (int g = 0; g < p.nghost; g++) {
     const int s = p.gsrc[g], gi = p.nlocal + g;
     for (int c = 0; c < 3; c++) d.f[s][c] += d.f[gi][c];
@@ -412,6 +431,7 @@ template <Law LAW> Result run_pkg(const Problem &p, int steps)
   pkg_force<LAW>(d, true, tf);
   res.f_first.assign(d.f[0], d.f[0] + 3 * p.nlocal);
   tf = 0.0;
+  g_tmin = 1e300;
   const double dtf = 0.5 * DT;
   auto t0 = Clock::now();
   for (int st = 0; st < steps; st++) {
@@ -430,6 +450,7 @@ template <Law LAW> Result run_pkg(const Problem &p, int steps)
   }
   res.t_step = secs(t0, Clock::now());
   res.t_force = tf;
+  res.t_force_min = g_tmin;
   res.f_last.assign(d.f[0], d.f[0] + 3 * p.nlocal);
   for (int i = 0; i < d.nlocal; i++)
     for (int b = 0; b < d.nbond[i]; b++) res.broken += d.state[i][b] & BROKEN;
@@ -883,7 +904,7 @@ template <Layout LAY, Law LAW> void ideal_force(IdealData &d, double &tf)
   if (LAY == AVX512) ideal_eval_avx512(d);
   if (LAY == RSQ) ideal_eval_rsqrt(d);
 #endif
-  tf += secs(t0, Clock::now());
+  add_time(tf, t0);
   // reverse comm, then force -> force density (MIX2, MIX3: already densities)
   const double iv = (LAY == MIX2 || LAY == MIX3) ? 1.0 : d.inv_v;
   if (LAY == SOA) {
@@ -924,6 +945,7 @@ template <Layout LAY, Law LAW> Result run_ideal(const Problem &p, int steps)
   ideal_force<LAY, LAW>(d, tf);
   copy_forces<LAY>(d, res.f_first);
   tf = 0.0;
+  g_tmin = 1e300;
   const double dtfm = 0.5 * DT / DENSITY;
   const int nl = d.nlocal;
   auto t0 = Clock::now();
@@ -950,9 +972,438 @@ template <Layout LAY, Law LAW> Result run_ideal(const Problem &p, int steps)
   }
   res.t_step = secs(t0, Clock::now());
   res.t_force = tf;
+  res.t_force_min = g_tmin;
   copy_forces<LAY>(d, res.f_last);
   for (long q = 0; q < d.nb; q++) res.broken += d.state[q] & BROKEN;
   ideal_free(d);
+  return res;
+}
+
+// ================================================================== split layout
+// The loop the package is moving to. Per bond 7 bytes: int32 partner (local/ghost index),
+// uint16 index into a small table of distinct {1/r0, coef = c w V, s0}, uint8 state. x and f
+// AoS4 as in ideal-*, f accumulated as force densities directly (coef holds one V).
+// Per node, bonds are processed in chunks of up to CH:
+//   A (scalar): for each intact bond, del = x_j - x_i, rsq, table entry -> local arrays
+//   B (vector): contiguous local arrays only: s = sqrt(rsq)/r0 - 1, 1/r, fscale, breaks
+//   C (scalar): f_i += del fscale, f_j -= del fscale (pmb: s0_new[j] max), state bits
+// Phase B is a separate, non-inlined function so that it can be multiversioned.
+struct SplitParam {
+  double inv_r0, coef, s0, pad;    // s0: critical stretch (def) or s00 (pmb)
+};
+
+struct SplitData {
+  int nlocal, nall, ntab;
+  long nb;
+  double *x, *f, *v, *s0, *s0_new;
+  int *start;
+  int *partner;
+  uint16_t *pidx;
+  unsigned char *state;
+  SplitParam *tab;
+  double alpha;    // pmb: s0_next = s00 - alpha s (runtime value, 0 here)
+  const Problem *p;
+};
+
+SplitData split_setup(const Problem &p, bool pmb)
+{
+  SplitData d;
+  d.p = &p;
+  d.nlocal = p.nlocal;
+  d.nall = p.nall;
+  d.nb = p.nbonds();
+  d.x = aligned<double>(4 * (size_t) p.nall);
+  d.f = aligned<double>(4 * (size_t) p.nall);
+  d.v = aligned<double>(4 * (size_t) p.nlocal);
+  d.s0 = aligned<double>(p.nall);
+  d.s0_new = aligned<double>(p.nall);
+  d.start = aligned<int>(p.nlocal + 1);
+  d.partner = aligned<int>(d.nb);
+  d.pidx = aligned<uint16_t>(d.nb);
+  d.state = aligned<unsigned char>(d.nb);
+  d.alpha = ALPHA;
+  // table of distinct (r0, w): keys rounded to 1e-12 relative (r0 of one lattice vector
+  // differs between bonds by rounding only); the rounding changes forces by < 1e-12
+  std::map<std::pair<long long, long long>, int> key;
+  std::vector<SplitParam> tab;
+  for (long q = 0; q < d.nb; q++) {
+    const long long k0 = llround(p.r0[q] / A_LAT * 1e12), k1 = llround(p.w[q] * 1e12);
+    auto it = key.find(std::make_pair(k0, k1));
+    int t;
+    if (it == key.end()) {
+      t = (int) tab.size();
+      key[std::make_pair(k0, k1)] = t;
+      SplitParam e;
+      e.inv_r0 = 1.0 / p.r0[q];
+      e.coef = C_MICRO * p.w[q] * p.V;
+      e.s0 = S00;
+      e.pad = 0.0;
+      tab.push_back(e);
+    } else
+      t = it->second;
+    if (t > 65535) {
+      fprintf(stderr, "split: more than 65536 distinct bond parameters\n");
+      exit(3);
+    }
+    d.pidx[q] = (uint16_t) t;
+    d.partner[q] = p.partner[q];
+    d.state[q] = 0;
+  }
+  (void) pmb;
+  d.ntab = (int) tab.size();
+  static bool told = false;
+  if (!told) {
+    printf("split: %d distinct bond parameters {1/r0, c w V, s0} in the table, 7 bytes per bond\n",
+           d.ntab);
+    told = true;
+  }
+  d.tab = aligned<SplitParam>(tab.size());
+  std::copy(tab.begin(), tab.end(), d.tab);
+  for (int i = 0; i <= p.nlocal; i++) d.start[i] = p.start[i];
+  for (int i = 0; i < p.nall; i++) d.s0[i] = S00;
+  for (int i = 0; i < p.nlocal; i++)
+    for (int c = 0; c < 3; c++) {
+      d.x[4 * i + c] = p.x0[3 * i + c];
+      d.v[4 * i + c] = p.v0[3 * i + c];
+    }
+  return d;
+}
+
+void split_free(SplitData &d)
+{
+  free(d.x);
+  free(d.f);
+  free(d.v);
+  free(d.s0);
+  free(d.s0_new);
+  free(d.start);
+  free(d.partner);
+  free(d.pidx);
+  free(d.state);
+  free(d.tab);
+}
+
+const int CHMAX = 64;
+const int SPLIT_CH = 64;    // default chunk size (16, 32, 64 timed: 64 is fastest here)
+const double BIG = 1.0e300;
+// chunk arrays (local, L1-resident). Each array is padded by one cache line so that no two
+// of them are 4096 bytes apart (4K aliasing of loads with earlier stores)
+const int CHPAD = CHMAX + 8;
+struct alignas(64) SplitChunk {
+  double dx[CHPAD], dy[CHPAD], dz[CHPAD];             // A -> B, C: del = x_j - x_i
+  double ir0[CHPAD], coef[CHPAD], thr[CHPAD];         // A -> B: table entry, threshold
+  double s00[CHPAD];                                  // A -> B (pmb)
+  double fx[CHPAD], fy[CHPAD], fz[CHPAD];             // B -> C: del fscale
+  double s[CHPAD], cand[CHPAD];                       // B -> C: stretch, next-step s0 (pmb)
+  long o[CHPAD];                                      // A -> C: 4 j, offset of x_j / f_j
+};
+
+// phase B bodies: m is a multiple of 8 (entries past the chunk's bonds have thr = BIG).
+// Written for gcc 12's vectoriser at the package's flags (-O3 -fno-math-errno, no
+// -ffast-math): with -ftrapping-math (the default) gcc does not if-convert a select whose
+// arm holds a division or a product it has sunk into that arm ("tree could trap"), so
+// r > 0 ? 1/r : 0 and broken ? 0 : coef s / r are written as products with 0/1 factors:
+// z = (r > 0 ? 0 : 1), 1/r = 1/(r + z) (finite), times (1 - z); the same results (r = 0
+// gives 0, a broken bond 0). The break count is summed as (long) of a 0/1 double (an
+// integer sum of a bool compare does not vectorise with SSE2).
+// def: s = r/r0 - 1; broken if s > thr; fscale = broken ? 0 : coef s / r
+#define SPLIT_B_DEF_BODY                                                          \
+  long nbrk = 0;                                                                  \
+  for (int n = 0; n < m; n++) {                                                   \
+    const double r = std::sqrt(dx[n] * dx[n] + dy[n] * dy[n] + dz[n] * dz[n]);    \
+    const double s = r * ir0[n] - 1.0;                                            \
+    const double z = r > 0.0 ? 0.0 : 1.0;                                         \
+    const double inv_r = 1.0 / (r + z);                                           \
+    const double brk = s > thr[n] ? 1.0 : 0.0;                                    \
+    nbrk += (long) brk;                                                           \
+    const double fb = coef[n] * s * inv_r * ((1.0 - z) * (1.0 - brk));            \
+    fx[n] = dx[n] * fb;                                                           \
+    fy[n] = dy[n] * fb;                                                           \
+    fz[n] = dz[n] * fb;                                                           \
+    so[n] = s;                                                                    \
+  }                                                                               \
+  return nbrk;
+// pmb (peri/pmb's law): |r - r0| < 2.2204e-16 -> s = 0, i.e. |s| < 2.2204e-16 / r0;
+// force first, then broken if s > min(s0_i, s0_j) (thr); next-step s0 candidate
+// cand = s00 - alpha s for both ends (the max over them is taken in C: gcc does not
+// vectorise a double max reduction without -ffinite-math-only -fno-signed-zeros)
+#define SPLIT_B_PMB_BODY                                                          \
+  long nbrk = 0;                                                                  \
+  for (int n = 0; n < m; n++) {                                                   \
+    const double r = std::sqrt(dx[n] * dx[n] + dy[n] * dy[n] + dz[n] * dz[n]);    \
+    double s = r * ir0[n] - 1.0;                                                  \
+    s = std::fabs(s) < 2.2204e-016 * ir0[n] ? 0.0 : s;                            \
+    const double z = r > 0.0 ? 0.0 : 1.0;                                         \
+    const double inv_r = 1.0 / (r + z);                                           \
+    const double brk = s > thr[n] ? 1.0 : 0.0;                                    \
+    nbrk += (long) brk;                                                           \
+    const double fb = coef[n] * s * inv_r * (1.0 - z);                            \
+    fx[n] = dx[n] * fb;                                                           \
+    fy[n] = dy[n] * fb;                                                           \
+    fz[n] = dz[n] * fb;                                                           \
+    cand[n] = s00[n] - alpha * s;                                                 \
+    so[n] = s;                                                                    \
+  }                                                                               \
+  return nbrk;
+
+// one pointer to the chunk (fewer argument registers and spills per call than one pointer
+// per array); the arrays are members of one object, so gcc knows they do not overlap
+#define SPLIT_B_DEF_ARGS int m, SplitChunk *__restrict c
+#define SPLIT_B_PMB_ARGS int m, SplitChunk *__restrict c, double alpha
+#define SPLIT_B_DEF_PTRS                                                                     \
+  const double *dx = c->dx, *dy = c->dy, *dz = c->dz, *ir0 = c->ir0, *coef = c->coef,      \
+               *thr = c->thr;                                                                \
+  double *so = c->s, *fx = c->fx, *fy = c->fy, *fz = c->fz;
+#define SPLIT_B_PMB_PTRS                                                                     \
+  SPLIT_B_DEF_PTRS                                                                           \
+  const double *s00 = c->s00;                                                                \
+  double *cand = c->cand;
+
+// build flags (the "default" of the file)
+__attribute__((noinline)) long splitB_def_plain(SPLIT_B_DEF_ARGS) { SPLIT_B_DEF_PTRS SPLIT_B_DEF_BODY }
+__attribute__((noinline)) long splitB_pmb_plain(SPLIT_B_PMB_ARGS) { SPLIT_B_PMB_PTRS SPLIT_B_PMB_BODY }
+// function multiversioning: one clone per ISA level, picked at load time (ifunc)
+#define SPLIT_CLONES __attribute__((noinline, target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
+SPLIT_CLONES long splitB_def_fmv(SPLIT_B_DEF_ARGS) { SPLIT_B_DEF_PTRS SPLIT_B_DEF_BODY }
+SPLIT_CLONES long splitB_pmb_fmv(SPLIT_B_PMB_ARGS) { SPLIT_B_PMB_PTRS SPLIT_B_PMB_BODY }
+// each clone forced, to time them one by one
+__attribute__((noinline, target("arch=x86-64-v3"))) long splitB_def_v3(SPLIT_B_DEF_ARGS) { SPLIT_B_DEF_PTRS SPLIT_B_DEF_BODY }
+__attribute__((noinline, target("arch=x86-64-v4"))) long splitB_def_v4(SPLIT_B_DEF_ARGS) { SPLIT_B_DEF_PTRS SPLIT_B_DEF_BODY }
+__attribute__((noinline, target("arch=x86-64-v3"))) long splitB_pmb_v3(SPLIT_B_PMB_ARGS) { SPLIT_B_PMB_PTRS SPLIT_B_PMB_BODY }
+__attribute__((noinline, target("arch=x86-64-v4"))) long splitB_pmb_v4(SPLIT_B_PMB_ARGS) { SPLIT_B_PMB_PTRS SPLIT_B_PMB_BODY }
+// trivial phase B (timing of A + C only): linearised force 2 s = r^2/r0^2 - 1, no sqrt or
+// division, same loads and stores; multiversioned like -fmv so that it costs as little as
+// possible
+#define SPLIT_B_TRIV_BODY                                                         \
+  for (int n = 0; n < m; n++) {                                                   \
+    const double s = 0.5 * ((dx[n] * dx[n] + dy[n] * dy[n] + dz[n] * dz[n]) * ir0[n] * ir0[n] - 1.0); \
+    const double fb = coef[n] * s * ir0[n];                                       \
+    fx[n] = dx[n] * fb;                                                           \
+    fy[n] = dy[n] * fb;                                                           \
+    fz[n] = dz[n] * fb;                                                           \
+    so[n] = s;                                                                    \
+  }                                                                               \
+  (void) thr;
+SPLIT_CLONES long splitB_def_triv(SPLIT_B_DEF_ARGS)
+{
+  SPLIT_B_DEF_PTRS SPLIT_B_TRIV_BODY return 0;
+}
+SPLIT_CLONES long splitB_pmb_triv(SPLIT_B_PMB_ARGS)
+{
+  SPLIT_B_PMB_PTRS SPLIT_B_TRIV_BODY
+  for (int n = 0; n < m; n++) cand[n] = s00[n];
+  (void) alpha;
+  return 0;
+}
+
+enum SplitB { B_PLAIN, B_FMV, B_V3, B_V4, B_TRIV };
+
+#define SPLIT_B_CALL_DEF(fn) fn(m, &c)
+#define SPLIT_B_CALL_PMB(fn) fn(m, &c, alpha)
+template <SplitB BK> inline long split_b_def(int m, SplitChunk &c)
+{
+  if (BK == B_PLAIN) return SPLIT_B_CALL_DEF(splitB_def_plain);
+  if (BK == B_FMV) return SPLIT_B_CALL_DEF(splitB_def_fmv);
+  if (BK == B_V3) return SPLIT_B_CALL_DEF(splitB_def_v3);
+  if (BK == B_V4) return SPLIT_B_CALL_DEF(splitB_def_v4);
+  return SPLIT_B_CALL_DEF(splitB_def_triv);
+}
+template <SplitB BK> inline long split_b_pmb(int m, SplitChunk &c, double alpha)
+{
+  if (BK == B_PLAIN) return SPLIT_B_CALL_PMB(splitB_pmb_plain);
+  if (BK == B_FMV) return SPLIT_B_CALL_PMB(splitB_pmb_fmv);
+  if (BK == B_V3) return SPLIT_B_CALL_PMB(splitB_pmb_v3);
+  if (BK == B_V4) return SPLIT_B_CALL_PMB(splitB_pmb_v4);
+  return SPLIT_B_CALL_PMB(splitB_pmb_triv);
+}
+
+template <Law LAW, int CH, SplitB BK> __attribute__((noinline)) void split_eval(SplitData &d)
+{
+  const double *__restrict x = d.x;
+  double *__restrict f = d.f;
+  const int *__restrict start = d.start;
+  const int *__restrict pj = d.partner;
+  const uint16_t *__restrict pidx = d.pidx;
+  const SplitParam *__restrict tab = d.tab;
+  unsigned char *__restrict st = d.state;
+  const double *__restrict s0 = d.s0;
+  double *__restrict s0n = d.s0_new;
+  const double alpha = d.alpha;
+  // B runs over m8 = m rounded up to 8 entries; entries m..m8-1 hold finite values (this
+  // initialisation, or bonds of an earlier chunk), B's results for them are not used, and
+  // their thr is set to BIG so that they do not count as breaks
+  SplitChunk c;
+  for (int n = 0; n < CHPAD; n++) {
+    c.dx[n] = 1.0;
+    c.dy[n] = c.dz[n] = 0.0;
+    c.ir0[n] = 1.0;
+    c.coef[n] = 0.0;
+    c.thr[n] = BIG;
+    c.s00[n] = -BIG;
+  }
+  for (int i = 0; i < d.nlocal; i++) {
+    const double xi = x[4 * i], yi = x[4 * i + 1], zi = x[4 * i + 2];
+    const double s0i = LAW == PMB ? s0[i] : 0.0;
+    double fxi = 0.0, fyi = 0.0, fzi = 0.0, s0ni = -BIG;
+    const int bend = start[i + 1];
+    for (int b0 = start[i]; b0 < bend; b0 += CH) {
+      const int b1 = std::min(b0 + CH, bend);
+      // phase A: gather del = x_j - x_i and the bond's table entry, intact bonds only
+      int m = 0;
+      for (int b = b0; b < b1; b++) {
+        const unsigned char sb = st[b];
+        if (sb & BROKEN) continue;
+        const int j = pj[b];
+        const long o = 4 * (long) j;
+        const double *__restrict xj = x + o;
+        const SplitParam &e = tab[pidx[b]];
+        c.dx[m] = xj[0] - xi;
+        c.dy[m] = xj[1] - yi;
+        c.dz[m] = xj[2] - zi;
+        c.ir0[m] = e.inv_r0;
+        c.coef[m] = e.coef;
+        if (LAW == PMB) {
+          c.s00[m] = e.s0;
+          c.thr[m] = (sb & NOFAIL) ? BIG : std::min(s0i, s0[j]);
+        } else
+          c.thr[m] = (sb & NOFAIL) ? BIG : e.s0;
+        c.o[m] = o;
+        m++;
+      }
+      if (m == 0) continue;
+      const int m8 = (m + 7) & ~7;
+      for (int n = m; n < m8; n++) c.thr[n] = BIG;
+      // phase B: math on the chunk arrays
+      const long nbrk = LAW == PMB ? split_b_pmb<BK>(m8, c, alpha) : split_b_def<BK>(m8, c);
+      // phase C: accumulate f_i, scatter f_j
+      for (int n = 0; n < m; n++) {
+        double *__restrict fj = f + c.o[n];
+        fxi += c.fx[n];
+        fyi += c.fy[n];
+        fzi += c.fz[n];
+        fj[0] -= c.fx[n];
+        fj[1] -= c.fy[n];
+        fj[2] -= c.fz[n];
+        if (LAW == PMB) {
+          const long j = c.o[n] >> 2;
+          s0n[j] = std::max(s0n[j], c.cand[n]);
+          s0ni = std::max(s0ni, c.cand[n]);
+        }
+      }
+      if (nbrk) {    // rare: set the state bits of the bonds that broke (B's s, same test)
+        int n = 0;
+        for (int b = b0; b < b1; b++) {
+          if (st[b] & BROKEN) continue;
+          if (c.s[n] > c.thr[n]) st[b] |= BROKEN;
+          n++;
+        }
+      }
+    }
+    f[4 * i] += fxi;
+    f[4 * i + 1] += fyi;
+    f[4 * i + 2] += fzi;
+    if (LAW == PMB) s0n[i] = std::max(s0n[i], s0ni);
+  }
+}
+
+template <Law LAW, int CH, SplitB BK> void split_force(SplitData &d, double &tf)
+{
+  const Problem &p = *d.p;
+  const int nl = d.nlocal;
+  for (int g = 0; g < p.nghost; g++) {
+    const int s = p.gsrc[g];
+    for (int c = 0; c < 3; c++) d.x[4 * (nl + g) + c] = d.x[4 * s + c] + p.gshift[3 * g + c];
+  }
+  memset(d.f, 0, sizeof(double) * 4 * d.nall);
+  if (LAW == PMB) {
+    for (int g = 0; g < p.nghost; g++) d.s0[nl + g] = d.s0[p.gsrc[g]];
+    for (int i = 0; i < d.nall; i++) d.s0_new[i] = -BIG;
+  }
+  auto t0 = Clock::now();
+  split_eval<LAW, CH, BK>(d);
+  add_time(tf, t0);
+  for (int g = 0; g < p.nghost; g++)
+    for (int c = 0; c < 3; c++) d.f[4 * p.gsrc[g] + c] += d.f[4 * (nl + g) + c];
+  if (LAW == PMB) {
+    for (int g = 0; g < p.nghost; g++)
+      d.s0_new[p.gsrc[g]] = std::max(d.s0_new[p.gsrc[g]], d.s0_new[nl + g]);
+    for (int i = 0; i < nl; i++) d.s0[i] = d.s0_new[i] == -BIG ? BIG : d.s0_new[i];
+  }
+}
+
+template <Law LAW, int CH, SplitB BK> Result run_split(const Problem &p, int steps)
+{
+  Result res;
+  SplitData d = split_setup(p, LAW == PMB);
+  double tf = 0.0;
+  split_force<LAW, CH, BK>(d, tf);
+  res.f_first.resize(3 * d.nlocal);
+  for (int i = 0; i < d.nlocal; i++)
+    for (int c = 0; c < 3; c++) res.f_first[3 * i + c] = d.f[4 * i + c];
+  tf = 0.0;
+  g_tmin = 1e300;
+  const double dtfm = 0.5 * DT / DENSITY;
+  const int nl = d.nlocal;
+  auto t0 = Clock::now();
+  for (int st = 0; st < steps; st++) {
+    for (int i = 0; i < 4 * nl; i++) {
+      d.v[i] += dtfm * d.f[i];
+      d.x[i] += DT * d.v[i];
+    }
+    split_force<LAW, CH, BK>(d, tf);
+    for (int i = 0; i < 4 * nl; i++) d.v[i] += dtfm * d.f[i];
+  }
+  res.t_step = secs(t0, Clock::now());
+  res.t_force = tf;
+  res.t_force_min = g_tmin;
+  res.f_last.resize(3 * d.nlocal);
+  for (int i = 0; i < d.nlocal; i++)
+    for (int c = 0; c < 3; c++) res.f_last[3 * i + c] = d.f[4 * i + c];
+  for (long q = 0; q < d.nb; q++) res.broken += d.state[q] & BROKEN;
+  split_free(d);
+  return res;
+}
+
+// phase B alone: the chunk arrays of the first chunks of the problem (in L1, as in the
+// loop), B called as often as the loop calls it (same chunk sizes), per step
+template <Law LAW, int CH, SplitB BK> Result run_split_bonly(const Problem &p, int steps)
+{
+  Result res;
+  SplitData d = split_setup(p, LAW == PMB);
+  // chunk sizes of the loop, and the arrays of node 0's first chunk
+  std::vector<int> sizes;
+  for (int i = 0; i < d.nlocal; i++)
+    for (int b0 = d.start[i]; b0 < d.start[i + 1]; b0 += CH)
+      sizes.push_back((std::min(b0 + CH, d.start[i + 1]) - b0 + 7) & ~7);
+  SplitChunk c;
+  for (int n = 0; n < CH; n++) {
+    const int b = n % (d.start[1] - d.start[0]);
+    const SplitParam &e = d.tab[d.pidx[b]];
+    c.dx[n] = (1.0 + 1e-3 * (n % 3)) / e.inv_r0;    // s = 0 .. 2e-3
+    c.dy[n] = c.dz[n] = 0.0;
+    c.ir0[n] = e.inv_r0;
+    c.coef[n] = e.coef;
+    c.thr[n] = S00;
+    c.s00[n] = S00;
+  }
+  const long nchunk = (long) sizes.size();
+  double sink = 0.0;
+  auto t0 = Clock::now();
+  double tmin = 1e300;
+  for (int st = 0; st < steps; st++) {
+    const auto ts = Clock::now();
+    long nb = 0;
+    for (long k = 0; k < nchunk; k++) {
+      nb += LAW == PMB ? split_b_pmb<BK>(sizes[k], c, d.alpha) : split_b_def<BK>(sizes[k], c);
+      sink += c.fx[k & 7];
+    }
+    if (nb) sink += 1.0;
+    tmin = std::min(tmin, secs(ts, Clock::now()));
+  }
+  res.t_force = res.t_step = secs(t0, Clock::now());
+  res.t_force_min = tmin;
+  if (sink == 12345.678) printf(" ");
+  split_free(d);
   return res;
 }
 
@@ -1001,6 +1452,8 @@ typedef Result (*Runner)(const Problem &, int);
 struct Variant {
   const char *name;
   Runner run;
+  int kind;    // 0: checked; 1: timing only (forces not comparable); 3, 4: checked, needs a
+               // CPU with x86-64-v3 / -v4 (skipped otherwise)
 };
 
 }    // namespace
@@ -1051,20 +1504,43 @@ int main(int argc, char **argv)
 #ifdef __AVX512F__
       {"avx512-def", run_ideal<AVX512, DEF>},    {"rsqrt-def", run_ideal<RSQ, DEF>},
 #endif
+      // split: chunk size SPLIT_CH (64, the fastest here) is the default (split-def,
+      // split-pmb); -c16 / -c32 the others; -fmv: phase B multiversioned (target_clones),
+      // -v3 / -v4: one clone forced; -AC: phase B trivial (A + C alone), -B: phase B alone
+      // on L1-resident chunk arrays
+      {"split-def", run_split<DEF, SPLIT_CH, B_PLAIN>},      {"split-pmb", run_split<PMB, SPLIT_CH, B_PLAIN>},
+      {"split-def-c16", run_split<DEF, 16, B_PLAIN>},        {"split-pmb-c16", run_split<PMB, 16, B_PLAIN>},
+      {"split-def-c32", run_split<DEF, 32, B_PLAIN>},        {"split-pmb-c32", run_split<PMB, 32, B_PLAIN>},
+      {"split-def-fmv", run_split<DEF, SPLIT_CH, B_FMV>},    {"split-pmb-fmv", run_split<PMB, SPLIT_CH, B_FMV>},
+      {"split-def-fmv-c16", run_split<DEF, 16, B_FMV>},      {"split-pmb-fmv-c16", run_split<PMB, 16, B_FMV>},
+      {"split-def-fmv-c32", run_split<DEF, 32, B_FMV>},      {"split-pmb-fmv-c32", run_split<PMB, 32, B_FMV>},
+      {"split-def-v3", run_split<DEF, SPLIT_CH, B_V3>, 3},   {"split-pmb-v3", run_split<PMB, SPLIT_CH, B_V3>, 3},
+      {"split-def-v4", run_split<DEF, SPLIT_CH, B_V4>, 4},   {"split-pmb-v4", run_split<PMB, SPLIT_CH, B_V4>, 4},
+      {"split-def-AC", run_split<DEF, SPLIT_CH, B_TRIV>, 1}, {"split-pmb-AC", run_split<PMB, SPLIT_CH, B_TRIV>, 1},
+      {"split-def-B", run_split_bonly<DEF, SPLIT_CH, B_PLAIN>, 1},
+      {"split-pmb-B", run_split_bonly<PMB, SPLIT_CH, B_PLAIN>, 1},
+      {"split-def-B-fmv", run_split_bonly<DEF, SPLIT_CH, B_FMV>, 1},
+      {"split-pmb-B-fmv", run_split_bonly<PMB, SPLIT_CH, B_FMV>, 1},
   };
   const int nv = sizeof(variants) / sizeof(variants[0]);
+  __builtin_cpu_init();
+  const bool has_v3 = __builtin_cpu_supports("x86-64-v3"), has_v4 = __builtin_cpu_supports("x86-64-v4");
+  printf("CPU: x86-64-v3 %s, x86-64-v4 %s; split phase B target_clones(default, arch=x86-64-v3, "
+         "arch=x86-64-v4) dispatches to the %s clone\n", has_v3 ? "yes" : "no", has_v4 ? "yes" : "no",
+         has_v4 ? "arch=x86-64-v4" : (has_v3 ? "arch=x86-64-v3" : "default"));
   std::vector<std::vector<Result>> res(nv);
   for (int k = 0; k < repeat; k++)
     for (int v = 0; v < nv; v++) {
       if (!only.empty() && only.find(std::string(",") + variants[v].name + ",") == std::string::npos)
         continue;
+      if ((variants[v].kind == 3 && !has_v3) || (variants[v].kind == 4 && !has_v4)) continue;
       res[v].push_back(variants[v].run(p, steps));
     }
 
   // checks: every variant against the first one run
   int ref = -1;
   for (int v = 0; v < nv && ref < 0; v++)
-    if (!res[v].empty()) ref = v;
+    if (!res[v].empty() && variants[v].kind != 1) ref = v;
   if (ref < 0) return 1;
   int fail = 0;
   const double tol = 1e-10;
@@ -1083,13 +1559,15 @@ int main(int argc, char **argv)
            paths[w], dl, dl <= 1e-9 ? "" : "  FAILED (> 1e-9)");
     if (!(dl <= 1e-9)) fail = 1;
   }
-  printf("\n%-13s %10s %10s %10s %10s %9s %8s %s\n", "variant", "step Mb/s", "force Mb/s",
-         "ns/bond", "ms/step", "max dF/F", "broken", "(fastest of repeats; force = bond loop only)");
+  printf("\n%-17s %10s %10s %10s %10s %9s %8s %9s %s\n", "variant", "step Mb/s", "force Mb/s",
+         "ns/bond", "ms/step", "max dF/F", "broken", "ns/b best",
+         "(fastest of repeats; force = bond loop only; ns/b best: fastest single step)");
   for (int v = 0; v < nv; v++) {
     if (res[v].empty()) continue;
     double worst = 0.0;
     long broken = 0;
-    for (auto &r : res[v]) {
+    const bool timing_only = variants[v].kind == 1;
+    if (!timing_only) for (auto &r : res[v]) {
       worst = std::max(worst, force_diff(r.f_first, res[ref][0].f_first));
       worst = std::max(worst, force_diff(r.f_last, res[ref][0].f_last));
       broken += r.broken;
@@ -1099,10 +1577,19 @@ int main(int argc, char **argv)
     auto bf = *std::min_element(res[v].begin(), res[v].end(),
                                 [](const Result &a, const Result &b) { return a.t_force < b.t_force; });
     const double nbu = (double) nb * steps;
-    printf("%-13s %10.1f %10.1f %10.3f %10.3f %9.1e %8ld\n", variants[v].name, nbu / bs.t_step / 1e6,
-           nbu / bf.t_force / 1e6, bf.t_force / nbu * 1e9, bs.t_step / steps * 1e3, worst, broken);
-    printf("RESULT %s step_Mbps %.3f force_Mbps %.3f\n", variants[v].name, nbu / bs.t_step / 1e6,
-           nbu / bf.t_force / 1e6);
+    double tmin = 1e300;
+    for (auto &r : res[v]) tmin = std::min(tmin, r.t_force_min);
+    const double nsmin = tmin / (double) nb * 1e9;
+    if (timing_only)
+      printf("%-17s %10.1f %10.1f %10.3f %10.3f %9s %8s %9.3f (timing only)\n", variants[v].name,
+             nbu / bs.t_step / 1e6, nbu / bf.t_force / 1e6, bf.t_force / nbu * 1e9,
+             bs.t_step / steps * 1e3, "-", "-", nsmin);
+    else
+      printf("%-17s %10.1f %10.1f %10.3f %10.3f %9.1e %8ld %9.3f\n", variants[v].name,
+             nbu / bs.t_step / 1e6, nbu / bf.t_force / 1e6, bf.t_force / nbu * 1e9,
+             bs.t_step / steps * 1e3, worst, broken, nsmin);
+    printf("RESULT %s step_Mbps %.3f force_Mbps %.3f best_step_ns_per_bond %.4f\n", variants[v].name,
+           nbu / bs.t_step / 1e6, nbu / bf.t_force / 1e6, nsmin);
     if (!(worst <= tol) || broken) {
       printf("  FAILED: forces differ from %s by %.2e (tolerance %.0e) or bonds broke\n",
              variants[ref].name, worst, tol);

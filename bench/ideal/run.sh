@@ -2,7 +2,7 @@
 # PDFRAC bench/ideal: build and run the standalone ideal bond loop (ideal_loop.cpp), run the
 # package's block benchmark (bench/run-block.sh), and print the package's bond-update rate
 # as a fraction of the ideal loop's. See bench/ideal/README.md.
-# Usage: bench/ideal/run.sh [-n STEPS] [-r REPEAT]      (defaults 200, 3; CXX=g++)
+# Usage: bench/ideal/run.sh [-n STEPS] [-r REPEAT]      (defaults 200, 3; CXX=g++, LMP=lmp)
 # Binaries and output go to bench/out/ideal/ (git-ignored). Exit status non-zero if a check
 # fails (variants disagree, LAMMPS forces differ, a run fails).
 set -u
@@ -30,14 +30,17 @@ echo "machine: $(nproc) cores, $(lscpu | sed -n 's/^Model name:[[:space:]]*//p')
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 } | tee "$LOG"
 
-# three builds: the package's flags (-O3, as build/ CMAKE_BUILD_TYPE=Release), + -march=native,
-# + -fno-math-errno (lets sqrt be a bare instruction; does not change results)
+# three builds: the package's flags, -O3 -fno-math-errno (the reference build: build/ is
+# CMAKE_BUILD_TYPE=Release, -O3, and the package adds -fno-math-errno, which lets sqrt be a
+# bare instruction and phase B of split-* vectorise; results are unchanged), the old flags
+# -O3 alone, and -O3 -march=native -fno-math-errno
+BUILDS="o3-noerrno o3 native-noerrno"
 declare -A FLAGS=(
+  [o3-noerrno]="-O3 -fno-math-errno"
   [o3]="-O3"
-  [native]="-O3 -march=native"
   [native-noerrno]="-O3 -march=native -fno-math-errno"
 )
-for b in o3 native native-noerrno; do
+for b in $BUILDS; do
   if ! $CXX ${FLAGS[$b]} -std=c++11 -Wall -Wno-maybe-uninitialized -o "$OUT/ideal_loop-$b" \
       "$HERE/ideal_loop.cpp"; then
     echo "ERROR: build $b failed" | tee -a "$LOG"
@@ -69,12 +72,12 @@ if [ -n "$BLOCKDIR" ] && [ -f "$BLOCKDIR/pd-0.in" ]; then
   echo "pd/bond compat pmb contact none, Pair time of $STEPS steps per run:$NOCONTACT s" | tee -a "$LOG"
 fi
 
-# the ideal loop, three builds; the first also checks against LAMMPS's dumps
-for b in o3 native native-noerrno; do
+# the ideal loop, three builds; the reference build also checks against LAMMPS's dumps
+for b in $BUILDS; do
   echo | tee -a "$LOG"
   echo "=== ideal_loop-$b (${FLAGS[$b]}) -n $STEPS -r $REPEAT" | tee -a "$LOG"
   chk=()
-  if [ "$b" = o3 ] && [ -n "$BLOCKDIR" ] && [ -f "$BLOCKDIR/pd-0.f0" ]; then
+  if [ "$b" = o3-noerrno ] && [ -n "$BLOCKDIR" ] && [ -f "$BLOCKDIR/pd-0.f0" ]; then
     chk=(--f0 "$BLOCKDIR/pd-0.f0" --f1 "$BLOCKDIR/pd-0.f1")
   fi
   "$OUT/ideal_loop-$b" -n "$STEPS" -r "$REPEAT" "${chk[@]}" > "$OUT/$b-$STAMP.out" 2>&1 || status=1
@@ -83,10 +86,14 @@ done
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)" | tee -a "$LOG"
 
 # ratios: package (LAMMPS, whole timestep and Pair only) / ideal (whole step and bond loop)
-/usr/bin/python3 - "$OUT" "$STAMP" "$STEPS" "$NOCONTACT" <<'EOF' | tee -a "$LOG"
+/usr/bin/python3 - "$OUT" "$STAMP" "$STEPS" "$NOCONTACT" "$BUILDS" <<'EOF' | tee -a "$LOG"
 import re, sys
 out, stamp, steps = sys.argv[1], sys.argv[2], int(sys.argv[3])
 nocontact = [float(t) for t in sys.argv[4].split()]
+builds = sys.argv[5].split()
+ref = builds[0]
+# timing-only variants (split-*-AC: phase B trivial, split-*-B: phase B alone) are no loops
+def timing_only(v): return v.endswith("-AC") or "-B" in v
 blk = open(f"{out}/block-{stamp}.out").read()
 m = re.search(r"pd/bond compat pmb\s*:\s*([\d.]+) ms/step,\s*([\d.]+) M bond updates/s, Pair ([\d.]+) ms/step", blk)
 if not m:
@@ -101,7 +108,7 @@ if nocontact:
     print(f"package with contact none: {249856 / pair_nc / 1e6:.1f} M/s in Pair alone "
           f"({1e3 * pair_nc:.3f} ms/step; the contact pass costs {1e3 * (pair_ms * 1e-3 - pair_nc):.3f} ms/step)")
 res = {}
-for b in ("o3", "native", "native-noerrno"):
+for b in builds:
     for line in open(f"{out}/{b}-{stamp}.out"):
         r = line.split()
         if r and r[0] == "RESULT":
@@ -109,25 +116,38 @@ for b in ("o3", "native", "native-noerrno"):
 def show(b, v, what):
     if (b, v) not in res: return
     st, fo = res[(b, v)]
-    print(f"  vs {v:<13s} [{b:<14s}] {st:7.1f} M/s step, {fo:7.1f} M/s loop: package/ideal = "
+    print(f"  vs {v:<17s} [{b:<14s}] {st:7.1f} M/s step, {fo:7.1f} M/s loop: package/ideal = "
           f"{pkg / st:5.1%} (step) {pkg_pair / fo:5.1%} (Pair vs loop)  {what}")
 print("package rate / ideal rate (>= 50 % is the goal):")
-show("o3", "ideal-pmb", "same law (compat pmb), same flags as the package")
-show("o3", "ideal-def", "default law, same flags")
-show("o3", "pkg-pmb", "the package's layout and arithmetic, standalone")
-best = max((k for k in res if k[1] not in ("pkg-def", "pkg-pmb") and not k[1].startswith("mix-")),
-           key=lambda k: res[k][0])
+show(ref, "split-pmb", "same law (compat pmb), same flags as the package, split loop")
+show(ref, "split-pmb-fmv", "same, phase B multiversioned (target_clones)")
+show(ref, "ideal-pmb", "same law, scalar ideal loop")
+show(ref, "ideal-def", "default law, scalar ideal loop")
+show(ref, "pkg-pmb", "the package's old layout and arithmetic, standalone")
+best = max((k for k in res if k[1] not in ("pkg-def", "pkg-pmb") and not k[1].startswith("mix-")
+            and not timing_only(k[1])), key=lambda k: res[k][0])
 show(best[0], best[1], "fastest ideal variant of all builds")
-print("same process, interleaved (less exposed to the shared machine): the package's layout and "
+print("same process, interleaved (less exposed to the shared machine): the package's old layout and "
       "arithmetic (pkg-*) / the ideal loop, bond-loop rate")
-for b in ("o3", "native", "native-noerrno"):
+for b in builds:
     if (b, "pkg-pmb") not in res: continue
     r = lambda v: res[(b, v)][1]
-    fastest = max((v for (bb, v) in res if bb == b and not v.startswith(("pkg-", "mix-"))), key=r)
+    fastest = max((v for (bb, v) in res if bb == b and not v.startswith(("pkg-", "mix-"))
+                   and not timing_only(v)), key=r)
     print(f"  [{b:<14s}] pkg-pmb/ideal-pmb {r('pkg-pmb') / r('ideal-pmb'):5.1%}, "
           f"pkg-def/ideal-def {r('pkg-def') / r('ideal-def'):5.1%}, "
           f"pkg-pmb/{fastest} {r('pkg-pmb') / r(fastest):5.1%}; "
           f"mix-both-def/pkg-def {r('mix-both-def') / r('pkg-def'):5.2f} (layout only)")
+print("split loop (phase A gather / B vector math / C scatter), bond loop ns/bond "
+      "(1000 / M/s); -AC: B trivial, -B: B alone on L1-resident chunk arrays:")
+for b in builds:
+    ns = lambda v: 1e3 / res[(b, v)][1] if (b, v) in res else float("nan")
+    for law in ("def", "pmb"):
+        vs = [f"ideal-{law}"] + [f"split-{law}{t}" for t in ("", "-c16", "-c32", "-fmv", "-fmv-c16",
+                                                           "-fmv-c32", "-v3", "-v4", "-AC", "-B", "-B-fmv")]
+        vs += ["pkg-pmb"] if law == "pmb" else []
+        print(f"  [{b:<14s}] " + ", ".join(f"{v} {ns(v):.2f}" for v in vs))
+print("(pkg-* emulate the package's bond loop before the split rewrite)")
 EOF
 echo "log: $LOG"
 exit $status

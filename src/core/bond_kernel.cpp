@@ -15,46 +15,67 @@
 
 namespace pdfrac {
 
+void BondChunk::clear()
+{
+  for (int q = 0; q < kPad; q++) {
+    dx[q] = 1.0;
+    dy[q] = dz[q] = 0.0;
+    inv_r0[q] = 1.0;
+    coef[q] = 0.0;
+    s0[q] = kNever;
+    fx[q] = fy[q] = fz[q] = stretch[q] = 0.0;
+  }
+}
+
 namespace {
   constexpr double kPmbNearZero = 2.2204e-016;
 
-  PDFRAC_VECTOR_CLONES int critical_kernel(int n, const double *__restrict rsq,
-                                           const double *__restrict inv_r0,
-                                           const double *__restrict coef,
-                                           const double *__restrict s0, double *__restrict stretch,
-                                           double *__restrict fscale)
+  // Selects are written as products with 0/1 factors: GCC does not if-convert a select with
+  // a division in one arm ("could trap"), so r > 0 ? 1/r : 0 would stay scalar.
+  // z = 1 for coincident nodes (no force), 1/(r + z) is finite.
+  PDFRAC_VECTOR_CLONES int critical_kernel(int n, BondChunk *__restrict c)
   {
-    int nbreak = 0;
+    const double *dx = c->dx, *dy = c->dy, *dz = c->dz, *inv_r0 = c->inv_r0, *coef = c->coef,
+                 *s0 = c->s0;
+    double *fx = c->fx, *fy = c->fy, *fz = c->fz, *stretch = c->stretch;
+    long nbreak = 0;
     for (int q = 0; q < n; q++) {
-      const double r = std::sqrt(rsq[q]);
+      const double r = std::sqrt(dx[q] * dx[q] + dy[q] * dy[q] + dz[q] * dz[q]);
       const double s = r * inv_r0[q] - 1.0;
-      // coincident nodes carry no force
-      const double inv_r = r > 0.0 ? 1.0 / r : 0.0;
-      const bool breaks = s > s0[q];
+      const double z = r > 0.0 ? 0.0 : 1.0;
+      const double inv_r = 1.0 / (r + z);
+      const double broken = s > s0[q] ? 1.0 : 0.0;
+      nbreak += (long) broken;
+      const double fb = coef[q] * s * inv_r * ((1.0 - z) * (1.0 - broken));
+      fx[q] = dx[q] * fb;
+      fy[q] = dy[q] * fb;
+      fz[q] = dz[q] * fb;
       stretch[q] = s;
-      fscale[q] = breaks ? 0.0 : coef[q] * s * inv_r;
-      nbreak += breaks ? 1 : 0;
     }
-    return nbreak;
+    return (int) nbreak;
   }
 
-  PDFRAC_VECTOR_CLONES int pmb_kernel(int n, const double *__restrict rsq,
-                                      const double *__restrict inv_r0,
-                                      const double *__restrict coef, const double *__restrict s0,
-                                      double *__restrict stretch, double *__restrict fscale)
+  PDFRAC_VECTOR_CLONES int pmb_kernel(int n, BondChunk *__restrict c)
   {
-    int nbreak = 0;
+    const double *dx = c->dx, *dy = c->dy, *dz = c->dz, *inv_r0 = c->inv_r0, *coef = c->coef,
+                 *s0 = c->s0;
+    double *fx = c->fx, *fy = c->fy, *fz = c->fz, *stretch = c->stretch;
+    long nbreak = 0;
     for (int q = 0; q < n; q++) {
-      const double r = std::sqrt(rsq[q]);
+      const double r = std::sqrt(dx[q] * dx[q] + dy[q] * dy[q] + dz[q] * dz[q]);
       double s = r * inv_r0[q] - 1.0;
       // |r - r0| = |s| r0 below peri/pmb's NEAR_ZERO
       s = std::fabs(s) < kPmbNearZero * inv_r0[q] ? 0.0 : s;
-      const double inv_r = r > 0.0 ? 1.0 / r : 0.0;
+      const double z = r > 0.0 ? 0.0 : 1.0;
+      const double inv_r = 1.0 / (r + z);
+      nbreak += (long) (s > s0[q] ? 1.0 : 0.0);
+      const double fb = coef[q] * s * inv_r * (1.0 - z);
+      fx[q] = dx[q] * fb;
+      fy[q] = dy[q] * fb;
+      fz[q] = dz[q] * fb;
       stretch[q] = s;
-      fscale[q] = coef[q] * s * inv_r;
-      nbreak += s > s0[q] ? 1 : 0;
     }
-    return nbreak;
+    return (int) nbreak;
   }
 
   PDFRAC_VECTOR_CLONES const char *isa_name()
@@ -73,12 +94,12 @@ namespace {
 
 int chunk_critical_stretch(int n, BondChunk &c)
 {
-  return critical_kernel(n, c.rsq, c.inv_r0, c.coef, c.s0, c.stretch, c.fscale);
+  return critical_kernel(n, &c);
 }
 
 int chunk_pmb_stretch(int n, BondChunk &c)
 {
-  return pmb_kernel(n, c.rsq, c.inv_r0, c.coef, c.s0, c.stretch, c.fscale);
+  return pmb_kernel(n, &c);
 }
 
 const char *chunk_kernel_isa()

@@ -9,19 +9,33 @@
 
 namespace pdfrac {
 
-// structure-of-arrays scratch for up to kSize bonds of one node
+// structure-of-arrays scratch for up to kSize bonds of one node. The kernels run over a
+// multiple of kLanes entries: entries past the chunk's bonds must hold finite values and
+// a threshold that no stretch exceeds (clear() sets them up once, kNever).
 struct BondChunk {
-  static constexpr int kSize = 32;
-  alignas(64) double rsq[kSize];        // |x_j - x_i|^2
-  alignas(64) double inv_r0[kSize];     // 1 / |xi|
-  alignas(64) double coef[kSize];       // c w: bond force per unit stretch and volume^2
-  alignas(64) double s0[kSize];         // threshold: the bond breaks when s > s0
-  alignas(64) double stretch[kSize];    // out: s = |x_j - x_i| / |xi| - 1
-  alignas(64) double fscale[kSize];     // out: c w s / r (0 for a bond that breaks first)
+  static constexpr int kSize = 64;
+  static constexpr int kLanes = 8;
+  // one cache line of padding: no two arrays 4 KiB apart (load/store aliasing)
+  static constexpr int kPad = kSize + 8;
+  static constexpr double kNever = 1.0e300;
+  alignas(64) double dx[kPad], dy[kPad], dz[kPad];    // in: x_j - x_i
+  alignas(64) double inv_r0[kPad];                    // in: 1 / |xi|
+  alignas(64) double coef[kPad];                      // in: c w (times V if volumes are equal)
+  alignas(64) double s0[kPad];                        // in: breaks when s > s0
+  alignas(64) double fx[kPad], fy[kPad], fz[kPad];    // out: (x_j - x_i) coef s / r
+  alignas(64) double stretch[kPad];                   // out: s = |x_j - x_i| / |xi| - 1
+  void clear();
+  // n rounded up to whole vectors, the tail made harmless
+  int padded(int n)
+  {
+    const int n8 = (n + kLanes - 1) / kLanes * kLanes;
+    for (int q = n; q < n8; q++) s0[q] = kNever;
+    return n8;
+  }
 };
 
-// Silling's law: a bond with s > s0 breaks before it carries force.
-// Returns the number of bonds of the chunk with s > s0.
+// Silling's law: a bond with s > s0 breaks before it carries force (f = 0).
+// Returns the number of the n entries with s > s0; n is a multiple of kLanes.
 int chunk_critical_stretch(int n, BondChunk &c);
 
 // peri/pmb's order: the bond carries this step's force, then breaks if s > s0; a stretch

@@ -378,7 +378,7 @@ CrackCount crack_energy(int dim, double m, const char *kernel, double thickness)
     for (int i = 0; i < atom->nlocal; i++) {
       const auto &xi = x0.at((long) atom->tag[i]);
       for (int b = 0; b < fam->nbond[i]; b++) {
-        const auto &xj = x0.at((long) fam->partner[i][b]);
+        const auto &xj = x0.at((long) fam->partner_tag(i, b));
         const int up = dim == 2 ? 1 : 2;
         if ((xi[up] - cut) * (xj[up] - cut) >= 0.0) continue;
         const double t = (cut - xi[up]) / (xj[up] - xi[up]);

@@ -215,7 +215,7 @@ TEST(Storage, GridBlockNeedsAtMost12BytesPerBond)
                 "%.2f bytes per bond with the per-atom arrays",
                 bonds, (double) fam->geometry_table().size(), fam->bytes_per_bond(), per_bond));
   EXPECT_TRUE(fam->table_storage());
-  EXPECT_EQ(fam->bytes_per_bond(), sizeof(LAMMPS_NS::tagint) + 7.0);
+  EXPECT_EQ(fam->bytes_per_bond(), sizeof(LAMMPS_NS::tagint) + 2.0);
   if (sizeof(LAMMPS_NS::tagint) == 4) EXPECT_LE(per_bond, 12.0);
   pdtest::close_lammps(lmp);
 }
@@ -251,7 +251,7 @@ run 0
   auto fam = family_of(pd);
   ASSERT_TRUE(fam);
   EXPECT_FALSE(fam->table_storage());
-  EXPECT_EQ(fam->bytes_per_bond(), sizeof(LAMMPS_NS::tagint) + 21.0);
+  EXPECT_EQ(fam->bytes_per_bond(), sizeof(LAMMPS_NS::tagint) + 17.0);
   const double df = pdtest::max_relative_difference(pdtest::forces(pmb), pdtest::forces(pd));
   report(format("irregular block, %.0f bonds stored per bond: forces vs peri/pmb %.3g",
                 evaluate(pd, "f_PD_FAMILY[1]"), df));

@@ -123,8 +123,8 @@ std::map<long, int> owners(LAMMPS *lmp)
     total += counts[p];
   }
   std::vector<long> all(total);
-  MPI_Allgatherv(tags.data(), (int) tags.size(), MPI_LONG, all.data(), counts.data(),
-                 displs.data(), MPI_LONG, lmp->world);
+  MPI_Allgatherv(tags.data(), (int) tags.size(), MPI_LONG, all.data(), counts.data(), displs.data(),
+                 MPI_LONG, lmp->world);
   std::map<long, int> out;
   for (size_t p = 0; p < counts.size(); p++)
     for (int k = displs[p]; k < displs[p] + counts[p]; k++) out[all[k]] = (int) p;
@@ -151,8 +151,7 @@ void record_move(LAMMPS *lmp, const std::map<long, int> &before, const std::vect
   for (int i = 0; i < lmp->atom->nlocal; i++) {
     if (before.at((long) lmp->atom->tag[i]) == me) continue;
     moved++;
-    for (int b = 0; b < family->nbond[i]; b++)
-      if (family->state[i][b] & LAMMPS_NS::FixPDFamily::BROKEN) moved_broken++;
+    moved_broken += family->nbroken[i];
   }
   long sums[2] = {moved, moved_broken}, all[2];
   MPI_Allreduce(sums, all, 2, MPI_LONG, MPI_SUM, lmp->world);
@@ -178,8 +177,7 @@ void collect(LAMMPS *lmp, Result &r)
 }
 
 // crack growth for 200 steps, the balance command, 200 more steps
-Result run_balance_command(MPI_Comm comm, const std::string &comm_style,
-                           const std::string &balance)
+Result run_balance_command(MPI_Comm comm, const std::string &comm_style, const std::string &balance)
 {
   Result r;
   LAMMPS *lmp = pdtest::open_lammps(comm);
