@@ -542,7 +542,8 @@ void PairPDBond::begin_step()
     if (neighbor->ago == 0) recount_node_damage();
     for (int i = 0; i < nall; i++) intact_now[i] = 0.0;
   }
-  if (contact != CONTACT_NONE && neighbor->ago == 0) find_contact_pairs();
+  if (contact != CONTACT_NONE && (neighbor->ago == 0 || contact_pairs_stale()))
+    find_contact_pairs();
 }
 
 void PairPDBond::end_step(const LoopOutput &total)
@@ -608,11 +609,14 @@ void PairPDBond::update_bond_coefficients()
 void PairPDBond::find_contact_pairs()
 {
   contact_pairs.clear();
+  const int nall = atom->nlocal + atom->nghost;
+  contact_xref.assign(atom->x[0], atom->x[0] + 3 * nall);
   double **x = atom->x;
   double **x0 = atom->x0;
   const bool periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
   const double dcap = 1.35 * max_spacing;
-  const double reach = dcap + neighbor->skin;
+  const double slack2 = 2.0 * contact_slack();
+  const double reach = dcap + slack2;
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     const int *jlist = list->firstneigh[i];
@@ -624,11 +628,32 @@ void PairPDBond::find_contact_pairs()
       double dx0 = x0[i][0] - x0[j][0], dy0 = x0[i][1] - x0[j][1], dz0 = x0[i][2] - x0[j][2];
       if (periodic) PDFRAC_COMPAT::minimum_image(domain, dx0, dy0, dz0);
       const double d = MIN(0.9 * sqrt(dx0 * dx0 + dy0 * dy0 + dz0 * dz0), dcap);
-      const double dmax = d + neighbor->skin;
-      if (rsq >= dmax * dmax) continue;
-      contact_pairs.push_back({i, j, d});
+      const double dmax = d + slack2;
+      if (rsq < dmax * dmax) contact_pairs.push_back({i, j, d});
     }
   }
+}
+
+// candidates are the pairs closer than d + 2 slack, found again once a node (local or
+// ghost) moved more than the slack: no other pair can have come closer than d. The slack
+// is at most half the neighbour skin, so the contact list holds every candidate.
+double PairPDBond::contact_slack() const
+{
+  return MIN(0.25 * max_spacing, 0.5 * neighbor->skin);
+}
+
+bool PairPDBond::contact_pairs_stale()
+{
+  const int nall = atom->nlocal + atom->nghost;
+  if ((int) contact_xref.size() != 3 * nall) return true;
+  const double *x = atom->x[0];
+  const double limit = contact_slack() * contact_slack();
+  for (int k = 0; k < nall; k++) {
+    const double dx = x[3 * k] - contact_xref[3 * k], dy = x[3 * k + 1] - contact_xref[3 * k + 1],
+                 dz = x[3 * k + 2] - contact_xref[3 * k + 2];
+    if (dx * dx + dy * dy + dz * dz > limit) return true;
+  }
+  return false;
 }
 
 void PairPDBond::contact_loop(int kfrom, int kto, LoopOutput &out)
@@ -908,6 +933,10 @@ PDFRAC_NOINLINE int gather_chunk(const GatherInput &in, const Geometry &geometry
     else
       threshold = e.s0;
     ch.s0[m] = e.nofail ? pdfrac::BondChunk::kNever : threshold;
+    if (Law::tracks_node_s0) {
+      ch.s00[m] = e.s0;
+      ch.alpha[m] = e.alpha;
+    }
     if (!UNIFORM) vj[m] = in.vfrac[j];
     off[m] = o;
     m++;
@@ -916,13 +945,15 @@ PDFRAC_NOINLINE int gather_chunk(const GatherInput &in, const Geometry &geometry
 }
 
 // f_i += F, f_j -= F for the chunk's bonds (times the other node's volume unless the
-// volumes are in the coefficients); returns the sum for node i in fi
-template <int DIM, int UNIFORM>
+// volumes are in the coefficients); returns the sum for node i in fi. TRACK (peri/pmb
+// with alpha): each node's next s0 is the max of s00 - alpha s over both ends of its bonds
+template <int DIM, int UNIFORM, int TRACK>
 PDFRAC_NOINLINE void scatter_chunk(int m, const pdfrac::BondChunk &__restrict ch,
                                    const long *__restrict off, const double *__restrict vj,
-                                   double vi, double *__restrict f, double *__restrict fi)
+                                   double vi, double *__restrict f, double *__restrict fi,
+                                   double *__restrict s0next, double *__restrict s0next_i)
 {
-  double sx = 0.0, sy = 0.0, sz = 0.0;
+  double sx = 0.0, sy = 0.0, sz = 0.0, smax = TRACK ? *s0next_i : 0.0;
   for (int q = 0; q < m; q++) {
     double *__restrict const fj = f + off[q];
     const double wi = UNIFORM ? 1.0 : vj[q], wj = UNIFORM ? 1.0 : vi;
@@ -934,10 +965,18 @@ PDFRAC_NOINLINE void scatter_chunk(int m, const pdfrac::BondChunk &__restrict ch
       sz += ch.fz[q] * wi;
       fj[2] -= ch.fz[q] * wj;
     }
+    if (TRACK) {
+      const double cand =
+          PmbCriticalStretch::node_s0_candidate(ch.s00[q], ch.alpha[q], ch.stretch[q]);
+      const long j = off[q] / 3;
+      smax = MAX(smax, cand);
+      s0next[j] = MAX(s0next[j], cand);
+    }
   }
   fi[0] += sx;
   fi[1] += sy;
   fi[2] += sz;
+  if (TRACK) *s0next_i = smax;
 }
 }    // namespace
 
@@ -1016,13 +1055,14 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
       const int nb = Law::breaks_before_force ? pdfrac::chunk_critical_stretch(m8, ch)
                                               : pdfrac::chunk_pmb_stretch(m8, ch);
 
+      constexpr int kTrack = kTracksS0 ? 1 : 0;
       if (uniform)
-        scatter_chunk<DIM, 1>(m, ch, off, vj, vi, f, fi);
+        scatter_chunk<DIM, 1, kTrack>(m, ch, off, vj, vi, f, fi, s0next, &s0next_i);
       else
-        scatter_chunk<DIM, 0>(m, ch, off, vj, vi, f, fi);
+        scatter_chunk<DIM, 0, kTrack>(m, ch, off, vj, vi, f, fi, s0next, &s0next_i);
 
       // bookkeeping that only some laws and steps need
-      if (kTracksS0 || Law::uses_damage || EVFLAG || nb) {
+      if (Law::uses_damage || EVFLAG || nb) {
         for (int q = 0; q < m; q++) {
           const int b = b0 + q;
           const int j = (int) (off[q] / 3);
@@ -1032,11 +1072,6 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
           const bool gone = Law::breaks_before_force && over;    // carries no force
           const PairPDBond::BondCoef &e = geometry.get(grow, b, itype, j);
           const double vjq = uniform ? vi : vj[q];
-          if (kTracksS0) {
-            const double cand = PmbCriticalStretch::node_s0_candidate(e.s0, e.alpha, s);
-            s0next_i = MAX(s0next_i, cand);
-            s0next[j] = MAX(s0next[j], cand);
-          }
           if (Law::uses_damage && !gone) {
             intact_i += e.weight * vjq;
             intact[j] += e.weight * vi;
@@ -1151,6 +1186,7 @@ double PairPDBond::memory_usage()
   double bytes = (double) (nmax + nmax_stiffness + 2 * nmax_damage) * sizeof(double);
   bytes += (double) coefs.capacity() * sizeof(BondCoef);
   bytes += (double) contact_pairs.capacity() * sizeof(ContactPair);
+  bytes += (double) contact_xref.capacity() * sizeof(double);
   return bytes;
 }
 

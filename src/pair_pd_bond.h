@@ -121,7 +121,8 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   // all nodes have the same volume: it goes into the coefficients (uniform_v)
   bool uniform_volume;
   double uniform_v;
-  std::vector<ContactPair> contact_pairs;
+  std::vector<ContactPair> contact_pairs;    // closer than d + 2 slack: checked every step
+  std::vector<double> contact_xref;    // positions when the candidates were found
 
   void allocate();
   void mix(int i, int j);
@@ -139,6 +140,8 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   void bond_loop(int ifrom, int ito, LoopOutput &out);
   void contact_loop(int kfrom, int kto, LoopOutput &out);
   void find_contact_pairs();
+  bool contact_pairs_stale();
+  double contact_slack() const;
 
   template <class Law> void bond_loop_law(int ifrom, int ito, LoopOutput &out);
   template <class Law, class Geometry>

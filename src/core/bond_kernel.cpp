@@ -24,6 +24,7 @@ void BondChunk::clear()
     coef[q] = 0.0;
     s0[q] = kNever;
     fx[q] = fy[q] = fz[q] = stretch[q] = 0.0;
+    s00[q] = alpha[q] = 0.0;
   }
 }
 

@@ -24,6 +24,7 @@ struct BondChunk {
   alignas(64) double s0[kPad];                        // in: breaks when s > s0
   alignas(64) double fx[kPad], fy[kPad], fz[kPad];    // out: (x_j - x_i) coef s / r
   alignas(64) double stretch[kPad];                   // out: s = |x_j - x_i| / |xi| - 1
+  alignas(64) double s00[kPad], alpha[kPad];          // peri/pmb: next s0 = s00 - alpha s
   void clear();
   // n rounded up to whole vectors, the tail made harmless
   int padded(int n)
