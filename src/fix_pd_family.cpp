@@ -172,14 +172,6 @@ void FixPDFamily::init()
   if (!atom->peri_flag) error->all(FLERR, "Fix PD_FAMILY requires atom_style peri");
   if (atom->map_style == Atom::MAP_NONE)
     error->all(FLERR, "Fix PD_FAMILY requires an atom map, see atom_modify");
-  // partners are local indices until this fix's pre_exchange: a fix that moves, deletes or
-  // inserts atoms in its pre_exchange must come after it
-  for (auto f : PDFRAC_COMPAT::pre_exchange_fixes_before(modify, this))
-    error->all(FLERR,
-               "Fix {} (style {}) is defined before pair_style pd/bond: fixes that move, "
-               "insert or delete atoms when atoms migrate must be defined after the pair "
-               "style (its bond families are fix {})",
-               f->id, f->style, id);
   if (!built_flag)
     PDFRAC_COMPAT::request_neighbors(neighbor, this, instance_me,
                                      PDFRAC_COMPAT::REQ_FULL_OCCASIONAL, true);
@@ -214,12 +206,20 @@ void FixPDFamily::ensure_local()
   if (!local_mode) to_local();
 }
 
+// local indices are those of the last reneighbouring, whose IDs were kept: this works
+// after atoms moved in memory too (another fix migrating, sorting, inserting atoms)
 void FixPDFamily::to_tags()
 {
-  const tagint *tag = atom->tag;
+  const tagint *tag = index_tags.data();
   for (int i = 0; i < atom->nlocal; i++)
     for (int b = 0; b < nbond[i]; b++) partner[i][b] = tag[partner[i][b]];
   local_mode = false;
+}
+
+void FixPDFamily::keep_index_tags()
+{
+  const int nall = atom->nlocal + atom->nghost;
+  index_tags.assign(atom->tag, atom->tag + nall);
 }
 
 // the image of each partner closest to its node; an intact bond whose partner is not on
@@ -239,6 +239,7 @@ void FixPDFamily::to_local()
       partner[i][b] = j;
     }
   local_mode = true;
+  keep_index_tags();
   bigint lost_all = 0;
   MPI_Allreduce(&lost, &lost_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
   if (lost_all)
@@ -315,6 +316,7 @@ void FixPDFamily::build_families()
     nofail_direct[i][b] = 0;
   });
   local_mode = true;
+  keep_index_tags();
   bigint mine = 0;
   for (int i = 0; i < nlocal; i++) mine += nbond[i];
   MPI_Allreduce(&mine, &nbond_total, 1, MPI_LMP_BIGINT, MPI_SUM, world);
@@ -590,11 +592,8 @@ void FixPDFamily::set_arrays(int i)
 
 void FixPDFamily::copy_arrays(int i, int j, int)
 {
-  // local indices would point to the wrong atoms after atoms moved in memory
-  if (local_mode && nbond[i])
-    error->one(FLERR,
-               "Fix PD_FAMILY: atoms were moved in memory while bond partners were local "
-               "indices (an internal error, or a fix that moves atoms outside pre_exchange)");
+  // atoms move in memory (sorting, deletion, migration): IDs from now on
+  if (local_mode) to_tags();
   nbond[j] = nbond[i];
   nbroken[j] = nbroken[i];
   vfamily0[j] = vfamily0[i];
@@ -619,30 +618,13 @@ void FixPDFamily::copy_arrays(int i, int j, int)
 
 int FixPDFamily::pack_exchange(int i, double *buf)
 {
-  const tagint *tag = atom->tag;
-  int m = 0;
-  buf[m++] = nbond[i];
-  buf[m++] = nbroken[i];
-  buf[m++] = vfamily0[i];
-  for (int b = 0; b < nbond[i]; b++) {
-    buf[m++] = ubuf(local_mode ? tag[partner[i][b]] : partner[i][b]).d;
-    if (use_table)
-      buf[m++] = gindex[i][b];
-    else {
-      buf[m++] = r0_direct[i][b];
-      buf[m++] = weight_direct[i][b];
-      buf[m++] = nofail_direct[i][b];
-    }
-  }
-  return m;
+  if (local_mode) to_tags();
+  return pack_exchange_ids(i, buf);
 }
 
 int FixPDFamily::unpack_exchange(int i, double *buf)
 {
-  if (local_mode && nbond[i] >= 0 && atom->nlocal > 1 && maxbond > 0 && built_flag)
-    error->one(FLERR,
-               "Fix PD_FAMILY: atoms arrived while bond partners were local indices (an "
-               "internal error, or a fix that migrates atoms before PD_FAMILY's pre_exchange)");
+  if (local_mode) to_tags();
   int m = 0;
   nbond[i] = static_cast<int>(buf[m++]);
   nbroken[i] = static_cast<int>(buf[m++]);
@@ -656,6 +638,25 @@ int FixPDFamily::unpack_exchange(int i, double *buf)
       r0_direct[i][b] = buf[m++];
       weight_direct[i][b] = buf[m++];
       nofail_direct[i][b] = static_cast<unsigned char>(buf[m++]);
+    }
+  }
+  return m;
+}
+
+int FixPDFamily::pack_exchange_ids(int i, double *buf) const
+{
+  int m = 0;
+  buf[m++] = nbond[i];
+  buf[m++] = nbroken[i];
+  buf[m++] = vfamily0[i];
+  for (int b = 0; b < nbond[i]; b++) {
+    buf[m++] = ubuf(local_mode ? index_tags[partner[i][b]] : partner[i][b]).d;
+    if (use_table)
+      buf[m++] = gindex[i][b];
+    else {
+      buf[m++] = r0_direct[i][b];
+      buf[m++] = weight_direct[i][b];
+      buf[m++] = nofail_direct[i][b];
     }
   }
   return m;
@@ -698,8 +699,14 @@ void FixPDFamily::restart(char *buf)
 
 int FixPDFamily::pack_restart(int i, double *buf)
 {
+  // write_restart during a run: IDs on the fly, the rows stay as they are
+  if (local_mode) {
+    const int m = pack_exchange_ids(i, buf + 1) + 1;
+    buf[0] = m;
+    return m;
+  }
   // first value: the number of values for this atom, counting itself
-  const int m = pack_exchange(i, buf + 1) + 1;
+  const int m = pack_exchange_ids(i, buf + 1) + 1;
   buf[0] = m;
   return m;
 }

@@ -5,9 +5,9 @@
    no-fail flag). On grids a family holds few distinct geometries: they are kept in one
    global table and a bond stores a 2-byte index into it; node sets with more distinct
    geometries store them per bond. A broken bond is removed from its row (the node keeps
-   the count). During a run a bond's partner is its local index; from the last
-   reneighbouring of a run to the first of the next, and whenever nodes migrate, it is
-   the partner's atom ID: 6 bytes per bond in all with the table (4-byte IDs).
+   the count). A bond's partner is its local index from each reneighbouring until atoms
+   move in memory (exchange, sorting, another fix), and its atom ID otherwise: 6 bytes
+   per bond in all with the table and 4-byte IDs.
 ------------------------------------------------------------------------- */
 
 #ifdef FIX_CLASS
@@ -88,7 +88,7 @@ class FixPDFamily : public Fix {
   void ensure_local();
   tagint partner_tag(int i, int b) const
   {
-    return local_mode ? atom->tag[partner[i][b]] : partner[i][b];
+    return local_mode ? index_tags[partner[i][b]] : partner[i][b];
   }
 
   // geometry: table index per bond (table storage) or the values per bond (direct)
@@ -143,6 +143,7 @@ class FixPDFamily : public Fix {
   bigint nbond_total;
   bool use_table;
   std::vector<Geometry> table;
+  std::vector<tagint> index_tags;    // the ID behind each local index of the rows
   std::uint16_t **gindex;
   double **r0_direct, **weight_direct;
   unsigned char **nofail_direct;
@@ -159,6 +160,8 @@ class FixPDFamily : public Fix {
 
   void to_local();
   void to_tags();
+  void keep_index_tags();
+  int pack_exchange_ids(int i, double *buf) const;
   void compute_family_volumes();
   void apply_precracks_and_nofail();
   void set_exchange_size();

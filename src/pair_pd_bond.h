@@ -122,7 +122,7 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   bool uniform_volume;
   double uniform_v;
   std::vector<ContactPair> contact_pairs;    // closer than d + 2 slack: checked every step
-  std::vector<double> contact_xref;    // positions when the candidates were found
+  std::vector<double> contact_xref;          // positions when the candidates were found
 
   void allocate();
   void mix(int i, int j);

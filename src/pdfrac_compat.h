@@ -113,18 +113,6 @@ inline std::vector<LAMMPS_NS::Fix *> fixes_by_style(LAMMPS_NS::Modify *modify, c
   return found;
 }
 
-// fixes defined before `self` that act in pre_exchange (they move, insert or delete atoms)
-inline std::vector<LAMMPS_NS::Fix *> pre_exchange_fixes_before(LAMMPS_NS::Modify *modify,
-                                                               LAMMPS_NS::Fix *self)
-{
-  std::vector<LAMMPS_NS::Fix *> found;
-  for (int k = 0; k < modify->nfix; k++) {
-    if (modify->fix[k] == self) break;
-    if (modify->fmask[k] & LAMMPS_NS::FixConst::PRE_EXCHANGE) found.push_back(modify->fix[k]);
-  }
-  return found;
-}
-
 inline LAMMPS_NS::Fix *fix_by_id(LAMMPS_NS::Modify *modify, const char *id)
 {
 #if LAMMPS_VERSION_NUMBER < 20211214

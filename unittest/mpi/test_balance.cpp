@@ -193,13 +193,22 @@ Result run_balance_command(MPI_Comm comm, const std::string &comm_style, const s
   return r;
 }
 
-// 600 steps under the travelling load with fix balance every 50 steps, checked every 100
-Result run_fix_balance(MPI_Comm comm)
+// 600 steps under the travelling load with fix balance every 50 steps, checked every 100.
+// before_pair: fix balance defined before the pair style, so it migrates nodes before
+// fix PD_FAMILY's pre_exchange (as after read_restart, where PD_FAMILY comes last)
+Result run_fix_balance(MPI_Comm comm, bool before_pair = false)
 {
   Result r;
   LAMMPS *lmp = pdtest::open_lammps(comm);
-  pdtest::run(lmp, std::string(kPlate) + kMovingLoad +
-                       "fix lb all balance 50 1.0 shift x 10 1.02 weight var w\n");
+  const std::string balance = "fix lb all balance 50 1.0 shift x 10 1.02 weight var w\n";
+  std::string plate = kPlate;
+  if (before_pair) {
+    const std::string weight = "variable xc equal 0.015+0.03*step/600\n"
+                               "variable under atom abs(x-v_xc)<0.01\n"
+                               "variable w atom 1.0+4.0*v_under\n";
+    plate.insert(plate.find("pair_style pd/bond"), weight + balance);
+  }
+  pdtest::run(lmp, plate + kMovingLoad + (before_pair ? "" : balance));
   for (int k = 0; k < 6; k++) {
     const auto before = owners(lmp);
     const auto n0 = atoms_per_rank(lmp);
@@ -289,7 +298,9 @@ TEST(Balance, BalanceRcbTiledBetweenRunsMovesFamiliesAndKeepsTheCrack)
   balance_command_case("comm_style tiled", "balance 1.0 rcb", "rcb");
 }
 
-TEST(Balance, FixBalanceUnderATravellingLoadAgreesWithOneRank)
+namespace {
+
+void fix_balance_case(bool before_pair, const char *what)
 {
   int rank, size;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -299,13 +310,13 @@ TEST(Balance, FixBalanceUnderATravellingLoadAgreesWithOneRank)
   MPI_Comm solo = pdtest::rank0_alone();
   Result one;
   if (rank == 0) {
-    one = run_fix_balance(solo);
+    one = run_fix_balance(solo, before_pair);
     MPI_Comm_free(&solo);
   }
-  Result two = run_fix_balance(MPI_COMM_WORLD);
+  Result two = run_fix_balance(MPI_COMM_WORLD, before_pair);
   if (rank != 0) return;
 
-  print_moves(two, "fix balance");
+  print_moves(two, what);
   ASSERT_EQ(two.moved.size(), 6u);
   // the balanced cut follows the window: nodes change rank in every segment
   int segments_with_moves = 0;
@@ -317,5 +328,17 @@ TEST(Balance, FixBalanceUnderATravellingLoadAgreesWithOneRank)
   }
   EXPECT_EQ(segments_with_moves, 6);
   EXPECT_GT(moved_broken, 0) << "nodes moved mid-run must carry broken bonds";
-  compare(one, two, "fix balance");
+  compare(one, two, what);
+}
+}    // namespace
+
+TEST(Balance, FixBalanceUnderATravellingLoadAgreesWithOneRank)
+{
+  fix_balance_case(false, "fix balance");
+}
+
+// the same with fix balance migrating nodes before PD_FAMILY's pre_exchange each time
+TEST(Balance, FixBalanceDefinedBeforeThePairStyleAgreesWithOneRank)
+{
+  fix_balance_case(true, "fix balance before pair_style");
 }
