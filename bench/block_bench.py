@@ -10,21 +10,19 @@ Entry point: bench/run-block.sh (or /usr/bin/python3 bench/block_bench.py). See 
 Exit status: 0 = agreement within tolerance, 1 = disagreement or a failed run.
 """
 
-import argparse
 import datetime
 import math
 import os
-import platform
 import re
-import subprocess
 import sys
-import time
+
+sys.dont_write_bytecode = True    # no __pycache__ next to the imported module
 
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-REPO = os.path.dirname(HERE)
-DEFAULT_LMP = os.path.join(REPO, "build", "lammps", "lmp")
+sys.path.insert(0, HERE)
+import lmpbench as lb  # noqa: E402  (bench/lmpbench.py)
 
 # ---------------------------------------------------------------- the problem
 A_LAT = 0.0005                 # sc lattice constant (m); node volume a^3
@@ -58,17 +56,7 @@ STYLES = {
 
 def block_lines(n):
     """The n^3 simple cubic block of atom_style peri nodes shared by every input."""
-    return f"""units           si
-boundary        p p p
-atom_style      peri
-atom_modify     map array
-lattice         sc {A_LAT:.17g}
-region          box block 0 {n} 0 {n} 0 {n}
-create_box      1 box
-create_atoms    1 box
-set             group all density {DENSITY:.17g}
-set             group all volume {A_LAT ** 3:.17g}
-"""
+    return lb.sc_block_lines(n, A_LAT, DENSITY)
 
 
 def make_baseline_input(n):
@@ -99,11 +87,7 @@ thermo          0
 run             0
 
 # 2) smooth periodic non-uniform displacement + velocity fields (period = box length)
-variable        L equal lx
-variable        ux atom {DISP_AMP:.17g}*(sin(2*PI*y/v_L)+0.5*cos(2*PI*(x+z)/v_L))
-variable        uy atom {DISP_AMP:.17g}*(sin(2*PI*z/v_L)*cos(2*PI*x/v_L)+0.3*sin(4*PI*y/v_L))
-variable        uz atom {DISP_AMP:.17g}*(sin(2*PI*x/v_L)+0.4*cos(2*PI*(y-z)/v_L))
-variable        vx atom {VEL_AMP:.17g}*sin(2*PI*z/v_L)
+{lb.displacement_lines(DISP_AMP)}variable        vx atom {VEL_AMP:.17g}*sin(2*PI*z/v_L)
 variable        vy atom {VEL_AMP:.17g}*cos(2*PI*x/v_L)
 variable        vz atom {VEL_AMP:.17g}*sin(2*PI*(x+y)/v_L)
 displace_atoms  all move v_ux v_uy v_uz units box
@@ -122,47 +106,20 @@ write_dump      all custom {out_prefix}.f1 id fx fy fz modify sort id format flo
 
 
 # ---------------------------------------------------------------- log parsing
-NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
-
-
 def parse_log(text):
-    res = {}
-    loops = re.findall(rf"Loop time of ({NUM}) on (\d+) procs for (\d+) steps with (\d+) atoms",
-                       text)
-    if not loops:
-        raise RuntimeError("no 'Loop time of' line in the log")
-    t, procs, steps, atoms = loops[-1]
-    res.update(loop=float(t), procs=int(procs), steps=int(steps), atoms=int(atoms))
-    tail = text[text.rfind("Loop time of"):]
-    # timing breakdown of the last run: "Pair    | min | avg | max | %varavg | %total"
-    res["breakdown"] = {}
-    for name in ("Pair", "Neigh", "Comm", "Output", "Modify", "Other"):
-        m = re.search(rf"^{name}\s*\|(.*)$", tail, re.M)
-        if not m:
-            continue
-        cols = [c.strip() for c in m.group(1).split("|")]
-        if name == "Other":    # "Other | | avg | | | %total"
-            nums = [float(c) for c in cols if c]
-            res["breakdown"][name] = (nums[0], nums[-1])
-        else:
-            res["breakdown"][name] = (float(cols[1]), float(cols[4]))
-    mem = re.findall(rf"Per MPI rank memory allocation \(min/avg/max\) = ({NUM}) \| ({NUM}) \| "
-                     rf"({NUM}) Mbytes", text)
-    if not mem:
-        raise RuntimeError("no 'Per MPI rank memory allocation' line in the log")
-    res["mem_mb"] = [float(v) for v in mem[-1]]
-    res["mem_mb_all"] = [float(m[2]) for m in mem]
-    m = re.findall(r"Neighbor list builds = (\d+)", text)
-    res["neigh_builds"] = int(m[-1]) if m else None
+    """The last run segment of a block log (lmpbench.parse_log), in this script's terms:
+    breakdown {section: (avg s, %total)}, mem_mb (min, avg, max) of the timed run and the max
+    of every run (mem_mb_all), thermo: one list of rows per run, peri's directed bond count."""
+    log = lb.parse_log(text)
+    seg = lb.last_segment(text)
+    res = {k: seg[k] for k in ("loop", "procs", "steps", "atoms", "mpi_tasks", "threads",
+                               "cpu_use", "neigh_builds")}
+    res["breakdown"] = {k: (v[1], v[3]) for k, v in seg["breakdown"].items()}
+    res["mem_mb"] = list(seg["mem"])
+    res["mem_mb_all"] = [s["mem"][2] for s in log["segments"] if s["mem"]]
+    res["thermo"] = [s["thermo"] for s in log["segments"] if s["thermo"]]
     m = re.search(r"total # of bonds = (\d+)", text)
     res["peri_bonds_directed"] = int(m.group(1)) if m else None
-    # thermo blocks (header "Step PotEng ...", rows until "Loop time")
-    blocks = re.findall(r"^\s*Step (.*)\n((?:\s*\d+ .*\n)+?)Loop time", text, re.M)
-    res["thermo"] = []
-    for head, rows in blocks:
-        keys = head.split()
-        rows = [r.split() for r in rows.strip().splitlines()]
-        res["thermo"].append([dict(zip(["Step"] + keys, map(float, r))) for r in rows])
     return res
 
 
@@ -183,63 +140,53 @@ def force_diff(f_pd, f_pmb):
 
 
 # ---------------------------------------------------------------- running
-def find_lmp():
-    lmp = os.environ.get("LMP", DEFAULT_LMP)
-    for _ in range(24):    # the build may be replaced under us: wait up to 2 minutes
-        if os.path.isfile(lmp) and os.access(lmp, os.X_OK):
-            return lmp
-        print(f"waiting for {lmp} ...", flush=True)
-        time.sleep(5)
-    sys.exit(f"ERROR: LAMMPS executable {lmp} not found (set LMP=/path/to/lmp)")
+def variants(threads):
+    """(key, input style, OpenMP threads or None, label) of the runs of one repeat"""
+    v = [("pmb", "pmb", None, STYLES["pmb"]["label"]), ("pd", "pd", None, STYLES["pd"]["label"])]
+    if threads:
+        v += [("omp1", "pd", 1, "pd/bond/omp, 1 thread"),
+              (f"omp{threads}", "pd", threads, f"pd/bond/omp, {threads} threads")]
+    return v
 
 
-def run_lammps(lmp, style, n, nsteps, workdir, tag):
-    prefix = os.path.join(workdir, f"{style}-{tag}")
+def run_lammps(lmp, style, n, nsteps, workdir, tag, key=None, threads=None):
+    """One LAMMPS process; threads: with -sf omp -pk omp THREADS (pd/bond/omp, nve/omp) and
+    OMP_NUM_THREADS=THREADS, else OMP_NUM_THREADS=1."""
+    prefix = os.path.join(workdir, f"{key or style}-{tag}")
     with open(prefix + ".in", "w") as fh:
         fh.write(make_baseline_input(n) if style == "zero" else
                  make_input(style, n, nsteps, prefix))
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    t0 = time.time()
-    p = subprocess.run([lmp, "-nocite", "-in", prefix + ".in", "-log", prefix + ".log",
-                        "-screen", "none"], env=env, cwd=workdir,
-                       stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    wall = time.time() - t0
-    text = open(prefix + ".log").read() if os.path.exists(prefix + ".log") else ""
-    if p.returncode != 0 or "ERROR" in text:
-        err = [l for l in (text + p.stdout).splitlines() if "ERROR" in l]
-        raise RuntimeError(f"{style} run {tag} failed (exit {p.returncode}): "
-                           f"{err[:3] or p.stdout[-500:]}; see {prefix}.log")
+    cmd = [lmp, "-nocite", "-in", prefix + ".in", "-log", prefix + ".log", "-screen", "none"]
+    if threads:
+        cmd += ["-sf", "omp", "-pk", "omp", str(threads)]
+    text, wall = lb.run_lmp(cmd, workdir, prefix + ".log", f"{key or style} run {tag}",
+                            threads=threads or 1)
     res = parse_log(text)
     res["wall"] = wall
     res["prefix"] = prefix
     return res
 
 
-def cpu_model():
-    try:
-        out = subprocess.run(["lscpu"], stdout=subprocess.PIPE, text=True).stdout
-        m = re.search(r"Model name:\s*(.*)", out)
-        return m.group(1).strip() if m else platform.processor()
-    except OSError:
-        return platform.processor()
-
-
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("-n", "--steps", type=int, default=int(os.environ.get("STEPS", 200)),
-                    help="NVE steps of the timed run (default 200, env STEPS)")
-    ap.add_argument("-r", "--repeat", type=int, default=int(os.environ.get("REPEAT", 3)),
-                    help="runs per style, interleaved; timings use the fastest (default 3)")
+    ap = lb.arg_parser(__doc__.split("\n")[0],
+                       steps=(200, "NVE steps of the timed run (default 200, env STEPS)"),
+                       repeat=(3, "runs per style, interleaved; timings use the fastest "
+                                  "(default 3)"))
     ap.add_argument("--cells", type=int, default=16, help="block edge in lattice cells (16)")
     ap.add_argument("--tol", type=float, default=1e-8, help="force agreement tolerance")
+    ap.add_argument("--threads", type=int, default=0, metavar="N",
+                    help="also run pd/bond/omp (-sf omp -pk omp T, OMP_NUM_THREADS=T) with "
+                         "T = 1 and T = N threads, interleaved with the other runs (default: off)")
     ap.add_argument("--out", default=os.path.join(HERE, "out"), help="output directory")
     ap.add_argument("--keep", action="store_true",
                     help="keep the force dumps also when the check passes")
     args = ap.parse_args()
     if args.steps < 1 or args.repeat < 1 or args.cells < 7:
         sys.exit("ERROR: need --steps >= 1, --repeat >= 1, --cells >= 7 (box > 2 delta)")
+    if args.threads and args.threads < 2:
+        sys.exit("ERROR: --threads N needs N >= 2 (1 thread is always run with it)")
 
-    lmp = find_lmp()
+    lmp = lb.find_lmp()
     stamp = datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
     os.makedirs(args.out, exist_ok=True)
     workdir = os.path.join(args.out, f"block-{stamp}")
@@ -248,24 +195,31 @@ def main():
     natoms = n ** 3
     bonds = PARTNERS * natoms // 2      # physical bonds, each counted once
     load0 = os.getloadavg()
+    var = variants(args.threads)
+    label = {v[0]: v[3] for v in var}
+    keys = [v[0] for v in var]
+    omp = keys[2:]                      # the pd/bond/omp runs (empty without --threads)
+    wl = max(19, *(len(l) for l in label.values()))
 
-    runs = {"pmb": [], "pd": []}
+    runs = {k: [] for k in keys}
     failures = []
-    lines = []
-
-    def say(s=""):
-        print(s, flush=True)
-        lines.append(s)
+    say = lb.Report()
 
     say(f"PDFRAC block benchmark {stamp}")
     say(f"lmp: {lmp}")
-    say(f"machine: {os.cpu_count()} cores, lscpu model name '{cpu_model()}', "
+    say(f"machine: {os.cpu_count()} cores, lscpu model name '{lb.cpu_model()}', "
         f"load average before {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}")
     say(f"problem: periodic {n}^3 sc block, a = {A_LAT} m, delta = 3.0015 a = {DELTA:.8g} m, "
         f"{natoms} nodes, {PARTNERS} partners/node, {bonds} bonds (each counted once)")
     say(f"         c = {C_MICRO:g}, s00 = {S00:g}, alpha = 0, density {DENSITY:g}, "
         f"V = a^3, dt = {DT:g} s, skin = {SKIN:g} m, {args.steps} NVE steps, "
         f"{args.repeat} runs per style, 1 MPI rank")
+    if args.threads:
+        say(f"         threads: pd/bond/omp runs with -sf omp -pk omp T, OMP_NUM_THREADS=T, "
+            f"T = 1 and {args.threads}, interleaved with the others "
+            f"(the other runs: OMP_NUM_THREADS=1)")
+        if args.threads > (os.cpu_count() or 1):
+            say(f"WARNING: {args.threads} threads on {os.cpu_count()} cores (oversubscribed)")
     if load0[0] > 1.0:
         say(f"WARNING: load average {load0[0]:.2f} on {os.cpu_count()} cores before the runs: "
             f"other processes compete, timings will be slow and noisy")
@@ -273,26 +227,33 @@ def main():
 
     try:
         for k in range(args.repeat):
-            for style in ("pmb", "pd"):
-                r = run_lammps(lmp, style, n, args.steps, workdir, str(k))
-                runs[style].append(r)
-                say(f"run {k} {STYLES[style]['label']:<19s}: loop {r['loop']:.4f} s "
+            for key, style, threads, _ in var:
+                r = run_lammps(lmp, style, n, args.steps, workdir, str(k), key, threads)
+                runs[key].append(r)
+                say(f"run {k} {label[key]:<{wl}s}: loop {r['loop']:.4f} s "
                     f"({1e3 * r['loop'] / r['steps']:.3f} ms/step), Pair "
                     f"{r['breakdown']['Pair'][0]:.4f} s ({r['breakdown']['Pair'][1]:.1f} %), "
-                    f"wall {r['wall']:.1f} s")
+                    f"wall {r['wall']:.1f} s"
+                    + (f", {r['cpu_use']:.0f} % CPU use" if threads and r["cpu_use"] else ""))
         base = run_lammps(lmp, "zero", n, 0, workdir, "base")
     except RuntimeError as e:
         say(f"ERROR: {e}")
+        say.data.update(ok=False, run_failed=str(e))
+        say.write(os.path.join(args.out, f"block-{stamp}.txt"))
         return 1
     load1 = os.getloadavg()
     say()
 
-    # ------------------------------------------------------------ sanity of both runs
-    for style in ("pmb", "pd"):
+    # ------------------------------------------------------------ sanity of all runs
+    for style in keys:
+        want = dict((v[0], v[2]) for v in var)[style] or 1     # "procs" = MPI tasks x threads
         for r in runs[style]:
-            if r["atoms"] != natoms or r["steps"] != args.steps or r["procs"] != 1:
+            if r["atoms"] != natoms or r["steps"] != args.steps or r["procs"] != want:
                 failures.append(f"{style}: loop reports {r['atoms']} atoms, {r['steps']} steps, "
                                 f"{r['procs']} procs")
+            if style in omp and (r["threads"], r["mpi_tasks"]) != (want, 1):
+                failures.append(f"{style}: LAMMPS reports {r['mpi_tasks']} MPI tasks x "
+                                f"{r['threads']} OpenMP threads, expected 1 x {want}")
             last = r["thermo"][-1][-1]
             # pd/damage/atom is 1 - intact/initial family volume: round-off ~1e-16 only
             if not abs(last["c_dmax"]) < 1e-12:
@@ -302,10 +263,12 @@ def main():
     pb = runs["pmb"][0]["peri_bonds_directed"]
     if pb != 2 * bonds:
         failures.append(f"peri/pmb built {pb} directed bonds, expected {2 * bonds}")
+    for style in ["pd"] + omp:
+        last = runs[style][0]["thermo"][-1][-1]
+        if last["f_PD_FAMILY[1]"] != bonds or last["f_PD_FAMILY[2]"] != 0:
+            failures.append(f"{label[style]} reports {last['f_PD_FAMILY[1]']:.0f} bonds, "
+                            f"{last['f_PD_FAMILY[2]']:.0f} broken; expected {bonds}, 0")
     pd_last = runs["pd"][0]["thermo"][-1][-1]
-    if pd_last["f_PD_FAMILY[1]"] != bonds or pd_last["f_PD_FAMILY[2]"] != 0:
-        failures.append(f"pd/bond reports {pd_last['f_PD_FAMILY[1]']:.0f} bonds, "
-                        f"{pd_last['f_PD_FAMILY[2]']:.0f} broken; expected {bonds}, 0")
     say(f"bonds: peri/pmb {pb} directed (= {pb / 2:.0f} physical), pd/bond "
         f"{pd_last['f_PD_FAMILY[1]']:.0f} stored once; broken: pd/bond "
         f"{pd_last['f_PD_FAMILY[2]']:.0f}, max damage pmb {runs['pmb'][0]['thermo'][-1][-1]['c_dmax']:g} "
@@ -313,44 +276,63 @@ def main():
 
     # ------------------------------------------------------------ force agreement
     worst = 0.0
+    worst_omp = {s: [0.0, 0.0] for s in omp}      # vs pd/bond, vs peri/pmb
     for k in range(args.repeat):
-        for which, label in (("f0", "after the deformation (step 0)"),
-                             ("f1", f"at the end (step {args.steps})")):
+        for which, what in (("f0", "after the deformation (step 0)"),
+                            ("f1", f"at the end (step {args.steps})")):
             f_pmb = read_forces(runs["pmb"][k]["prefix"] + "." + which, natoms)
             f_pd = read_forces(runs["pd"][k]["prefix"] + "." + which, natoms)
             d, fmax = force_diff(f_pd, f_pmb)
             worst = max(worst, d)
             if k == 0:
-                say(f"force agreement {label}: max|f_pd - f_pmb| / max|f_pmb| = {d:.3e} "
+                say(f"force agreement {what}: max|f_pd - f_pmb| / max|f_pmb| = {d:.3e} "
                     f"(max|f_pmb| = {fmax:.6g} N/m^3)")
             if not (d <= args.tol):
                 failures.append(f"run {k} {which}: force difference {d:.3e} > {args.tol:g}")
             if not fmax > 0.0:
                 failures.append(f"run {k} {which}: peri/pmb forces are all zero")
-    # energies: same bond energy in both styles
-    for idx, label in ((0, "step 0"), (-1, f"step {args.steps}")):
-        e = {s: runs[s][0]["thermo"][-1][idx] for s in ("pmb", "pd")}
+            for s in omp:
+                f_omp = read_forces(runs[s][k]["prefix"] + "." + which, natoms)
+                d_pd, _ = force_diff(f_omp, f_pd)
+                d_pmb, _ = force_diff(f_omp, f_pmb)
+                worst_omp[s] = [max(worst_omp[s][0], d_pd), max(worst_omp[s][1], d_pmb)]
+                if k == 0:
+                    say(f"  {label[s]}: max|f - f_pd| / max|f_pd| = {d_pd:.3e}, "
+                        f"max|f - f_pmb| / max|f_pmb| = {d_pmb:.3e}")
+                for d_, ref in ((d_pd, "pd/bond"), (d_pmb, "peri/pmb")):
+                    if not (d_ <= args.tol):
+                        failures.append(f"run {k} {which}: {label[s]} forces differ from "
+                                        f"{ref}'s by {d_:.3e} > {args.tol:g}")
+    # energies: same bond energy in all styles
+    for idx, what in ((0, "step 0"), (-1, f"step {args.steps}")):
+        e = {s: runs[s][0]["thermo"][-1][idx] for s in keys}
         for key in ("PotEng", "KinEng", "Press"):
             ref = e["pmb"][key]
-            rel = abs(e["pd"][key] - ref) / abs(ref) if ref != 0.0 else abs(e["pd"][key])
-            say(f"  {label} {key}: peri/pmb {ref:.12g}, pd/bond {e['pd'][key]:.12g}, "
-                f"rel. diff {rel:.2e}")
-            if not (rel <= 1e-6):
-                failures.append(f"{label} {key} differs by {rel:.2e}")
+            for s in ["pd"] + omp:
+                rel = abs(e[s][key] - ref) / abs(ref) if ref != 0.0 else abs(e[s][key])
+                if s == "pd":
+                    say(f"  {what} {key}: peri/pmb {ref:.12g}, pd/bond {e['pd'][key]:.12g}, "
+                        f"rel. diff {rel:.2e}")
+                if not (rel <= 1e-6):
+                    failures.append(f"{what} {key} differs by {rel:.2e}"
+                                    + (f" ({label[s]})" if s != "pd" else ""))
     say(f"worst force difference over all {args.repeat} run pairs: {worst:.3e} "
         f"(tolerance {args.tol:g})")
+    for s in omp:
+        say(f"worst force difference of {label[s]} over all {args.repeat} runs: "
+            f"{worst_omp[s][0]:.3e} vs pd/bond, {worst_omp[s][1]:.3e} vs peri/pmb")
     say()
 
     # ------------------------------------------------------------ speed
     best = {s: min(runs[s], key=lambda r: r["loop"]) for s in runs}
     say(f"timing (fastest of {args.repeat}; bond updates = {bonds} physical bonds x steps, "
         f"each bond counted once although peri/pmb visits it twice):")
-    for s in ("pmb", "pd"):
+    for s in keys:
         r = best[s]
         per = r["loop"] / r["steps"]
         bd = r["breakdown"]
         parts = ", ".join(f"{k} {v[0]:.4f} s {v[1]:.1f}%" for k, v in bd.items())
-        say(f"  {STYLES[s]['label']:<19s}: {1e3 * per:8.3f} ms/step, "
+        say(f"  {label[s]:<{wl}s}: {1e3 * per:8.3f} ms/step, "
             f"{bonds / per / 1e6:8.2f} M bond updates/s, "
             f"Pair {1e3 * bd['Pair'][0] / r['steps']:.3f} ms/step; all runs "
             + ", ".join("%.3f" % x["loop"] for x in runs[s]) + " s")
@@ -360,6 +342,37 @@ def main():
     med = {s: float(np.median([r["loop"] for r in runs[s]])) for s in runs}
     say(f"speed ratio pd/bond vs peri/pmb (loop time pmb / pd): {ratio:.2f}x "
         f"(median of runs {med['pmb'] / med['pd']:.2f}x; Pair time only {ratio_pair:.2f}x)")
+    ms = {s: 1e3 * best[s]["loop"] / args.steps for s in keys}
+    pair_ms = {s: 1e3 * best[s]["breakdown"]["Pair"][0] / args.steps for s in keys}
+    say.data.update(steps=args.steps, repeat=args.repeat, nodes=natoms, bonds=bonds,
+                    labels=label, order=keys, ms_per_step=ms, pair_ms_per_step=pair_ms,
+                    bond_updates_per_s={s: bonds / (ms[s] * 1e-3) for s in keys},
+                    ratio=ratio, ratio_median=med["pmb"] / med["pd"], ratio_pair=ratio_pair,
+                    force_diff=worst, threads=args.threads or None)
+    if omp:
+        o1, oN = omp
+        T = args.threads
+        sp = best[o1]["loop"] / best[oN]["loop"]
+        sp_pair = best[o1]["breakdown"]["Pair"][0] / best[oN]["breakdown"]["Pair"][0]
+        sp_med = float(np.median([a["loop"] / b["loop"] for a, b in zip(runs[o1], runs[oN])]))
+        ov = best[o1]["loop"] / best["pd"]["loop"]
+        ov_pair = best[o1]["breakdown"]["Pair"][0] / best["pd"]["breakdown"]["Pair"][0]
+        ov_med = float(np.median([a["loop"] / b["loop"] for a, b in zip(runs[o1], runs["pd"])]))
+        say(f"threads (pd/bond/omp; fastest of {args.repeat}; CPU use of those runs "
+            + ", ".join(f"{label[s]} {best[s]['cpu_use']:.0f} %" for s in omp) + "):")
+        target = f"; target >= 1.8x for 2 threads: {'met' if sp >= 1.8 else 'NOT met'}"
+        say(f"  speed-up {T} threads vs 1 thread: loop {sp:.2f}x (median of the run pairs "
+            f"{sp_med:.2f}x), Pair only {sp_pair:.2f}x" + (target if T == 2 else ""))
+        say(f"  thread efficiency (speed-up / {T}): loop {100 * sp / T:.1f} %, Pair only "
+            f"{100 * sp_pair / T:.1f} %")
+        say(f"  pd/bond/omp with 1 thread vs pd/bond: loop {ov:.3f}x ({100 * (ov - 1):+.1f} %; "
+            f"median of the run pairs {100 * (ov_med - 1):+.1f} %), Pair only "
+            f"{100 * (ov_pair - 1):+.1f} % (overhead of the threaded style)")
+        say.data.update(thread_speedup=sp, thread_speedup_pair=sp_pair,
+                        thread_speedup_median=sp_med, thread_efficiency=sp / T,
+                        thread_efficiency_pair=sp_pair / T, omp1_overhead=ov - 1,
+                        omp1_overhead_pair=ov_pair - 1, omp1_overhead_median=ov_med - 1,
+                        force_diff_omp=worst_omp)
     say(f"load average after {load1[0]:.2f} {load1[1]:.2f} {load1[2]:.2f} (2 cores are shared: "
         f"timings are noisy)")
     say()
@@ -368,28 +381,28 @@ def main():
     say("memory (LAMMPS 'Per MPI rank memory allocation', the timed run; estimate from the "
         "styles' memory_usage(), per-atom arrays sized for local + ghost atoms):")
     mem = {s: best[s]["mem_mb"][2] for s in runs}
-    for s in ("pmb", "pd"):
-        say(f"  {STYLES[s]['label']:<19s}: {mem[s]:.4g} Mbytes = "
+    for s in keys:
+        say(f"  {label[s]:<{wl}s}: {mem[s]:.4g} Mbytes = "
             f"{mem[s] * 2 ** 20 / bonds:.1f} bytes per bond (total / {bonds} bonds); "
             f"per run: {', '.join(f'{m:.4g}' for m in best[s]['mem_mb_all'])} MB")
     mb0 = base["mem_mb"][2]
     say(f"  baseline (same atoms, ghosts, half neighbour list; pair_style zero, no bonds): "
         f"{mb0:.4g} Mbytes")
-    for s in ("pmb", "pd"):
-        say(f"  {STYLES[s]['label']:<19s}: above baseline {mem[s] - mb0:.4g} Mbytes = "
+    for s in keys:
+        say(f"  {label[s]:<{wl}s}: above baseline {mem[s] - mb0:.4g} Mbytes = "
             f"{(mem[s] - mb0) * 2 ** 20 / bonds:.1f} bytes per bond")
     say(f"  difference pd - pmb: {(mem['pd'] - mem['pmb']) * 2 ** 20 / bonds:+.1f} bytes per bond")
     say()
+    say.data.update(mem_mb=mem, mem_baseline_mb=mb0,
+                    bytes_per_bond={s: mem[s] * 2 ** 20 / bonds for s in keys},
+                    bytes_per_bond_above_baseline={s: (mem[s] - mb0) * 2 ** 20 / bonds
+                                                   for s in keys},
+                    machine=f"{os.cpu_count()} cores, lscpu model name '{lb.cpu_model()}'",
+                    load_before=list(load0), load_after=list(load1))
 
-    if failures:
-        say("FAILED:")
-        for f in failures:
-            say(f"  - {f}")
-    else:
-        say("OK: forces agree within tolerance, nothing broke")
+    say.verdict(failures, "OK: forces agree within tolerance, nothing broke")
     res_path = os.path.join(args.out, f"block-{stamp}.txt")
-    with open(res_path, "w") as fh:
-        fh.write("\n".join(lines) + "\n")
+    say.write(res_path)
     if not failures and not args.keep:
         for f in os.listdir(workdir):
             if f.endswith((".f0", ".f1")):

@@ -18,18 +18,22 @@ import csv
 import datetime
 import math
 import os
-import platform
 import re
 import subprocess
 import sys
 import time
 
+sys.dont_write_bytecode = True    # no __pycache__ next to the imported module
+
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 BENCH = os.path.dirname(HERE)
-REPO = os.path.dirname(BENCH)
-DEFAULT_LMP = os.path.join(REPO, "build", "lammps", "lmp")
+sys.path.insert(0, BENCH)
+import lmpbench as lb  # noqa: E402  (bench/lmpbench.py)
+
+REPO = lb.REPO
+DEFAULT_LMP = lb.DEFAULT_LMP
 DEFAULT_OUT = os.path.join(BENCH, "out", "growth")
 
 # ---------------------------------------------------------------- the problem
@@ -56,8 +60,6 @@ FIELDS = ["nodes", "m", "steps", "np", "status", "n_edge", "requested_nodes", "d
 KEY = ("nodes", "m", "steps", "np")
 
 TIME_BIN = "/usr/bin/time"
-
-NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 
 
 # ---------------------------------------------------------------- geometry and estimates
@@ -148,17 +150,7 @@ def make_input(n, m, steps, mark="timed.mark"):
     L = n * A_LAT
     amp = STRAIN_AMP * L / (2.0 * math.pi)
     return f"""# PDFRAC growth benchmark: periodic {n}^3 sc block, pd/bond model 3d, m = {m:g}
-units           si
-boundary        p p p
-atom_style      peri
-atom_modify     map array
-lattice         sc {A_LAT:.17g}
-region          box block 0 {n} 0 {n} 0 {n}
-create_box      1 box
-create_atoms    1 box
-set             group all density {DENSITY:.17g}
-set             group all volume {A_LAT ** 3:.17g}
-pair_style      pd/bond model 3d contact none
+{lb.sc_block_lines(n, A_LAT, DENSITY)}pair_style      pd/bond model 3d contact none
 pair_coeff      * * raw {C_MICRO:.17g} {delta:.17g} {S0:.17g}
 neighbor        {SKIN_CELLS * A_LAT:.17g} bin
 neigh_modify    every 1 delay 0 check yes
@@ -170,11 +162,7 @@ run             0
 timestep        $({DT_FACTOR}*f_PD_FAMILY[3])
 
 # 2) small smooth periodic displacement (max strain ~ {STRAIN_AMP:g} x 2), so forces are non-zero
-variable        L equal lx
-variable        ux atom {amp:.17g}*(sin(2*PI*y/v_L)+0.5*cos(2*PI*(x+z)/v_L))
-variable        uy atom {amp:.17g}*(sin(2*PI*z/v_L)*cos(2*PI*x/v_L)+0.3*sin(4*PI*y/v_L))
-variable        uz atom {amp:.17g}*(sin(2*PI*x/v_L)+0.4*cos(2*PI*(y-z)/v_L))
-displace_atoms  all move v_ux v_uy v_uz units box
+{lb.displacement_lines(amp)}displace_atoms  all move v_ux v_uy v_uz units box
 thermo_style    custom step pe ke f_PD_FAMILY[1] f_PD_FAMILY[2] f_PD_FAMILY[3]
 thermo_modify   format float %.17g
 
@@ -186,28 +174,16 @@ run             {steps}
 
 
 def parse_log(text):
-    res = {}
-    loops = re.findall(rf"Loop time of ({NUM}) on (\d+) procs for (\d+) steps with (\d+) atoms",
-                       text)
-    if not loops:
-        raise RuntimeError("no 'Loop time of' line in the log")
-    t, procs, steps, atoms = loops[-1]
-    res.update(loop=float(t), procs=int(procs), steps=int(steps), atoms=int(atoms))
-    tail = text[text.rfind("Loop time of"):]
-    m = re.search(r"^Pair\s*\|(.*)$", tail, re.M)
-    res["pair_frac"] = float(m.group(1).split("|")[4]) / 100.0 if m else float("nan")
-    mem = re.findall(rf"Per MPI rank memory allocation \(min/avg/max\) = ({NUM}) \| ({NUM}) \| "
-                     rf"({NUM}) Mbytes", text)
-    if not mem:
-        raise RuntimeError("no 'Per MPI rank memory allocation' line in the log")
-    res["mem_avg_mb"], res["mem_max_mb"] = float(mem[-1][1]), float(mem[-1][2])
-    m = re.findall(r"Neighbor list builds = (\d+)", text)
-    res["neigh_builds"] = int(m[-1]) if m else -1
-    blocks = re.findall(r"^\s*Step (.*)\n((?:\s*\d+ .*\n)+?)Loop time", text, re.M)
-    if not blocks:
+    """The timed run (the last run segment, lmpbench.parse_log) of a growth log."""
+    seg = lb.last_segment(text)
+    res = {k: seg[k] for k in ("loop", "procs", "steps", "atoms")}
+    pair = seg["breakdown"].get("Pair")
+    res["pair_frac"] = pair[3] / 100.0 if pair else float("nan")
+    res["mem_avg_mb"], res["mem_max_mb"] = seg["mem"][1], seg["mem"][2]
+    res["neigh_builds"] = seg["neigh_builds"] if seg["neigh_builds"] is not None else -1
+    rows = seg["thermo"]
+    if not rows:
         raise RuntimeError("no thermo output of the timed run in the log")
-    keys = ["Step"] + blocks[-1][0].split()
-    rows = [dict(zip(keys, map(float, r.split()))) for r in blocks[-1][1].strip().splitlines()]
     res["thermo"] = rows
     last = rows[-1]
     if "f_PD_FAMILY[1]" not in last:
@@ -219,24 +195,14 @@ def parse_log(text):
 
 
 # ---------------------------------------------------------------- running
-def find_lmp():
-    lmp = os.environ.get("LMP", DEFAULT_LMP)
-    for _ in range(24):    # the lead may be relinking it: wait up to 2 minutes
-        if os.path.isfile(lmp) and os.access(lmp, os.X_OK):
-            return lmp
-        print(f"waiting for {lmp} ...", flush=True)
-        time.sleep(5)
-    sys.exit(f"ERROR: LAMMPS executable {lmp} not found (set LMP=/path/to/lmp)")
-
-
 def run_one(args, nodes_req, n, m, steps, rundir):
     """One LAMMPS process; returns a CSV row (status ok / failed). If the executable cannot
     start because the lead is relinking it (missing or truncated shared library), wait and
     try again, up to 2 minutes."""
-    for attempt in range(25):
+    for attempt in range(lb.RETRIES + 1):
         row = run_attempt(args, nodes_req, n, m, steps, rundir)
         out = row.get("_output", "")
-        if not (row["status"] == "failed" and "error while loading shared libraries" in out):
+        if not (row["status"] == "failed" and lb.RELINK in out):
             break
         print("\n    the LAMMPS executable cannot start (being relinked?); retrying in 5 s ...",
               end=" ", flush=True)
@@ -257,7 +223,7 @@ def run_attempt(args, nodes_req, n, m, steps, rundir):
     log = prefix + ".log"
     if os.path.exists(log):
         os.remove(log)
-    lmp = find_lmp()
+    lmp = lb.find_lmp()
     cmd = [lmp, "-nocite", "-in", prefix + ".in", "-log", log, "-screen", "none"]
     if args.np > 1:
         cmd = args.mpirun.split() + ["-np", str(args.np)] + cmd
@@ -270,8 +236,7 @@ def run_attempt(args, nodes_req, n, m, steps, rundir):
     use_time = os.access(TIME_BIN, os.X_OK)
     if use_time:
         cmd = [TIME_BIN, "-v", "-o", timefile] + cmd
-    env = dict(os.environ, OMP_NUM_THREADS="1", OMPI_ALLOW_RUN_AS_ROOT="1",
-               OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    env = lb.lmp_env()
     bonds_exp = nodes * partners_per_node(m) // 2
     row = dict(nodes=nodes, m=f"{m:g}", steps=steps, np=args.np, n_edge=n,
                requested_nodes=nodes_req, delta=f"{(m + DELTA_OFF) * A_LAT:.10g}",
@@ -333,7 +298,7 @@ def run_attempt(args, nodes_req, n, m, steps, rundir):
                          f"--guard-bytes-per-bond)")
         return row
     if p.returncode != 0 or re.search(r"^ERROR", text + "\n" + outtext, re.M):
-        err = [l.strip() for l in (text + "\n" + outtext).splitlines() if "ERROR" in l]
+        err = lb.error_lines(text + "\n" + outtext)
         row.update(status="failed",
                    error=(err[0] if err else f"exit status {p.returncode}, no ERROR line; "
                           f"last output: {outtext.strip()[-200:]!r}"))
@@ -475,15 +440,6 @@ def make_plot(rows, path, np_ranks, fit_t, fit_m):
     plt.close(fig)
 
 
-def cpu_model():
-    try:
-        out = subprocess.run(["lscpu"], stdout=subprocess.PIPE, text=True).stdout
-        m = re.search(r"Model name:\s*(.*)", out)
-        return m.group(1).strip() if m else platform.processor()
-    except OSError:
-        return platform.processor()
-
-
 def parse_list(s, conv):
     try:
         return [conv(v) for v in s.replace(" ", "").split(",") if v]
@@ -572,7 +528,7 @@ def main():
     except (OSError, KeyError, ValueError):
         pass
     print("PDFRAC growth benchmark " + datetime.datetime.now().strftime("%Y-%m-%d %H:%M:%S"))
-    print(f"machine: {os.cpu_count()} cores, '{cpu_model()}', load average "
+    print(f"machine: {os.cpu_count()} cores, '{lb.cpu_model()}', load average "
           f"{load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}"
           + (f", MemAvailable {mem_avail / 2**30:.1f} GB" if mem_avail else ""))
     print(f"problem: periodic n^3 sc block, a = {A_LAT} m, pair_style pd/bond model 3d "

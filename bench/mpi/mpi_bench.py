@@ -18,7 +18,6 @@ Entry point: bench/mpi/run.sh. See bench/mpi/README.md.
 Exit status: 0 = all checks hold, 1 = a check failed, 2 = a LAMMPS run failed.
 """
 
-import argparse
 import datetime
 import os
 import sys
@@ -29,11 +28,10 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.join(os.path.dirname(HERE), "scene"))
-import lmpbench as lb  # noqa: E402
+sys.path.insert(0, os.path.dirname(HERE))
+import lmpbench as lb  # noqa: E402  (bench/lmpbench.py)
 
-EXAMPLE = os.path.join(lb.REPO, "examples", "crack-branching")
-INPUT = os.path.join(EXAMPLE, "in.crack-branching")
+EXAMPLE, INPUT = lb.example_input("crack-branching")
 OWN_DUMP = "damage.final.crack-branching"     # written by the example (id x y c_dmg, %.6g)
 FULL_DUMP = "damage.full"                     # written by the wrapper (%.17g)
 BROKEN_COLS = ("c_bonds[2]", "f_PD_FAMILY[2]", "v_broken")
@@ -87,9 +85,9 @@ def fmt_int(v):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("-r", "--repeat", type=int, default=int(os.environ.get("REPEAT", 2)),
-                    help="runs per rank count, interleaved; the fastest counts (default 2)")
+    ap = lb.arg_parser(__doc__.split("\n\n")[0],
+                       repeat=(2, "runs per rank count, interleaved; the fastest counts "
+                                  "(default 2)"))
     ap.add_argument("-var", dest="var", nargs="+", action="append", default=[],
                     metavar=("NAME", "VALUE"),
                     help="passed to lmp as -var NAME VALUE... (repeatable), e.g. -var tend 10; "
@@ -123,17 +121,11 @@ def main():
     failures = []
     nps = (1, args.np)
 
-    la0, l0 = lb.load_line("before")
-    say(f"PDFRAC MPI benchmark {stamp}: examples/crack-branching/in.crack-branching")
-    say(f"lmp: {lmp}; mpirun: {mpirun}")
-    say(f"build: {lb.build_line(build0)}")
-    say(f"machine: {lb.machine_line()}")
-    say(l0)
-    say(f"runs: 1 and {args.np} MPI ranks, OMP_NUM_THREADS=1, {args.repeat} runs per rank count "
-        f"(interleaved, fastest counts); lmp {' '.join(varargs)}")
-    if la0[0] > 0.5:
-        say(f"WARNING: load average {la0[0]:.2f} > 0.5 on {os.cpu_count()} cores: other processes "
-            f"compete, timings are provisional")
+    la0, l0 = say.header(f"PDFRAC MPI benchmark {stamp}: examples/crack-branching/in.crack-branching",
+                         lmp, build0,
+                         f"runs: 1 and {args.np} MPI ranks, OMP_NUM_THREADS=1, {args.repeat} runs "
+                         f"per rank count (interleaved, fastest counts); lmp {' '.join(varargs)}",
+                         lmp_extra=f"; mpirun: {mpirun}")
     if args.np > (os.cpu_count() or 1):
         say(f"WARNING: {args.np} ranks on {os.cpu_count()} cores (oversubscribed)")
     say()
@@ -158,18 +150,13 @@ def main():
                     f"({1e3 * r['loop'] / max(r['steps'], 1):.3f} ms/step), {wall:.2f} s wall, "
                     f"{cpu_use(r)} CPU use")
     except lb.RunFailed as e:
-        say(f"ERROR: {e}")
-        if lb.build_stamp(lmp) != build0:
-            say(f"(the LAMMPS binary or library changed during the runs, rebuilt? now "
-                f"{lb.build_line(lb.build_stamp(lmp))})")
-        say.write(os.path.join(args.out, f"mpi-{stamp}.txt"))
-        return 2
-    la1, l1 = lb.load_line("after")
+        return say.run_failed(e, lmp, build0, os.path.join(args.out, f"mpi-{stamp}.txt"))
+    say.runs_done()
     say()
 
-    if lb.build_stamp(lmp) != build0:
-        failures.append(f"the LAMMPS binary or library changed during the runs (rebuilt?): now "
-                        f"{lb.build_line(lb.build_stamp(lmp))}; the runs mix builds, rerun")
+    note = lb.rebuilt_note(lmp, build0)
+    if note:
+        failures.append(f"{note}; the runs mix builds, rerun")
     ref = runs[1][0]
     for n in nps:
         for k, r in enumerate(runs[n]):
@@ -264,22 +251,18 @@ def main():
                                    if diff else f" (no row at step {last})"))
 
     say()
-    say("summary:")
-    say(f"  machine: {lb.machine_line()}")
-    say(f"  {l0}")
-    say(f"  {l1}")
-    if max(la0[0], la1[0]) > 0.5:
-        say("  timings provisional: load average above 0.5")
+    say.summary_head(l0, la0)
     say(f"  loop time 1 rank {t1:.3f} s, {args.np} ranks {t2:.3f} s ({ref['steps']} steps, fastest "
         f"of {args.repeat}); efficiency {100 * eff:.1f} % (Pair only {100 * effp:.1f} %)")
     if ref_b:
         say(f"  broken bonds at the end: {int(ref_b[last])} ({col})")
-    if failures:
-        say("FAILED:")
-        for f in failures:
-            say(f"  - {f}")
-    else:
-        say("OK: all checks hold")
+    say.data.update(np=args.np, repeat=args.repeat, nodes=ref["atoms"], steps=ref["steps"],
+                    lmp_vars=varargs, loop_1=t1, loop_n=t2,
+                    ms_per_step_1=1e3 * t1 / ref["steps"], ms_per_step_n=1e3 * t2 / ref["steps"],
+                    efficiency=eff, efficiency_pair=effp, speedup=t1 / t2,
+                    mem_mb={str(n): best[n]["mem"][2] if best[n]["mem"] else None for n in nps},
+                    broken=int(ref_b[last]) if ref_b else None)
+    say.verdict(failures, "OK: all checks hold")
     res = os.path.join(args.out, f"mpi-{stamp}.txt")
     say.write(res)
     if not failures and not args.keep:

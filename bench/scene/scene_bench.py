@@ -18,7 +18,6 @@ Entry point: bench/scene/run.sh. See bench/scene/README.md.
 Exit status: 0 = all checks hold, 1 = a check failed, 2 = a LAMMPS run failed.
 """
 
-import argparse
 import datetime
 import os
 import sys
@@ -28,11 +27,10 @@ sys.dont_write_bytecode = True    # no __pycache__ next to the imported modules
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
-import lmpbench as lb  # noqa: E402
+sys.path.insert(0, os.path.dirname(HERE))
+import lmpbench as lb  # noqa: E402  (bench/lmpbench.py)
 
-EXAMPLE = os.path.join(lb.REPO, "examples", "peri-compare")
-INPUT = os.path.join(EXAMPLE, "in.peri-compare")
+EXAMPLE, INPUT = lb.example_input("peri-compare")
 sys.path.insert(0, EXAMPLE)
 import compare as pc  # noqa: E402  (examples/peri-compare/compare.py)
 
@@ -49,11 +47,10 @@ def lmp_args(lmp, style, log, extra):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("-n", "--steps", type=int, default=int(os.environ.get("STEPS", 1000)),
-                    help="steps per run (default 1000 = the example, env STEPS)")
-    ap.add_argument("-r", "--repeat", type=int, default=int(os.environ.get("REPEAT", 3)),
-                    help="timed runs per style, interleaved; the fastest counts (default 3)")
+    ap = lb.arg_parser(__doc__.split("\n\n")[0],
+                       steps=(1000, "steps per run (default 1000 = the example, env STEPS)"),
+                       repeat=(3, "timed runs per style, interleaved; the fastest counts "
+                                  "(default 3)"))
     ap.add_argument("--track", type=int, default=None,
                     help="check runs dump positions every step up to this one to find the first "
                          "contact (default min(steps, 500), as compare.py)")
@@ -78,17 +75,11 @@ def main():
     say = lb.Report()
     failures = []
 
-    la0, l0 = lb.load_line("before")
-    say(f"PDFRAC scene benchmark {stamp}: examples/peri-compare/in.peri-compare")
-    say(f"lmp: {lmp}")
-    say(f"build: {lb.build_line(build0)}")
-    say(f"machine: {lb.machine_line()}")
-    say(l0)
-    say(f"runs: {args.steps} steps, 1 MPI rank, OMP_NUM_THREADS=1, {args.repeat} timed runs per "
-        f"style (interleaved, fastest counts), pd/bond contact: {args.contact}")
-    if la0[0] > 0.5:
-        say(f"WARNING: load average {la0[0]:.2f} > 0.5 on {os.cpu_count()} cores: other processes "
-            f"compete, timings are provisional")
+    la0, l0 = say.header(f"PDFRAC scene benchmark {stamp}: examples/peri-compare/in.peri-compare",
+                         lmp, build0,
+                         f"runs: {args.steps} steps, 1 MPI rank, OMP_NUM_THREADS=1, {args.repeat} "
+                         f"timed runs per style (interleaved, fastest counts), pd/bond contact: "
+                         f"{args.contact}")
     say()
 
     common = ["-var", "nsteps", str(args.steps), "-var", "contact", args.contact]
@@ -122,18 +113,13 @@ def main():
                     f"({1e3 * r['loop'] / max(r['steps'], 1):7.3f} ms/step), {wall:6.2f} s wall, "
                     f"{cpu_use(r)} CPU use")
     except lb.RunFailed as e:
-        say(f"ERROR: {e}")
-        if lb.build_stamp(lmp) != build0:
-            say(f"(the LAMMPS binary or library changed during the runs, rebuilt? now "
-                f"{lb.build_line(lb.build_stamp(lmp))})")
-        say.write(os.path.join(args.out, f"scene-{stamp}.txt"))
-        return 2
-    la1, l1 = lb.load_line("after")
+        return say.run_failed(e, lmp, build0, os.path.join(args.out, f"scene-{stamp}.txt"))
+    say.runs_done()
     say()
 
-    if lb.build_stamp(lmp) != build0:
-        failures.append(f"the LAMMPS binary or library changed during the runs (rebuilt?): now "
-                        f"{lb.build_line(lb.build_stamp(lmp))}; the runs mix builds, rerun")
+    note = lb.rebuilt_note(lmp, build0)
+    if note:
+        failures.append(f"{note}; the runs mix builds, rerun")
     # ---------------------------------------------- sanity of the timed runs
     for s in ("pmb", "pd"):
         for k, r in enumerate(runs[s]):
@@ -241,12 +227,7 @@ def main():
             failures.append(f"damaged nodes at step {args.steps}: {a} vs {b}")
 
     say()
-    say("summary:")
-    say(f"  machine: {lb.machine_line()}")
-    say(f"  {l0}")
-    say(f"  {l1}")
-    if max(la0[0], la1[0]) > 0.5:
-        say("  timings provisional: load average above 0.5")
+    say.summary_head(l0, la0)
     say(f"  peri/pmb {1e3 * lp / args.steps:.3f} ms/step, pd/bond {1e3 * ld / args.steps:.3f} "
         f"ms/step ({args.steps} steps, fastest of {args.repeat}); ratio loop {lp / ld:.2f}x, "
         f"Pair {pp / pd_:.2f}x")
@@ -254,12 +235,13 @@ def main():
     if mp and md:
         say(f"  memory per rank (LAMMPS estimate, max over ranks): peri/pmb {mp[2]:.2f} MB, "
             f"pd/bond {md[2]:.2f} MB")
-    if failures:
-        say("FAILED:")
-        for f in failures:
-            say(f"  - {f}")
-    else:
-        say("OK: all checks hold")
+    say.data.update(steps=args.steps, repeat=args.repeat, nodes=natoms,
+                    ms_per_step={s: 1e3 * best[s]["loop"] / args.steps for s in best},
+                    pair_ms_per_step={s: 1e3 * best[s]["breakdown"]["Pair"][1] / args.steps
+                                      for s in best},
+                    ratio=lp / ld, ratio_pair=pp / pd_, ratio_median=float(med),
+                    mem_mb={s: best[s]["mem"][2] if best[s]["mem"] else None for s in best})
+    say.verdict(failures, "OK: all checks hold")
     res = os.path.join(args.out, f"scene-{stamp}.txt")
     say.write(res)
     print(f"results: {res} (logs in {work})")
