@@ -53,19 +53,10 @@ void ComputePDDamageAtom::compute_peratom()
     vector_atom = damage;
   }
 
-  const int nlocal = atom->nlocal;
-  if (family->built())
-    family->sum_over_bonds(intact, [&](int i, int, int b) { return family->weight(i, b); });
-  else
-    for (int i = 0; i < nlocal; i++) intact[i] = 0.0;
-
+  family->node_damage(damage, intact);
   const int *mask = atom->mask;
-  for (int i = 0; i < nlocal; i++) {
-    const double v0 = family->built() ? family->vfamily0[i] : 0.0;
-    const double d = ((mask[i] & groupbit) && v0 > 0.0) ? 1.0 - intact[i] / v0 : 0.0;
-    // the intact sum runs in another order than the initial one: round-off is not damage
-    damage[i] = d > 1.0e-12 ? d : 0.0;
-  }
+  for (int i = 0; i < atom->nlocal; i++)
+    if (!(mask[i] & groupbit)) damage[i] = 0.0;
 }
 
 double ComputePDDamageAtom::memory_usage()

@@ -18,6 +18,7 @@
 #include "pair.h"
 #include "pd_bond_model.h"
 #include "pdfrac_compat.h"
+#include "pdfrac_mpi.h"
 #include "update.h"
 
 #include <algorithm>
@@ -419,17 +420,10 @@ void FixPDFamily::compress_geometry()
   if (any) return;
 
   // every rank gathers every rank's entries (4 doubles each) and merges them the same way
-  const int nprocs = comm->nprocs;
   std::vector<double> send;
   for (const auto &g : mine)
     send.insert(send.end(), {(double) g.itype, (double) g.jtype, g.r0, g.weight});
-  int nsend = (int) send.size();
-  std::vector<int> counts(nprocs), displs(nprocs, 0);
-  MPI_Allgather(&nsend, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
-  for (int p = 1; p < nprocs; p++) displs[p] = displs[p - 1] + counts[p - 1];
-  std::vector<double> recv(displs[nprocs - 1] + counts[nprocs - 1]);
-  MPI_Allgatherv(send.data(), nsend, MPI_DOUBLE, recv.data(), counts.data(), displs.data(),
-                 MPI_DOUBLE, world);
+  const std::vector<double> recv = PDFRAC_NS::gather_on_all(world, send);
   std::vector<Geometry> all;
   for (size_t k = 0; k + 3 < recv.size(); k += 4)
     all.push_back({(int) recv[k], (int) recv[k + 1], recv[k + 2], recv[k + 3]});
@@ -544,6 +538,18 @@ void FixPDFamily::apply_precracks_and_nofail()
 }
 
 /* ---------------------------------------------------------------------- */
+
+void FixPDFamily::node_damage(double *damage, double *intact)
+{
+  const int nlocal = atom->nlocal;
+  if (built_flag) sum_over_bonds(intact, [&](int i, int, int b) { return weight(i, b); });
+  for (int i = 0; i < nlocal; i++) {
+    const double v0 = built_flag ? vfamily0[i] : 0.0;
+    const double d = v0 > 0.0 ? 1.0 - intact[i] / v0 : 0.0;
+    // the intact sum runs in another order than the initial one: round-off is not damage
+    damage[i] = d > 1.0e-12 ? d : 0.0;
+  }
+}
 
 bigint FixPDFamily::count_broken() const
 {

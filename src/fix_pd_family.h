@@ -130,6 +130,10 @@ class FixPDFamily : public Fix {
   // the other node's volume; ghost parts summed onto their owners
   template <class Value> void sum_over_bonds(double *sum, Value value);
 
+  // damage of every local node, 1 - intact / initial family volume (0 before the build);
+  // intact: scratch of nall entries
+  void node_damage(double *damage, double *intact);
+
   // ghost communication of any per-atom array (local + ghost entries)
   void forward_array(double *values, int width);
   void reverse_sum_array(double *values);

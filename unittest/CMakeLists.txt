@@ -39,3 +39,9 @@ foreach(src ${MPI_TESTS})
   add_test(NAME mpi.${name} COMMAND ${MPIEXEC_PROGRAM} -np 2 --oversubscribe $<TARGET_FILE:${name}>)
   set_tests_properties(mpi.${name} PROPERTIES ENVIRONMENT "${PDFRAC_TEST_ENV}" TIMEOUT 600)
 endforeach()
+
+# the speed-accuracy trade tool end to end on a tiny crack-branching scene (tools/pdtrade)
+find_program(BASH_PROGRAM bash)
+add_test(NAME tools.pdtrade COMMAND ${BASH_PROGRAM} ${PDFRAC_DIR}/tools/pdtrade/test_pdtrade.sh)
+set_tests_properties(tools.pdtrade PROPERTIES TIMEOUT 600
+  ENVIRONMENT "${PDFRAC_TEST_ENV};LMP=$<TARGET_FILE:lmp>")

@@ -4,6 +4,7 @@
 #include "version.h"
 
 #include "compute_pd_bonds.h"
+#include "compute_pd_cracktip.h"
 #include "compute_pd_damage_atom.h"
 #include "compute_pd_energy_atom.h"
 #include "fix_pd_family.h"
@@ -66,4 +67,6 @@ extern "C" __attribute__((visibility("default"))) void lammpsplugin_init(void *l
                  nullptr, (lammpsplugin_factory2 *) &make_compute<ComputePDEnergyAtom>);
   register_style(reg, lmp, handle, "compute", "pd/bonds", "PDFRAC bond counts", nullptr,
                  (lammpsplugin_factory2 *) &make_compute<ComputePDBonds>);
+  register_style(reg, lmp, handle, "compute", "pd/cracktip", "PDFRAC crack tips", nullptr,
+                 (lammpsplugin_factory2 *) &make_compute<ComputePDCrackTip>);
 }

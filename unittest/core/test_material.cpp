@@ -176,8 +176,7 @@ TEST(Material, ClassicalIsotropicEnergyAtTheForcedPoissonRatio)
 namespace {
 
 // composite Simpson on [a,b] with n (even) intervals
-template <class F>
-double simpson(F f, double a, double b, int n)
+template <class F> double simpson(F f, double a, double b, int n)
 {
   const double h = (b - a) / n;
   double sum = f(a) + f(b);

@@ -25,6 +25,7 @@ TEST(Plugin, LoadsAndRegistersAllStyles)
   EXPECT_GE(LAMMPS_NS::plugin_find("compute", "pd/damage/atom"), 0);
   EXPECT_GE(LAMMPS_NS::plugin_find("compute", "pd/bonds"), 0);
   EXPECT_GE(LAMMPS_NS::plugin_find("compute", "pd/energy/atom"), 0);
+  EXPECT_GE(LAMMPS_NS::plugin_find("compute", "pd/cracktip"), 0);
 
   pdtest::run(lmp, R"(
 units si

@@ -1,0 +1,53 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   PDFRAC: compute pd/cracktip, crack tips of a 2D body from its damage field
+------------------------------------------------------------------------- */
+
+#ifdef COMPUTE_CLASS
+// clang-format off
+ComputeStyle(pd/cracktip,ComputePDCrackTip);
+// clang-format on
+#else
+
+#ifndef LMP_COMPUTE_PD_CRACKTIP_H
+#define LMP_COMPUTE_PD_CRACKTIP_H
+
+#include "compute.h"
+#include "core/crack_tips.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class ComputePDCrackTip : public Compute {
+ public:
+  ComputePDCrackTip(class LAMMPS *, int, char **);
+  ~ComputePDCrackTip() override;
+  void init() override;
+  void compute_vector() override;
+  void compute_array() override;
+  double memory_usage() override;
+
+ private:
+  pdfrac::CrackTipOptions options;
+  double threshold;
+  bool spacing_set, gap_set, branch_set;
+  int maxtips;
+  class FixPDFamily *family;
+  int nmax;
+  double *damage, *intact;
+  double *values;
+  double **tips;
+
+  // history, for speeds and the branching time
+  bigint last_step;
+  double last_time;
+  std::vector<pdfrac::CrackTip> last_tips;
+  double max_speed, branch_time;
+
+  void find_tips();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif
