@@ -32,7 +32,7 @@ constexpr int kValues = 10;
 ComputePDCrackTip::ComputePDCrackTip(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), threshold(0.35), spacing_set(false), gap_set(false), branch_set(false),
     maxtips(8), family(nullptr), nmax(0), damage(nullptr), intact(nullptr), values(nullptr),
-    tips(nullptr), last_step(-1), last_time(0.0), max_speed(0.0), branch_time(0.0)
+    tips(nullptr), last_step(-1), last_time(0.0), max_speed(0.0), branch_time(0.0), window(0.0)
 {
   if (domain->dimension != 2)
     error->all(FLERR, "Compute pd/cracktip: tracks cracks of 2D bodies (dimension 2 only)");
@@ -87,6 +87,10 @@ ComputePDCrackTip::ComputePDCrackTip(LAMMPS *lmp, int narg, char **arg) :
       if (!(options.min_branch >= 0.0))
         error->all(FLERR, "Compute pd/cracktip: branch must be >= 0, got {}", arg[iarg + 1]);
       branch_set = true;
+    } else if (key == "window") {
+      window = value("window");
+      if (!(window >= 0.0))
+        error->all(FLERR, "Compute pd/cracktip: window must be >= 0, got {}", arg[iarg + 1]);
     } else if (key == "maxtips") {
       if (iarg + 1 >= narg)
         error->all(FLERR, "Compute pd/cracktip: keyword 'maxtips' needs a value");
@@ -96,7 +100,7 @@ ComputePDCrackTip::ComputePDCrackTip(LAMMPS *lmp, int narg, char **arg) :
     } else
       error->all(FLERR,
                  "Compute pd/cracktip: unknown keyword '{}', expected seed, threshold, direction, "
-                 "spacing, gap, branch or maxtips",
+                 "spacing, gap, branch, window or maxtips",
                  key);
     iarg += 2;
   }
@@ -176,29 +180,46 @@ void ComputePDCrackTip::find_tips()
   const double now = update->atime + (update->ntimestep - update->atimestep) * update->dt;
   const double dt = now - last_time;
 
-  // a tip's speed: how much longer its path from the seed got since the previous tip
-  // nearest to it (a new branch starts from its parent's path)
+  // a tip's speed: how far it moved since the previous invocation, from the previous tip
+  // nearest to it
   std::vector<double> speed(res.tips.size(), 0.0);
   if (last_step >= 0 && dt > 0.0 && !last_tips.empty())
     for (size_t k = 0; k < res.tips.size(); k++) {
-      double best = -1.0, path = 0.0;
+      double best = -1.0;
       for (const auto &t : last_tips) {
         const double d = std::hypot(res.tips[k].x - t.x, res.tips[k].y - t.y);
-        if (best < 0.0 || d < best) {
-          best = d;
-          path = t.path;
-        }
+        if (best < 0.0 || d < best) best = d;
       }
-      speed[k] = MAX(0.0, res.tips[k].path - path) / dt;
+      speed[k] = best / dt;
     }
-  for (double v : speed) max_speed = MAX(max_speed, v);
+  // the leading tip's speed: how far it moved over the last `window` (at least the time
+  // since the previous invocation), from the tip of then nearest to it (the same branch: the
+  // leading tip may change from one branch to the other). Distances, not path lengths: the
+  // path through the runs zigzags across a spacing.
+  double lead_speed = res.leading >= 0 ? speed[res.leading] : 0.0;
+  if (res.leading >= 0 && !recent.empty()) {
+    size_t k = recent.size() - 1;
+    while (k > 0 && now - recent[k].first < window) k--;
+    const auto &then = recent[k];
+    const auto &tip = res.tips[res.leading];
+    double best = -1.0;
+    for (const auto &t : then.second) {
+      const double d = std::hypot(tip.x - t.x, tip.y - t.y);
+      if (best < 0.0 || d < best) best = d;
+    }
+    if (now > then.first && best >= 0.0) lead_speed = best / (now - then.first);
+    // what no later window needs
+    if (k > 0) recent.erase(recent.begin(), recent.begin() + k);
+  }
+  recent.push_back({now, res.tips});
+  max_speed = MAX(max_speed, lead_speed);
   if (res.branched && branch_time == 0.0) branch_time = now;
 
   values[0] = (double) res.tips.size();
   values[1] = res.length;
   values[2] = res.leading >= 0 ? res.tips[res.leading].x : options.seed_x;
   values[3] = res.leading >= 0 ? res.tips[res.leading].y : options.seed_y;
-  values[4] = res.leading >= 0 ? speed[res.leading] : 0.0;
+  values[4] = lead_speed;
   values[5] = max_speed;
   values[6] = branch_time;
   values[7] = res.branched ? res.branch_x : 0.0;

@@ -14,6 +14,7 @@ ComputeStyle(pd/cracktip,ComputePDCrackTip);
 #include "compute.h"
 #include "core/crack_tips.h"
 
+#include <utility>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -43,6 +44,9 @@ class ComputePDCrackTip : public Compute {
   double last_time;
   std::vector<pdfrac::CrackTip> last_tips;
   double max_speed, branch_time;
+  double window;    // time over which the leading speed is taken
+  // the tips of earlier invocations within the window: (time, tips)
+  std::vector<std::pair<double, std::vector<pdfrac::CrackTip>>> recent;
 
   void find_tips();
 };

@@ -46,7 +46,7 @@ fix pull_bottom bottom addforce 0.0 -0.6e10 0.0
 fix nve all nve
 timestep 5.0e-8
 compute dmg all pd/damage/atom
-compute tips all pd/cracktip seed 0.0201 0.01
+compute tips all pd/cracktip seed 0.0201 0.01 window 2.0e-6
 variable tipx atom "(c_dmg>=0.35)*(abs(y-0.01)<0.004)*x"
 compute far all reduce max v_tipx
 thermo_style custom step time c_tips[1] c_tips[3] c_tips[4] c_tips[5] c_far c_tips[1][2]
@@ -93,9 +93,11 @@ TEST(CrackTip, FollowsTheCrackAndFindsItsBranching)
   ASSERT_GT(straight, 3) << "the crack must grow before it branches";
   const double mean_speed = (x_end - x_start) / (t_end - t_start);
   report(format("before branching: mean tip speed %.4g m/s from x = %.4g to %.4g m; largest "
-                "over 20 steps %.4g m/s",
+                "over 2 us %.4g m/s",
                 mean_speed, x_start, x_end, evaluate(lmp, "c_tips[6]")));
   EXPECT_GT(x_end - x_start, 0.004);
+  // the leading tip's speed over 2 us stays below the Rayleigh speed too
+  EXPECT_LT(evaluate(lmp, "c_tips[6]"), 3100.0);
   // below the Rayleigh speed of the glass (c_R ~ 0.93 sqrt(G/rho) = 3.1 km/s, nu = 1/3)
   EXPECT_GT(mean_speed, 100.0);
   EXPECT_LT(mean_speed, 3100.0);
@@ -141,6 +143,7 @@ create_atoms 1 region plate
       {"compute t all pd/cracktip seed 0 0 direction z", "unknown direction 'z'"},
       {"compute t all pd/cracktip seed 0 0 spacing -1", "spacing must be > 0"},
       {"compute t all pd/cracktip seed 0 0 maxtips 0", "maxtips must be >= 1"},
+      {"compute t all pd/cracktip seed 0 0 window -1", "window must be >= 0"},
       {"compute t all pd/cracktip seed 0 0 bogus 1", "unknown keyword 'bogus'"},
   };
   for (const auto &c : cases) {
