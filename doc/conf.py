@@ -7,7 +7,7 @@ extensions = ["sphinx.ext.mathjax"]
 exclude_patterns = ["_build", "w_ratio_table.rst"]    # included by pair_pd_bond.rst
 html_theme = "alabaster"
 # the performance page is markdown (rendered by the repository host); copied as it is
-html_extra_path = ["performance.md", "images"]
+html_extra_path = ["performance.md", "crack-branching-study.md", "images"]
 
 
 def setup(app):
