@@ -46,8 +46,9 @@ neighbor 0.0002 bin
 neigh_modify every 1 delay 0 check yes
 compute dmg all pd/damage/atom
 compute bonds all pd/bonds
-thermo_style custom step pe ke c_bonds[2]
-thermo 100
+compute tips all pd/cracktip seed 0.02 0.01 window 1.0e-6
+thermo_style custom step pe ke c_bonds[2] c_tips[*]
+thermo 20
 run 400
 )";
 
@@ -57,6 +58,7 @@ typedef std::pair<long, long> NodeKey;
 
 struct Result {
   double broken = 0.0, pe = 0.0;
+  std::vector<double> tips;    // compute pd/cracktip's vector at the end
   std::map<NodeKey, double> damage;
   std::map<NodeKey, std::vector<double>> x;
 };
@@ -68,6 +70,8 @@ Result run_on(MPI_Comm comm)
   pdtest::run(lmp, kPlate);
   r.broken = pdtest::compute_vector(lmp, "bonds", 2);
   r.pe = pdtest::evaluate(lmp, "pe");
+  for (int k = 1; k <= 10; k++)
+    r.tips.push_back(pdtest::evaluate(lmp, pdtest::format("c_tips[%.0f]", k)));
   const auto x0 = pdtest::reference_positions(lmp);
   const auto damage = pdtest::per_atom_compute(lmp, "dmg");
   const auto x = pdtest::positions(lmp);
@@ -99,6 +103,15 @@ TEST(Ranks, CrackGrowthOnOneAndTwoRanksAgree)
   if (rank != 0) return;
   EXPECT_GT(two.broken, 1000.0) << "the crack must have grown beyond the pre-crack";
   EXPECT_EQ(one.broken, two.broken);
+  // the crack tips: the same cracked nodes on any number of ranks give the same tips
+  ASSERT_EQ(one.tips.size(), 10u);
+  EXPECT_GE(two.tips[0], 1.0) << "a crack tip must be found";
+  for (int k = 0; k < 10; k++)
+    EXPECT_NEAR(one.tips[k], two.tips[k], 1e-9 * (std::fabs(one.tips[k]) + 1e-9))
+        << "c_tips[" << k + 1 << "]";
+  std::printf("crack tips: %.0f tip(s), length %.4g m, leading tip (%.5g, %.5g) m, speed %.4g "
+              "m/s on 1 rank; the same on 2\n",
+              two.tips[0], two.tips[1], two.tips[2], two.tips[3], two.tips[4]);
   EXPECT_NEAR(one.pe, two.pe, 1e-10 * std::fabs(one.pe));
   ASSERT_EQ(one.damage.size(), two.damage.size());
   double worst_damage = 0.0, worst_x = 0.0, max_damage = 0.0;
