@@ -61,11 +61,12 @@ PairPDBond::PairPDBond(LAMMPS *lmp) :
     volume_rule(pdfrac::VolumeRule::HHB), thickness(1.0), compat_pmb(false), model_set(false),
     volume_set(false), thickness_set(false), contact_set(false), contact(CONTACT_NONE),
     contact_cut(0.0), dt_stable(0.0), surface(false), storage(STORAGE_AUTO), damage_beta(0.0),
-    damage_phic(0.0), youngs(nullptr), g0(nullptr), c0(nullptr), s00(nullptr), alpha(nullptr),
-    delta(nullptr), cut_global(0.0), max_spacing(0.0), family(nullptr), s0_new(nullptr),
+    damage_phic(0.0), c0(nullptr), s00(nullptr), alpha(nullptr), delta(nullptr), youngs(nullptr),
+    g0(nullptr), cut_global(0.0), max_spacing(0.0), family(nullptr), s0_new(nullptr),
     stiffness(nullptr), node_damage(nullptr), intact_now(nullptr), nmax(0), nmax_stiffness(0),
     nmax_damage(0), coef_version(-1), pmb_tracking(false), all_alpha_zero(false),
-    s0_track_next(true)
+    s0_track_next(true), uniform_s00(false), s0_from_bonds(false), threshold_is_s00(false),
+    uniform_volume(false), uniform_v(1.0)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pdfrac);
   single_enable = 0;
