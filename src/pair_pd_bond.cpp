@@ -66,7 +66,7 @@ PairPDBond::PairPDBond(LAMMPS *lmp) :
     stiffness(nullptr), node_damage(nullptr), intact_now(nullptr), nmax(0), nmax_stiffness(0),
     nmax_damage(0), coef_version(-1), pmb_tracking(false), all_alpha_zero(false),
     s0_track_next(true), uniform_s00(false), s0_from_bonds(false), threshold_is_s00(false),
-    uniform_volume(false), uniform_v(1.0)
+    uniform_volume(false), uniform_v(1.0), kernel_logged(false)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pdfrac);
   single_enable = 0;
@@ -549,8 +549,10 @@ void PairPDBond::begin_step()
 
 void PairPDBond::end_step(const LoopOutput &total)
 {
-  tagint bad = total.nonfinite, bad_any = 0;
-  MPI_Allreduce(&bad, &bad_any, 1, MPI_LMP_TAGINT, MPI_MAX, world);
+  // one collective per step: a node with a non-finite force, and whether a bond broke
+  bigint mine[2] = {(bigint) total.nonfinite, total.nbreak > 0 ? 1 : 0}, any[2] = {0, 0};
+  MPI_Allreduce(mine, any, 2, MPI_LMP_BIGINT, MPI_MAX, world);
+  const bigint bad_any = any[0];
   // an unstable run ends here with a reason, not as a silent NaN run
   if (bad_any)
     error->all(FLERR,
@@ -572,9 +574,7 @@ void PairPDBond::end_step(const LoopOutput &total)
     update_node_damage();
   if (compat_pmb && all_alpha_zero) {
     // s0 changes only after a bond broke (or when the bonds appear, after the fresh step)
-    bigint broke = total.nbreak, broke_all = 0;
-    MPI_Allreduce(&broke, &broke_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
-    s0_track_next = broke_all > 0 || family->fresh;
+    s0_track_next = any[1] > 0 || family->fresh;
   }
   family->fresh = false;
 }
@@ -747,6 +747,11 @@ void PairPDBond::setup()
   s0_from_bonds = false;
   dt_stable = stable_timestep(false);
   family->dt_stable = dt_stable;
+  if (comm->me == 0 && !kernel_logged) {
+    utils::logmesg(lmp, "pd/bond: bond kernel compiled for {} on this machine\n",
+                   pdfrac::chunk_kernel_isa());
+    kernel_logged = true;
+  }
   if (comm->me != 0 || update->whichflag != 1 || dt_stable <= 0.0) return;
   const double ratio = update->dt / dt_stable;
   utils::logmesg(lmp,
@@ -1068,7 +1073,7 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
           const int b = b0 + q;
           const int j = (int) (off[q] / 3);
           const double s = ch.stretch[q];
-          const bool over = s > ch.s0[q];
+          const bool over = CriticalStretch::breaks(s, ch.s0[q]);
           if (over) gone_bonds[ngone++] = b;
           const bool gone = Law::breaks_before_force && over;    // carries no force
           const PairPDBond::BondCoef &e = geometry.get(grow, b, itype, j);

@@ -121,6 +121,7 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   // all nodes have the same volume: it goes into the coefficients (uniform_v)
   bool uniform_volume;
   double uniform_v;
+  bool kernel_logged;    // which instruction set the bond kernel runs with, said once
   std::vector<ContactPair> contact_pairs;    // closer than d + 2 slack: checked every step
   std::vector<double> contact_xref;          // positions when the candidates were found
 

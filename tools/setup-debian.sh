@@ -11,7 +11,7 @@ if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; fi
 
 pkgs="build-essential cmake ccache git pkg-config dpkg-dev xz-utils \
   libopenmpi-dev openmpi-bin libfftw3-dev libpng-dev libjpeg-dev zlib1g-dev \
-  libgtest-dev libgmock-dev python3 python3-numpy"
+  libgtest-dev libgmock-dev python3 python3-numpy python3-matplotlib"
 missing=""
 for p in $pkgs; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

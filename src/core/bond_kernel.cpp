@@ -1,6 +1,7 @@
 /* PDFRAC: chunk kernels of the bond loop (see bond_kernel.h) */
 
 #include "core/bond_kernel.h"
+#include "core/damage_law.h"
 
 #include <cmath>
 
@@ -9,6 +10,7 @@
     !defined(PDFRAC_NO_CLONES)
 #define PDFRAC_VECTOR_CLONES                                                                       \
   __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
+#define PDFRAC_CLONES_ACTIVE
 #else
 #define PDFRAC_VECTOR_CLONES
 #endif
@@ -45,7 +47,7 @@ namespace {
       const double s = r * inv_r0[q] - 1.0;
       const double z = r > 0.0 ? 0.0 : 1.0;
       const double inv_r = 1.0 / (r + z);
-      const double broken = s > s0[q] ? 1.0 : 0.0;
+      const double broken = CriticalStretch::breaks(s, s0[q]) ? 1.0 : 0.0;
       nbreak += (long) broken;
       const double fb = coef[q] * s * inv_r * ((1.0 - z) * (1.0 - broken));
       fx[q] = dx[q] * fb;
@@ -69,7 +71,8 @@ namespace {
       s = std::fabs(s) < kPmbNearZero * inv_r0[q] ? 0.0 : s;
       const double z = r > 0.0 ? 0.0 : 1.0;
       const double inv_r = 1.0 / (r + z);
-      nbreak += (long) (s > s0[q] ? 1.0 : 0.0);
+      // s0 is the smaller node s0 of the two ends: PmbCriticalStretch::breaks(s, s0, s0)
+      nbreak += (long) (PmbCriticalStretch::breaks(s, s0[q], s0[q]) ? 1.0 : 0.0);
       const double fb = coef[q] * s * inv_r * (1.0 - z);
       fx[q] = dx[q] * fb;
       fy[q] = dy[q] * fb;
@@ -79,16 +82,23 @@ namespace {
     return (int) nbreak;
   }
 
-  PDFRAC_VECTOR_CLONES const char *isa_name()
+  // the clone the load-time resolver picks: the highest level the CPU supports (macros such
+  // as __AVX512F__ describe the translation unit, not the clone, so they cannot tell)
+  const char *isa_name()
   {
-#if defined(__AVX512F__)
-    return "avx512";
+#if defined(PDFRAC_CLONES_ACTIVE)
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("x86-64-v4")) return "x86-64-v4 (AVX-512)";
+    if (__builtin_cpu_supports("x86-64-v3")) return "x86-64-v3 (AVX2)";
+    return "x86-64 (SSE2)";
+#elif defined(__AVX512F__)
+    return "AVX-512";
 #elif defined(__AVX2__)
-    return "avx2";
+    return "AVX2";
 #elif defined(__SSE2__)
-    return "sse2";
+    return "SSE2";
 #else
-    return "generic";
+    return "the compiler's default instruction set";
 #endif
   }
 }    // namespace

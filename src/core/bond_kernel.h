@@ -43,7 +43,7 @@ int chunk_critical_stretch(int n, BondChunk &c);
 // with |r - r0| below 2.2204e-16 counts as 0, as in peri/pmb. Returns the number with s > s0.
 int chunk_pmb_stretch(int n, BondChunk &c);
 
-// the instruction set the kernels run with on this machine ("avx512", "avx2", "sse2", ...)
+// the instruction set the kernels run with on this machine, for the log
 const char *chunk_kernel_isa();
 
 }    // namespace pdfrac

@@ -176,7 +176,7 @@ sys.exit(1 if errs else 0)
 PYEOF
 
 t1=$(date +%s.%N)
-echo "test_pdtrade: $(echo "$t1 - $t0" | bc) s wall; output in $OUT"
+echo "test_pdtrade: $(awk -v a="$t0" -v b="$t1" "BEGIN { print b - a }") s wall; output in $OUT"
 if [ $FAIL = 0 ]; then
   echo "test_pdtrade: all checks passed"
   [ "${KEEP:-0}" = 1 ] || rm -rf "$OUT"
