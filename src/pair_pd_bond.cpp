@@ -38,6 +38,7 @@ using pdfrac::CriticalStretch;
 using pdfrac::DamageRaisedCriticalStretch;
 using pdfrac::PmbCriticalStretch;
 using pdfrac::PmbFrozenCriticalStretch;
+using pdfrac::PmbUniformCriticalStretch;
 
 static const char cite_pdfrac[] =
     "pair pd/bond (PDFRAC): doi:10.1016/j.compstruc.2004.11.026, doi:10.1007/s10704-010-9442-4\n\n"
@@ -71,8 +72,9 @@ PairPDBond::PairPDBond(LAMMPS *lmp) :
     cut_global(0.0), max_spacing(0.0), family(nullptr), s0_new(nullptr), stiffness(nullptr),
     node_damage(nullptr), intact_now(nullptr), nmax(0), nmax_stiffness(0), nmax_damage(0),
     coef_version(-1), pmb_tracking(false), all_alpha_zero(false), s0_track_next(true),
-    uniform_s00(false), s0_from_bonds(false), threshold_is_s00(false), uniform_volume(false),
-    uniform_v(1.0), kernel_logged(false), contact_step(-1)
+    uniform_s00(false), s0_from_bonds(false), threshold_is_s00(false), uniform_pmb_alpha(false),
+    track_min_stretch(false), uniform_volume(false), uniform_v(1.0), kernel_logged(false),
+    contact_step(-1)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pdfrac);
   single_enable = 0;
@@ -434,12 +436,9 @@ void PairPDBond::init_style()
                bad_all);
   max_spacing = node_spacing(vmax_all);
 
-  // contact has its own short list, of the order of the node spacing; none without contact
-  if (contact != CONTACT_NONE) {
-    contact_cut = 1.35 * max_spacing;
-    PDFRAC_COMPAT::request_neighbors(neighbor, this, instance_me, PDFRAC_COMPAT::REQ_HALF, false,
-                                     contact_cut + neighbor->skin);
-  }
+  // contact finds its candidates itself (core/contact_search.h): no LAMMPS neighbour list,
+  // whose cutoff would be the contact distance plus the whole skin
+  contact_cut = contact != CONTACT_NONE ? 1.35 * max_spacing : 0.0;
 
   if (!PDFRAC_COMPAT::fix_by_id(modify, kFamilyId))
     modify->add_fix(fmt::format("{} all PD_FAMILY", kFamilyId));
@@ -461,7 +460,8 @@ double PairPDBond::init_one(int i, int j)
     cfiber[i][i] = lamina[i].constants.c_fiber_line / (max_spacing * thickness);
     s0fiber[i][i] = lamina[i].constants.s0_fiber;
   }
-  const double cut = pdfrac::family_cutoff(volume_rule, delta[i][j], max_spacing);
+  // the ghosts must also hold every contact partner (contact distance + skin)
+  const double cut = MAX(pdfrac::family_cutoff(volume_rule, delta[i][j], max_spacing), contact_cut);
   if (i == 1 && j == 1) cut_global = 0.0;
   cut_global = MAX(cut_global, cut);
   return cut;
@@ -588,6 +588,7 @@ void PairPDBond::begin_step()
   if (coef_version != family->geometry_version()) update_bond_coefficients();
   const int nall = atom->nlocal + atom->nghost;
   pmb_tracking = compat_pmb && (!all_alpha_zero || s0_track_next || family->fresh);
+  track_min_stretch = pmb_tracking && uniform_pmb_alpha;
   threshold_is_s00 = uniform_s00 && all_alpha_zero && s0_from_bonds;
   if (pmb_tracking) {
     if (atom->nmax > nmax) {
@@ -626,7 +627,14 @@ void PairPDBond::end_step(const LoopOutput &total)
     double *s0 = atom->s0;
     // the compute right after the families were built is peri/pmb's setup, when its
     // bonds do not exist yet: s0 stays unset (DBL_MAX), nothing breaks at step 1
-    if (!family->fresh) {
+    if (!family->fresh && track_min_stretch) {
+      const double s00_all = s00[1][1], alpha_all = alpha[1][1];
+      for (int i = 0; i < atom->nlocal; i++)
+        s0[i] = (s0_new[i] == -DBL_MAX)
+                    ? DBL_MAX
+                    : PmbUniformCriticalStretch::node_s0(s00_all, alpha_all, s0_new[i]);
+      s0_from_bonds = true;
+    } else if (!family->fresh) {
       for (int i = 0; i < atom->nlocal; i++) s0[i] = (s0_new[i] == -DBL_MAX) ? DBL_MAX : s0_new[i];
       s0_from_bonds = true;
     }
@@ -700,35 +708,35 @@ void PairPDBond::find_contact_pairs(bool reneighboured)
   contact_xref.assign(atom->x[0], atom->x[0] + 3 * nall);
   contact_step = update->ntimestep;
 
+  // pairs within the largest contact distance plus the slacks (each pair once over all
+  // ranks, oriented by atom ID: which node's volume enters the force does not depend on
+  // the ranks), then within their own contact distance plus the slacks
   const bool periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
-  const double dcap = 1.35 * max_spacing;
+  const double dcap = contact_cut;
   const double *slack = contact_slack_of.data();
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    const int *jlist = list->firstneigh[i];
-    const double xi = x[i][0], yi = x[i][1], zi = x[i][2], reach_i = dcap + slack[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
-      const double rsq = dx * dx + dy * dy + dz * dz;
-      const double reach = reach_i + slack[j];    // d <= dcap
-      if (rsq >= reach * reach) continue;
-      double dx0 = x0[i][0] - x0[j][0], dy0 = x0[i][1] - x0[j][1], dz0 = x0[i][2] - x0[j][2];
-      if (periodic) PDFRAC_COMPAT::minimum_image(domain, dx0, dy0, dz0);
-      const double d = MIN(0.9 * sqrt(dx0 * dx0 + dy0 * dy0 + dz0 * dz0), dcap);
-      const double dmax = d + slack[i] + slack[j];
-      if (rsq < dmax * dmax) contact_pairs.push_back({i, j, d});
-    }
+  contact_candidates.clear();
+  contact_search.find(atom->nlocal, nall, x[0], slack, atom->tag, dcap, contact_candidates);
+  for (const auto &c : contact_candidates) {
+    const int i = c.a, j = c.b;
+    const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+    const double rsq = dx * dx + dy * dy + dz * dz;
+    double dx0 = x0[i][0] - x0[j][0], dy0 = x0[i][1] - x0[j][1], dz0 = x0[i][2] - x0[j][2];
+    if (periodic) PDFRAC_COMPAT::minimum_image(domain, dx0, dy0, dz0);
+    const double d = MIN(0.9 * sqrt(dx0 * dx0 + dy0 * dy0 + dz0 * dz0), dcap);
+    const double dmax = d + slack[i] + slack[j];
+    if (rsq < dmax * dmax) contact_pairs.push_back({i, j, d});
   }
 }
 
 // a pair farther than d + slack_i + slack_j when the candidates were found can come closer
 // than d only after one of its nodes (local or ghost) moved more than its slack: then they
-// are found again. Slacks are at most half the neighbour skin: no node moves more than that
-// before reneighbouring, so no pair outside the contact list can come closer than d.
+// are found again; at reneighbouring (new local indices) they are found anyway, so a slack
+// above half the skin is never used up. The smallest slack is below the gap between the
+// nearest nodes of a grid and their contact distance (0.9 spacing), so that the nodes of
+// an intact body are no candidates at all.
 double PairPDBond::contact_slack() const
 {
-  return MIN(0.25 * max_spacing, 0.5 * neighbor->skin);
+  return MIN(0.04 * max_spacing, 0.5 * neighbor->skin);
 }
 
 double PairPDBond::contact_slack_max() const
@@ -831,11 +839,16 @@ void PairPDBond::setup()
   update_bond_coefficients();
 
   all_alpha_zero = uniform_s00 = true;
+  bool uniform_alpha = true;
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = 1; j <= atom->ntypes; j++) {
       if (alpha[i][j] != 0.0) all_alpha_zero = false;
+      if (alpha[i][j] != alpha[1][1]) uniform_alpha = false;
       if (s00[i][j] != s00[1][1]) uniform_s00 = false;
     }
+  // fiber bonds have their own s0 and no alpha
+  uniform_pmb_alpha =
+      uniform_s00 && uniform_alpha && alpha[1][1] > 0.0 && !any_lamina && !getenv("PDX_OFF");
   // the node s0 of a restart or of the previous run are used until a step recomputes them
   s0_track_next = true;
   s0_from_bonds = false;
@@ -964,7 +977,9 @@ struct DirectGeometry {
 
 void PairPDBond::bond_loop(int ifrom, int ito, LoopOutput &out)
 {
-  if (compat_pmb && pmb_tracking)
+  if (compat_pmb && pmb_tracking && track_min_stretch)
+    bond_loop_law<PmbUniformCriticalStretch>(ifrom, ito, out);
+  else if (compat_pmb && pmb_tracking)
     bond_loop_law<PmbCriticalStretch>(ifrom, ito, out);
   else if (compat_pmb)
     bond_loop_law<PmbFrozenCriticalStretch>(ifrom, ito, out);
@@ -1023,14 +1038,15 @@ void PairPDBond::bond_loop_geometry(int ifrom, int ito, LoopOutput &out, const G
 ------------------------------------------------------------------------- */
 
 namespace {
-// what the gather of one node's chunk reads (set per loop, xi/s0i/vi per node)
+// what the gather of one node's chunk reads (set per loop, xi/s0row/vi per node)
 struct GatherInput {
   const double *x;
   const tagint *pj;
-  const double *s0node;
   const double *phi;    // damage law: node damage at the previous step
   const double *vfrac;
-  double xi, yi, zi, s0i, beta, phic;
+  // peri/pmb order: min(s0_i, smallest s0 of any node), no bond of node i with a smaller
+  // stretch can break; the few above it are tested against s0_j afterwards
+  double xi, yi, zi, s0row, beta, phic;
   int i, itype;
   bool may_break_pmb, s00_threshold;
 };
@@ -1040,7 +1056,7 @@ struct GatherInput {
 template <int DIM, class Law, class Geometry, int UNIFORM>
 PDFRAC_NOINLINE int gather_chunk(const GatherInput &in, const Geometry &geometry,
                                  const typename Geometry::Row &row, int b0, int b1,
-                                 pdfrac::BondChunk &__restrict ch, long *__restrict off,
+                                 pdfrac::BondChunk &__restrict ch, int *__restrict jnode,
                                  double *__restrict vj)
 {
   const double *__restrict const x = in.x;
@@ -1058,20 +1074,20 @@ PDFRAC_NOINLINE int gather_chunk(const GatherInput &in, const Geometry &geometry
     ch.coef[m] = UNIFORM ? e.coef_v : e.coef;
     double threshold;
     if (!Law::breaks_before_force)
-      threshold = in.may_break_pmb ? (in.s00_threshold ? e.s0 : MIN(in.s0i, in.s0node[j]))
-                                   : pdfrac::BondChunk::kNever;
+      threshold =
+          in.may_break_pmb ? (in.s00_threshold ? e.s0 : in.s0row) : pdfrac::BondChunk::kNever;
     else if (Law::uses_damage)
       threshold = DamageRaisedCriticalStretch::threshold(e.s0, MAX(in.phi[in.i], in.phi[j]),
                                                          in.beta, in.phic);
     else
       threshold = e.s0;
     ch.s0[m] = e.nofail ? pdfrac::BondChunk::kNever : threshold;
-    if (Law::tracks_node_s0) {
+    if (Law::tracks_node_s0 && !Law::tracks_min_stretch) {
       ch.s00[m] = e.s0;
       ch.alpha[m] = e.alpha;
     }
     if (!UNIFORM) vj[m] = in.vfrac[j];
-    off[m] = o;
+    jnode[m] = j;
     m++;
   }
   return m;
@@ -1080,15 +1096,16 @@ PDFRAC_NOINLINE int gather_chunk(const GatherInput &in, const Geometry &geometry
 // f_i += F, f_j -= F for the chunk's bonds (times the other node's volume unless the
 // volumes are in the coefficients); returns the sum for node i in fi. TRACK (peri/pmb
 // with alpha): each node's next s0 is the max of s00 - alpha s over both ends of its bonds
+// (1), or, with one s00 and alpha for all bonds, the max of -s that sets it (2)
 template <int DIM, int UNIFORM, int TRACK>
 PDFRAC_NOINLINE void scatter_chunk(int m, const pdfrac::BondChunk &__restrict ch,
-                                   const long *__restrict off, const double *__restrict vj,
+                                   const int *__restrict jnode, const double *__restrict vj,
                                    double vi, double *__restrict f, double *__restrict fi,
                                    double *__restrict s0next, double *__restrict s0next_i)
 {
   double sx = 0.0, sy = 0.0, sz = 0.0, smax = TRACK ? *s0next_i : 0.0;
   for (int q = 0; q < m; q++) {
-    double *__restrict const fj = f + off[q];
+    double *__restrict const fj = f + 3 * (long) jnode[q];
     const double wi = UNIFORM ? 1.0 : vj[q], wj = UNIFORM ? 1.0 : vi;
     sx += ch.fx[q] * wi;
     sy += ch.fy[q] * wi;
@@ -1100,8 +1117,9 @@ PDFRAC_NOINLINE void scatter_chunk(int m, const pdfrac::BondChunk &__restrict ch
     }
     if (TRACK) {
       const double cand =
-          PmbCriticalStretch::node_s0_candidate(ch.s00[q], ch.alpha[q], ch.stretch[q]);
-      const long j = off[q] / 3;
+          TRACK == 2 ? -ch.stretch[q]
+                     : PmbCriticalStretch::node_s0_candidate(ch.s00[q], ch.alpha[q], ch.stretch[q]);
+      const int j = jnode[q];
       smax = MAX(smax, cand);
       s0next[j] = MAX(s0next[j], cand);
     }
@@ -1138,16 +1156,21 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
 
   GatherInput gin;
   gin.x = x;
-  gin.s0node = s0node;
   gin.phi = phi;
   gin.vfrac = vfrac;
   gin.beta = beta;
   gin.phic = phic;
   gin.may_break_pmb = may_break_pmb;
+  // peri/pmb order with node s0: the chunk kernel tests each bond against its row's s0row,
+  // the candidates are then tested against min(s0_i, s0_j) here
+  const bool exact_s0_later = kPmbOrder && may_break_pmb && !s00_threshold;
+  double s0_floor = DBL_MAX;
+  if (exact_s0_later)
+    for (int j = 0; j < atom->nlocal + atom->nghost; j++) s0_floor = MIN(s0_floor, s0node[j]);
   gin.s00_threshold = s00_threshold;
   pdfrac::BondChunk ch;
   ch.clear();
-  long off[K];    // 3 j: where x_j and f_j are
+  int jnode[K];    // the chunk's partners
   std::vector<int> gone_buffer(MAX(family->maxbond, 1));
   int *const gone_bonds = gone_buffer.data();
   int ngone = 0;
@@ -1172,35 +1195,38 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
     gin.xi = xi;
     gin.yi = yi;
     gin.zi = zi;
-    gin.s0i = s0i;
+    gin.s0row = MIN(s0i, s0_floor);
     gin.i = i;
     gin.itype = itype;
 
     for (int b0 = 0; b0 < n; b0 += K) {
       const int b1 = MIN(b0 + K, n);
       const int m =
-          uniform ? gather_chunk<DIM, Law, Geometry, 1>(gin, geometry, grow, b0, b1, ch, off, vj)
-                  : gather_chunk<DIM, Law, Geometry, 0>(gin, geometry, grow, b0, b1, ch, off, vj);
+          uniform ? gather_chunk<DIM, Law, Geometry, 1>(gin, geometry, grow, b0, b1, ch, jnode, vj)
+                  : gather_chunk<DIM, Law, Geometry, 0>(gin, geometry, grow, b0, b1, ch, jnode, vj);
       if (m == 0) continue;
 
       // stretch and force: the vectorised kernel
       const int m8 = ch.padded(m);
+      // (peri/pmb order: the bonds that may break)
       const int nb = Law::breaks_before_force ? pdfrac::chunk_critical_stretch(m8, ch)
                                               : pdfrac::chunk_pmb_stretch(m8, ch);
 
-      constexpr int kTrack = kTracksS0 ? 1 : 0;
+      constexpr int kTrack = kTracksS0 ? (Law::tracks_min_stretch ? 2 : 1) : 0;
       if (uniform)
-        scatter_chunk<DIM, 1, kTrack>(m, ch, off, vj, vi, f, fi, s0next, &s0next_i);
+        scatter_chunk<DIM, 1, kTrack>(m, ch, jnode, vj, vi, f, fi, s0next, &s0next_i);
       else
-        scatter_chunk<DIM, 0, kTrack>(m, ch, off, vj, vi, f, fi, s0next, &s0next_i);
+        scatter_chunk<DIM, 0, kTrack>(m, ch, jnode, vj, vi, f, fi, s0next, &s0next_i);
 
       // bookkeeping that only some laws and steps need
       if (Law::uses_damage || EVFLAG || nb) {
         for (int q = 0; q < m; q++) {
           const int b = b0 + q;
-          const int j = (int) (off[q] / 3);
+          const int j = jnode[q];
           const double s = ch.stretch[q];
-          const bool over = CriticalStretch::breaks(s, ch.s0[q]);
+          const bool over = CriticalStretch::breaks(s, ch.s0[q]) &&
+                            (!exact_s0_later || PmbCriticalStretch::breaks(s, s0i, s0node[j]));
+          nbreak += over ? 1 : 0;
           if (over) gone_bonds[ngone++] = b;
           const bool gone = Law::breaks_before_force && over;    // carries no force
           const PairPDBond::BondCoef &e = geometry.get(grow, b, itype, j);
@@ -1234,7 +1260,6 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
             }
           }
         }
-        nbreak += nb;
       }
     }
     // broken bonds leave the row once all of it was seen

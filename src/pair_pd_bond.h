@@ -11,6 +11,7 @@ PairStyle(pd/bond,PairPDBond);
 #ifndef LMP_PAIR_PD_BOND_H
 #define LMP_PAIR_PD_BOND_H
 
+#include "core/contact_search.h"
 #include "core/kernel.h"
 #include "core/lamina.h"
 #include "core/material.h"
@@ -160,14 +161,19 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   // alpha = 0 and one s00 for all type pairs: once the node s0 come from the bonds, the
   // threshold of every intact bond is s00 (both its nodes have an intact bond)
   bool uniform_s00, s0_from_bonds, threshold_is_s00;
+  // alpha > 0, one s00 and alpha for all type pairs: the loop tracks each node's smallest
+  // stretch (PmbUniformCriticalStretch); track_min_stretch: it does this step
+  bool uniform_pmb_alpha, track_min_stretch;
   // all nodes have the same volume: it goes into the coefficients (uniform_v)
   bool uniform_volume;
   double uniform_v;
   bool kernel_logged;    // which instruction set the bond kernel runs with, said once
   std::vector<ContactPair> contact_pairs;    // closer than d + slack_i + slack_j: every step
-  std::vector<double> contact_xref;          // positions when the candidates were found
-  std::vector<double> contact_slack_of;      // each node's slack since then
-  bigint contact_step;                       // the step they were found
+  pdfrac::ContactSearch contact_search;
+  std::vector<pdfrac::CandidatePair> contact_candidates;
+  std::vector<double> contact_xref;        // positions when the candidates were found
+  std::vector<double> contact_slack_of;    // each node's slack since then
+  bigint contact_step;                     // the step they were found
 
   void allocate();
   void mix(int i, int j);

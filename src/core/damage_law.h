@@ -14,6 +14,7 @@ struct CriticalStretch {
   static constexpr bool breaks_before_force = true;
   static constexpr bool uses_damage = false;
   static constexpr bool tracks_node_s0 = false;
+  static constexpr bool tracks_min_stretch = false;
   static bool breaks(double s, double s0) { return s > s0; }
 };
 
@@ -24,8 +25,21 @@ struct PmbCriticalStretch {
   static constexpr bool breaks_before_force = false;
   static constexpr bool uses_damage = false;
   static constexpr bool tracks_node_s0 = true;
+  static constexpr bool tracks_min_stretch = false;
   static bool breaks(double s, double s0i, double s0j) { return s > (s0i < s0j ? s0i : s0j); }
   static double node_s0_candidate(double s00, double alpha, double s) { return s00 - alpha * s; }
+};
+
+// the same law when every bond has the same s00 and the same alpha > 0: a node's s0 is then
+// set by its smallest stretch alone, so the loop keeps max(-s) per node, a running max like
+// the candidates', and s0 = s00 + alpha max(-s) is the max of the candidates bit for bit
+// (alpha (-s) = -(alpha s) exactly, and rounding is monotonic)
+struct PmbUniformCriticalStretch : PmbCriticalStretch {
+  static constexpr bool tracks_min_stretch = true;
+  static double node_s0(double s00, double alpha, double neg_min_stretch)
+  {
+    return s00 + alpha * neg_min_stretch;
+  }
 };
 
 // the same law on a step where no node's s0 can change: with alpha = 0 a node's s0 is the
@@ -42,6 +56,7 @@ struct DamageRaisedCriticalStretch {
   static constexpr bool breaks_before_force = true;
   static constexpr bool uses_damage = true;
   static constexpr bool tracks_node_s0 = false;
+  static constexpr bool tracks_min_stretch = false;
   static double threshold(double s0, double phi, double beta, double phi_c)
   {
     return phi > phi_c ? s0 * (1.0 + beta * (phi - phi_c)) : s0;

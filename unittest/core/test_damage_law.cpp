@@ -5,9 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cfloat>
+#include <random>
 
 using pdfrac::CriticalStretch;
 using pdfrac::PmbCriticalStretch;
+using pdfrac::PmbUniformCriticalStretch;
 
 TEST(CriticalStretch, BreaksStrictlyAboveTheCriticalStretch)
 {
@@ -57,4 +60,29 @@ TEST(PmbCriticalStretch, NodeCriticalStretchIsSetByTheSmallestStretch)
   for (double s : stretches)
     s0_node = std::max(s0_node, PmbCriticalStretch::node_s0_candidate(s00, alpha, s));
   EXPECT_DOUBLE_EQ(s0_node, s00 - alpha * (-6.0e-4));
+}
+
+// with one s00 and alpha for all bonds the loop keeps max(-s): the node s0 it gives must be
+// the max of the candidates bit for bit, or compat pmb would drift from peri/pmb
+TEST(PmbUniformCriticalStretch, NodeS0FromSmallestStretchIsTheLargestCandidateExactly)
+{
+  std::mt19937_64 gen(20261214);
+  std::uniform_real_distribution<double> stretch(-3.0e-3, 3.0e-3), scale(0.01, 2.0);
+  int differ = 0;
+  for (int trial = 0; trial < 20000; trial++) {
+    const double s00 = 5.0e-4 * scale(gen), alpha = 0.25 * scale(gen);
+    double best = -DBL_MAX, neg_min = -DBL_MAX;
+    for (int b = 0; b < 1 + trial % 40; b++) {
+      // also tiny and subnormal-scale stretches, where rounding is closest to a tie
+      const double s = (b % 7 == 3) ? stretch(gen) * 1e-12 : stretch(gen);
+      best = std::max(best, PmbCriticalStretch::node_s0_candidate(s00, alpha, s));
+      neg_min = std::max(neg_min, -s);
+    }
+    if (PmbUniformCriticalStretch::node_s0(s00, alpha, neg_min) != best) differ++;
+  }
+  EXPECT_EQ(differ, 0);
+  // and it is the same law otherwise
+  EXPECT_TRUE(PmbUniformCriticalStretch::tracks_node_s0);
+  EXPECT_TRUE(PmbUniformCriticalStretch::tracks_min_stretch);
+  EXPECT_FALSE(PmbCriticalStretch::tracks_min_stretch);
 }

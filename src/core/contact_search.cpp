@@ -1,0 +1,174 @@
+/* PDFRAC: candidate pairs for node-node contact (see contact_search.h) */
+
+#include "core/contact_search.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pdfrac {
+
+namespace {
+  // at most this many cells per node of a grid: nodes spread far apart (fragments that flew
+  // off) get larger cells rather than a grid of mostly empty cells
+  constexpr double kCellsPerNode = 4.0;
+}    // namespace
+
+void ContactSearch::Grid::build(const std::vector<int> &members, const double *x,
+                                const double *slack_of, double h_min)
+{
+  for (int d = 0; d < 3; d++) lo[d] = 0.0;
+  double hi[3] = {0.0, 0.0, 0.0};
+  if (!members.empty()) {
+    for (int d = 0; d < 3; d++) lo[d] = hi[d] = x[3 * members[0] + d];
+    for (int k : members)
+      for (int d = 0; d < 3; d++) {
+        lo[d] = std::min(lo[d], x[3 * k + d]);
+        hi[d] = std::max(hi[d], x[3 * k + d]);
+      }
+  }
+  const double limit = std::max(27.0, kCellsPerNode * (double) members.size());
+  h = h_min > 0.0 ? h_min : 1.0;
+  for (;;) {
+    double ncell = 1.0;
+    for (int d = 0; d < 3; d++) ncell *= std::floor((hi[d] - lo[d]) / h) + 1.0;
+    if (ncell <= limit) break;
+    h *= 1.05 * std::cbrt(ncell / limit);
+  }
+  for (int d = 0; d < 3; d++) n[d] = (int) std::floor((hi[d] - lo[d]) / h) + 1;
+
+  const int ncell = n[0] * n[1] * n[2];
+  const int nmember = (int) members.size();
+  start.assign(ncell + 1, 0);
+  std::vector<int> cell(nmember);
+  for (int q = 0; q < nmember; q++) {
+    const double *p = x + 3 * members[q];
+    cell[q] = (cell_of(p, 2) * n[1] + cell_of(p, 1)) * n[0] + cell_of(p, 0);
+    start[cell[q] + 1]++;
+  }
+  for (int c = 0; c < ncell; c++) start[c + 1] += start[c];
+  std::vector<int> next(start.begin(), start.end() - 1);
+  node.resize(nmember);
+  xs.resize(nmember);
+  ys.resize(nmember);
+  zs.resize(nmember);
+  slack.resize(nmember);
+  for (int q = 0; q < nmember; q++) {
+    const int k = members[q], at = next[cell[q]]++;
+    node[at] = k;
+    xs[at] = x[3 * k];
+    ys[at] = x[3 * k + 1];
+    zs[at] = x[3 * k + 2];
+    slack[at] = slack_of[k];
+  }
+}
+
+int ContactSearch::Grid::cell_of(const double *p, int d) const
+{
+  const int c = (int) std::floor((p[d] - lo[d]) / h);
+  return std::min(std::max(c, 0), n[d] - 1);
+}
+
+namespace {
+  // the sorted nodes q of grid g closer to p than reach0 + slack(q), in the cells that the
+  // ball of radius R >= reach0 + max slack around p touches, into hits; returns how many
+  // nodes were checked. Branch-free over each row of cells, which are contiguous.
+  template <class Grid>
+  long near_nodes(const Grid &g, const double *p, double R, double reach0, std::vector<int> &hits)
+  {
+    hits.clear();
+    int cl[3], ch[3];
+    for (int d = 0; d < 3; d++) {
+      const double a = std::floor((p[d] - R - g.lo[d]) / g.h);
+      const double b = std::floor((p[d] + R - g.lo[d]) / g.h);
+      if (b < 0.0 || a > g.n[d] - 1.0) return 0;
+      cl[d] = a < 0.0 ? 0 : (int) a;
+      ch[d] = b > g.n[d] - 1.0 ? g.n[d] - 1 : (int) b;
+    }
+    const double *__restrict xs = g.xs.data();
+    const double *__restrict ys = g.ys.data();
+    const double *__restrict zs = g.zs.data();
+    const double *__restrict sl = g.slack.data();
+    const double px = p[0], py = p[1], pz = p[2];
+    long checked = 0;
+    for (int iz = cl[2]; iz <= ch[2]; iz++)
+      for (int iy = cl[1]; iy <= ch[1]; iy++) {
+        const int row = (iz * g.n[1] + iy) * g.n[0];
+        const int qlo = g.start[row + cl[0]], qhi = g.start[row + ch[0] + 1];
+        const size_t at = hits.size();
+        hits.resize(at + (qhi - qlo));
+        int *__restrict out = hits.data() + at;
+        int nh = 0;
+        for (int q = qlo; q < qhi; q++) {
+          const double dx = xs[q] - px, dy = ys[q] - py, dz = zs[q] - pz;
+          const double reach = reach0 + sl[q];
+          out[nh] = q;
+          nh += dx * dx + dy * dy + dz * dz < reach * reach ? 1 : 0;
+        }
+        hits.resize(at + nh);
+        checked += qhi - qlo;
+      }
+    return checked;
+  }
+}    // namespace
+
+template <class Key>
+void ContactSearch::find(int nowned, int nall, const double *x, const double *slack_of,
+                         const Key *key, double base, std::vector<CandidatePair> &pairs)
+{
+  nchecks = 0;
+  if (nall <= 0 || nowned <= 0) return;
+  double s_cut = slack_of[0], s_max = slack_of[0];
+  for (int k = 1; k < nall; k++) {
+    s_cut = std::min(s_cut, slack_of[k]);
+    s_max = std::max(s_max, slack_of[k]);
+  }
+  slow.clear();
+  fast.clear();
+  for (int k = 0; k < nall; k++) (slack_of[k] <= s_cut ? slow : fast).push_back(k);
+  slow_grid.build(slow, x, slack_of, base + 2.0 * s_cut);
+  if (!fast.empty()) fast_grid.build(fast, x, slack_of, base + 2.0 * s_max);
+
+  const Grid &gs = slow_grid, &gf = fast_grid;
+  // slow with slow: from the owned node with the smaller key
+  for (int a : slow) {
+    if (a >= nowned) continue;
+    const Key ka = key[a];
+    nchecks += near_nodes(gs, x + 3 * a, base + slack_of[a] + s_cut, base + slack_of[a], hits);
+    for (int q : hits)
+      if (ka < key[gs.node[q]]) pairs.push_back({a, gs.node[q]});
+  }
+  // fast with slow: from the fast node, owned or not; the pair is kept where the node with
+  // the smaller key is owned
+  for (int f : fast) {
+    const Key kf = key[f];
+    const bool f_owned = f < nowned;
+    nchecks += near_nodes(gs, x + 3 * f, base + slack_of[f] + s_cut, base + slack_of[f], hits);
+    for (int q : hits) {
+      const int b = gs.node[q];
+      const Key kb = key[b];
+      if (kf < kb && f_owned)
+        pairs.push_back({f, b});
+      else if (kb < kf && b < nowned)
+        pairs.push_back({b, f});
+    }
+  }
+  // fast with fast: from the owned node with the smaller key
+  for (int a : fast) {
+    if (a >= nowned) continue;
+    const Key ka = key[a];
+    nchecks += near_nodes(gf, x + 3 * a, base + slack_of[a] + s_max, base + slack_of[a], hits);
+    for (int q : hits)
+      if (ka < key[gf.node[q]]) pairs.push_back({a, gf.node[q]});
+  }
+}
+
+// LAMMPS's tagint is int or a 64-bit integer
+template void ContactSearch::find<int>(int, int, const double *, const double *, const int *,
+                                       double, std::vector<CandidatePair> &);
+template void ContactSearch::find<long>(int, int, const double *, const double *, const long *,
+                                        double, std::vector<CandidatePair> &);
+template void ContactSearch::find<long long>(int, int, const double *, const double *,
+                                             const long long *, double,
+                                             std::vector<CandidatePair> &);
+
+}    // namespace pdfrac

@@ -1,0 +1,166 @@
+/* contact candidates from the cell grid: exactly the pairs of a brute-force search, each
+   once, on the owning side, for slow and fast nodes, owned nodes and ghosts, periodic
+   images, 2D node sets and nodes spread far apart */
+
+#include "core/contact_search.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+#include <utility>
+#include <vector>
+
+using pdfrac::CandidatePair;
+using pdfrac::ContactSearch;
+
+namespace {
+struct NodeSet {
+  int nowned = 0;
+  std::vector<double> x, slack;
+  std::vector<long> key;
+  int size() const { return (int) slack.size(); }
+  void add(double px, double py, double pz, double s, long k)
+  {
+    x.insert(x.end(), {px, py, pz});
+    slack.push_back(s);
+    key.push_back(k);
+  }
+};
+
+std::set<std::pair<int, int>> brute_force(const NodeSet &n, double base)
+{
+  std::set<std::pair<int, int>> out;
+  for (int a = 0; a < n.nowned; a++)
+    for (int b = 0; b < n.size(); b++) {
+      if (n.key[a] >= n.key[b]) continue;
+      double r2 = 0.0;
+      for (int d = 0; d < 3; d++) r2 += std::pow(n.x[3 * a + d] - n.x[3 * b + d], 2);
+      const double reach = base + n.slack[a] + n.slack[b];
+      if (r2 < reach * reach) out.insert({a, b});
+    }
+  return out;
+}
+
+// the found pairs as a set; fails if one was found twice or is oriented wrongly
+std::set<std::pair<int, int>> found(ContactSearch &search, const NodeSet &n, double base)
+{
+  std::vector<CandidatePair> pairs;
+  search.find(n.nowned, n.size(), n.x.data(), n.slack.data(), n.key.data(), base, pairs);
+  std::set<std::pair<int, int>> out;
+  for (const auto &p : pairs) {
+    EXPECT_LT(p.a, n.nowned) << "a pair is kept where its first node is owned";
+    EXPECT_LT(n.key[p.a], n.key[p.b]) << "pairs are oriented by key";
+    EXPECT_TRUE(out.insert({p.a, p.b}).second) << "pair " << p.a << " " << p.b << " twice";
+  }
+  return out;
+}
+
+// a jittered simple cubic lattice (spacing 1), some nodes owned, the rest ghosts with keys
+// of their own; a share of the nodes fast with slacks up to smax
+NodeSet lattice(int nx, int ny, int nz, double jitter, double smin, double smax, double fast_share,
+                unsigned seed)
+{
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
+  NodeSet n;
+  long k = 0;
+  for (int iz = 0; iz < nz; iz++)
+    for (int iy = 0; iy < ny; iy++)
+      for (int ix = 0; ix < nx; ix++) {
+        const double s = u01(gen) < fast_share ? smin + (smax - smin) * u01(gen) : smin;
+        n.add(ix + jitter * u(gen), iy + jitter * u(gen), nz > 1 ? iz + jitter * u(gen) : 0.0, s,
+              1000 + 7 * (k++ % 997) + k / 997);    // keys not in index order
+      }
+  n.nowned = (int) (0.6 * n.size());
+  return n;
+}
+}    // namespace
+
+TEST(ContactSearch, SlowNodesOnlyMatchBruteForce)
+{
+  const NodeSet n = lattice(9, 8, 7, 0.3, 0.04, 0.04, 0.0, 1);
+  ContactSearch search;
+  const auto ref = brute_force(n, 1.35);
+  EXPECT_EQ(found(search, n, 1.35), ref);
+  EXPECT_GT(ref.size(), 100u) << "the test needs candidates";
+}
+
+TEST(ContactSearch, FastNodesMatchBruteForce)
+{
+  for (double share : {0.02, 0.2, 1.0}) {
+    const NodeSet n = lattice(10, 9, 8, 0.35, 0.02, 1.2, share, 2);
+    ContactSearch search;
+    const auto ref = brute_force(n, 1.35);
+    EXPECT_EQ(found(search, n, 1.35), ref) << "fast share " << share;
+  }
+}
+
+TEST(ContactSearch, PlanarNodeSet)
+{
+  const NodeSet n = lattice(25, 20, 1, 0.3, 0.05, 0.8, 0.1, 3);
+  ContactSearch search;
+  const auto ref = brute_force(n, 1.35);
+  EXPECT_EQ(found(search, n, 1.35), ref);
+  EXPECT_GT(ref.size(), 100u);
+}
+
+// periodic images are ghosts with their node's key: a node never pairs with its own image,
+// and a pair across the boundary is kept once, where its smaller key is owned
+TEST(ContactSearch, PeriodicImagesShareTheirNodesKey)
+{
+  NodeSet n = lattice(6, 6, 6, 0.2, 0.05, 0.05, 0.0, 4);
+  n.nowned = n.size();
+  const int nowned = n.nowned;
+  for (int k = 0; k < nowned; k++)
+    if (n.x[3 * k] < 2.0)
+      n.add(n.x[3 * k] + 6.0, n.x[3 * k + 1], n.x[3 * k + 2], n.slack[k], n.key[k]);
+  ContactSearch search;
+  const auto ref = brute_force(n, 1.35);
+  const auto got = found(search, n, 1.35);
+  EXPECT_EQ(got, ref);
+  int across = 0;
+  for (const auto &p : got) across += p.second >= nowned;
+  EXPECT_GT(across, 10) << "pairs across the periodic boundary must be found";
+}
+
+// nodes spread far apart get larger cells, not a huge grid, and the pairs are still exact
+TEST(ContactSearch, FarApartNodesKeepTheGridSmall)
+{
+  NodeSet n = lattice(6, 6, 6, 0.3, 0.05, 0.6, 0.2, 5);
+  for (int k = 0; k < 40; k++) {
+    const double far = 1.0e4 * (k + 1);
+    n.add(far, -far, 0.5 * far, 0.05, 50000 + 2 * k);
+    n.add(far + 0.9, -far, 0.5 * far, 0.05, 50001 + 2 * k);    // a pair out there
+  }
+  n.nowned = n.size();
+  ContactSearch search;
+  const auto ref = brute_force(n, 1.35);
+  EXPECT_EQ(found(search, n, 1.35), ref);
+  // with cells of the far-flung extent each node checks every other
+  EXPECT_LT(search.checks(), (long) n.size() * n.size());
+}
+
+TEST(ContactSearch, EmptyAndSingleNode)
+{
+  ContactSearch search;
+  NodeSet n;
+  EXPECT_TRUE(found(search, n, 1.0).empty());
+  n.add(0, 0, 0, 0.1, 1);
+  n.nowned = 1;
+  EXPECT_TRUE(found(search, n, 1.0).empty());
+  n.add(0.5, 0, 0, 0.1, 2);
+  EXPECT_EQ(found(search, n, 1.0).size(), 1u);
+}
+
+// the grid is what makes it cheap: slow nodes of a lattice check a few dozen others each
+TEST(ContactSearch, SlowLatticeChecksFewNodes)
+{
+  const NodeSet n = lattice(20, 20, 20, 0.0, 0.02, 0.02, 0.0, 6);
+  ContactSearch search;
+  std::vector<CandidatePair> pairs;
+  search.find(n.nowned, n.size(), n.x.data(), n.slack.data(), n.key.data(), 1.35, pairs);
+  EXPECT_LT((double) search.checks() / n.nowned, 80.0);
+}
