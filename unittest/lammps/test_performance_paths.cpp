@@ -3,6 +3,7 @@
    bond, and contact pairs cached between reneighbourings vs peri/pmb. */
 
 #include "lmp_fixture.h"
+#include "squeezed_block.h"
 
 #include "atom.h"
 #include "fix_pd_family.h"
@@ -274,31 +275,9 @@ run 0
 
 TEST(Contact, CachedPairsFollowPeriPmbThroughACompression)
 {
-  // a free block squeezed along x at a rate that brings neighbours inside the contact
-  // distance 0.9 a within the run; reneighbouring only when a node moved half the skin
-  const std::string block = R"(
-units si
-boundary s s s
-atom_style peri
-atom_modify map array
-lattice sc 0.0005
-region box block 0 8 0 8 0 8
-create_box 1 box
-create_atoms 1 box
-set group all volume 1.25e-10
-set group all density 2200
-)";
-  const std::string tail = R"(
-neighbor 0.0002 bin
-neigh_modify every 1 delay 0 check yes
-run 0
-variable vx atom -400.0*(x-0.002)/0.002
-velocity all set v_vx 0 0 units box
-fix nve all nve
-timestep 2.0e-8
-thermo_style custom step pe
-run 400
-)";
+  // the squeezed block (squeezed_block.h): neighbours come inside the contact distance
+  const std::string block = pdtest::squeezed_block_nodes("s s s");
+  const std::string tail = pdtest::squeezed_block_run();
   LAMMPS *pmb = pdtest::open_lammps();
   LAMMPS *pd = pdtest::open_lammps();
   LAMMPS *none = pdtest::open_lammps();

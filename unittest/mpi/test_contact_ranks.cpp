@@ -6,6 +6,7 @@
    Run through mpirun -np 2. */
 
 #include "lmp_fixture.h"
+#include "squeezed_block.h"
 
 #include "lammps.h"
 
@@ -21,31 +22,6 @@
 using LAMMPS_NS::LAMMPS;
 
 namespace {
-const char *kBlock = R"(
-units si
-boundary s p s
-atom_style peri
-atom_modify map array
-processors * 1 1
-lattice sc 0.0005
-region box block 0 8 0 8 0 8
-create_box 1 box
-create_atoms 1 box
-set group all volume 1.25e-10
-set group all density 2200
-)";
-const char *kRun = R"(
-neighbor 0.0002 bin
-neigh_modify every 1 delay 0 check yes
-run 0
-variable vx atom -400.0*(x-0.002)/0.002
-velocity all set v_vx 0 0 units box
-fix nve all nve
-timestep 2.0e-8
-thermo_style custom step pe
-run 400
-)";
-
 typedef std::map<std::vector<long>, std::vector<double>> ByPlace;
 
 // atom IDs from create_atoms depend on the decomposition: nodes are matched by their
@@ -53,8 +29,10 @@ typedef std::map<std::vector<long>, std::vector<double>> ByPlace;
 ByPlace run_block(MPI_Comm comm, const std::string &contact)
 {
   LAMMPS *lmp = pdtest::open_lammps(comm);
-  pdtest::run(lmp, std::string(kBlock) + "pair_style pd/bond compat pmb" + contact +
-                       "\npair_coeff * * raw 1.6863e22 0.0015001 0.5" + kRun);
+  pdtest::run(lmp, pdtest::squeezed_block_nodes("s p s", "processors * 1 1\n") +
+                       "pair_style pd/bond compat pmb" + contact +
+                       "\npair_coeff * * raw 1.6863e22 0.0015001 0.5" +
+                       pdtest::squeezed_block_run());
   const auto x0 = pdtest::reference_positions(lmp);
   const auto x = pdtest::positions(lmp);
   ByPlace out;
