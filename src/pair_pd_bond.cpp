@@ -1044,11 +1044,8 @@ struct GatherInput {
   const tagint *pj;
   const double *phi;    // damage law: node damage at the previous step
   const double *vfrac;
-  // peri/pmb order: min(s0_i, smallest s0 of any node), no bond of node i with a smaller
-  // stretch can break; the few above it are tested against s0_j afterwards
-  double xi, yi, zi, s0row, beta, phic;
+  double xi, yi, zi, beta, phic;
   int i, itype;
-  bool may_break_pmb, s00_threshold;
 };
 
 // gather and scatter are functions of their own: inlined into the node loop, the
@@ -1072,16 +1069,14 @@ PDFRAC_NOINLINE int gather_chunk(const GatherInput &in, const Geometry &geometry
     if (DIM == 3) ch.dz[m] = x[o + 2] - zi;
     ch.inv_r0[m] = e.inv_r0;
     ch.coef[m] = UNIFORM ? e.coef_v : e.coef;
-    double threshold;
-    if (!Law::breaks_before_force)
-      threshold =
-          in.may_break_pmb ? (in.s00_threshold ? e.s0 : in.s0row) : pdfrac::BondChunk::kNever;
-    else if (Law::uses_damage)
-      threshold = DamageRaisedCriticalStretch::threshold(e.s0, MAX(in.phi[in.i], in.phi[j]),
-                                                         in.beta, in.phic);
-    else
-      threshold = e.s0;
-    ch.s0[m] = e.nofail ? pdfrac::BondChunk::kNever : threshold;
+    // (peri/pmb order: one threshold for the node's row, given to the kernel)
+    if (Law::breaks_before_force) {
+      const double threshold = Law::uses_damage
+                                   ? DamageRaisedCriticalStretch::threshold(
+                                         e.s0, MAX(in.phi[in.i], in.phi[j]), in.beta, in.phic)
+                                   : e.s0;
+      ch.s0[m] = e.nofail ? pdfrac::BondChunk::kNever : threshold;
+    }
     if (Law::tracks_node_s0 && !Law::tracks_min_stretch) {
       ch.s00[m] = e.s0;
       ch.alpha[m] = e.alpha;
@@ -1160,14 +1155,15 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
   gin.vfrac = vfrac;
   gin.beta = beta;
   gin.phic = phic;
-  gin.may_break_pmb = may_break_pmb;
-  // peri/pmb order with node s0: the chunk kernel tests each bond against its row's s0row,
-  // the candidates are then tested against min(s0_i, s0_j) here
+  // peri/pmb order with node s0: the kernel tests the bonds of node i against
+  // min(s0_i, smallest s0 of any node), below which none of them can break; the few above
+  // are tested against min(s0_i, s0_j) (and for no-fail) here
   const bool exact_s0_later = kPmbOrder && may_break_pmb && !s00_threshold;
   double s0_floor = DBL_MAX;
   if (exact_s0_later)
     for (int j = 0; j < atom->nlocal + atom->nghost; j++) s0_floor = MIN(s0_floor, s0node[j]);
-  gin.s00_threshold = s00_threshold;
+  // (compat pmb has no fiber bonds: with s00_threshold every bond's s0 is s00)
+  const double s0_uniform = s00[1][1];
   pdfrac::BondChunk ch;
   ch.clear();
   int jnode[K];    // the chunk's partners
@@ -1195,7 +1191,9 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
     gin.xi = xi;
     gin.yi = yi;
     gin.zi = zi;
-    gin.s0row = MIN(s0i, s0_floor);
+    const double s0row = !may_break_pmb  ? pdfrac::BondChunk::kNever
+                         : s00_threshold ? s0_uniform
+                                         : MIN(s0i, s0_floor);
     gin.i = i;
     gin.itype = itype;
 
@@ -1210,7 +1208,7 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
       const int m8 = ch.padded(m);
       // (peri/pmb order: the bonds that may break)
       const int nb = Law::breaks_before_force ? pdfrac::chunk_critical_stretch(m8, ch)
-                                              : pdfrac::chunk_pmb_stretch(m8, ch);
+                                              : pdfrac::chunk_pmb_stretch(m8, m, ch, s0row);
 
       constexpr int kTrack = kTracksS0 ? (Law::tracks_min_stretch ? 2 : 1) : 0;
       if (uniform)
@@ -1224,12 +1222,14 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
           const int b = b0 + q;
           const int j = jnode[q];
           const double s = ch.stretch[q];
-          const bool over = CriticalStretch::breaks(s, ch.s0[q]) &&
-                            (!exact_s0_later || PmbCriticalStretch::breaks(s, s0i, s0node[j]));
+          const PairPDBond::BondCoef &e = geometry.get(grow, b, itype, j);
+          const bool over =
+              kPmbOrder ? s > s0row && !e.nofail &&
+                              (!exact_s0_later || PmbCriticalStretch::breaks(s, s0i, s0node[j]))
+                        : CriticalStretch::breaks(s, ch.s0[q]);
           nbreak += over ? 1 : 0;
           if (over) gone_bonds[ngone++] = b;
           const bool gone = Law::breaks_before_force && over;    // carries no force
-          const PairPDBond::BondCoef &e = geometry.get(grow, b, itype, j);
           const double vjq = uniform ? vi : vj[q];
           if (Law::uses_damage && !gone) {
             intact_i += e.weight * vjq;

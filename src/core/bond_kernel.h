@@ -39,9 +39,10 @@ struct BondChunk {
 // Returns the number of the n entries with s > s0; n is a multiple of kLanes.
 int chunk_critical_stretch(int n, BondChunk &c);
 
-// peri/pmb's order: the bond carries this step's force, then breaks if s > s0; a stretch
-// with |r - r0| below 2.2204e-16 counts as 0, as in peri/pmb. Returns the number with s > s0.
-int chunk_pmb_stretch(int n, BondChunk &c);
+// peri/pmb's order: the bond carries this step's force (whatever its stretch), breaking is
+// decided afterwards; a stretch with |r - r0| below 2.2204e-16 counts as 0, as in peri/pmb.
+// Returns the number of the first nbonds entries with s > s0, one threshold for all.
+int chunk_pmb_stretch(int n, int nbonds, BondChunk &c, double s0);
 
 // the instruction set the kernels run with on this machine, for the log
 const char *chunk_kernel_isa();
