@@ -73,8 +73,7 @@ PairPDBond::PairPDBond(LAMMPS *lmp) :
     node_damage(nullptr), intact_now(nullptr), nmax(0), nmax_stiffness(0), nmax_damage(0),
     coef_version(-1), pmb_tracking(false), all_alpha_zero(false), s0_track_next(true),
     uniform_s00(false), s0_from_bonds(false), threshold_is_s00(false), uniform_pmb_alpha(false),
-    track_min_stretch(false), uniform_volume(false), uniform_v(1.0), kernel_logged(false),
-    contact_step(-1)
+    track_min_stretch(false), uniform_volume(false), uniform_v(1.0), kernel_logged(false)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pdfrac);
   single_enable = 0;
@@ -604,8 +603,7 @@ void PairPDBond::begin_step()
     if (neighbor->ago == 0) recount_node_damage();
     for (int i = 0; i < nall; i++) intact_now[i] = 0.0;
   }
-  if (contact != CONTACT_NONE && (neighbor->ago == 0 || contact_pairs_stale()))
-    find_contact_pairs(neighbor->ago == 0);
+  if (contact != CONTACT_NONE) update_contact_pairs();
 }
 
 void PairPDBond::end_step(const LoopOutput &total)
@@ -677,63 +675,93 @@ void PairPDBond::update_bond_coefficients()
 /* ----------------------------------------------------------------------
    peri/pmb's short-range contact: nodes closer than d = min(0.9 |xi0|, 1.35 lc) repel
    with 15 c V_j (d - r) / delta (EMU theory manual, Silling 2005). The force on j is
-   the opposite of the force on i, as in peri/pmb. Candidates are the pairs of the contact
-   list that can come closer than d before the next reneighbouring (no node moves more
-   than half the skin until then), with d and the stiffness found once.
+   the opposite of the force on i, as in peri/pmb. Candidates are the pairs closer than
+   d + s_i + s_j at their nodes' reference positions (where each node was when its slack
+   s was set): no other pair comes closer than d before one of its nodes moved more than
+   its slack. All are found after reneighbouring (new local indices); in between, only the
+   pairs of the nodes that moved out of their slack are found again.
 ------------------------------------------------------------------------- */
 
-void PairPDBond::find_contact_pairs(bool reneighboured)
+void PairPDBond::update_contact_pairs()
 {
-  contact_pairs.clear();
   const int nall = atom->nlocal + atom->nghost;
-  double **x = atom->x;
-  double **x0 = atom->x0;
-  const double smin = contact_slack(), smax = contact_slack_max();
-
-  // each node's slack from its speed over the last interval (none known after
-  // reneighbouring): fast fragments get a wide margin, so that they do not make the whole
-  // list be found again every few steps, and only they pay for it in candidates
-  const bool history =
-      !reneighboured && (int) contact_xref.size() == 3 * nall && update->ntimestep > contact_step;
-  contact_slack_of.assign(nall, smin);
-  if (history) {
-    const double steps = (double) (update->ntimestep - contact_step);
-    for (int k = 0; k < nall; k++) {
-      const double dx = x[k][0] - contact_xref[3 * k], dy = x[k][1] - contact_xref[3 * k + 1],
-                   dz = x[k][2] - contact_xref[3 * k + 2];
-      const double ahead = kContactLookahead * sqrt(dx * dx + dy * dy + dz * dz) / steps;
-      contact_slack_of[k] = MIN(MAX(ahead, smin), smax);
-    }
+  if (neighbor->ago == 0 || (int) contact_slack_of.size() != nall) {
+    find_contact_pairs();
+    return;
   }
-  contact_xref.assign(atom->x[0], atom->x[0] + 3 * nall);
-  contact_step = update->ntimestep;
+  const double *x = atom->x[0];
+  double *xref = contact_xref.data();
+  contact_moved.clear();
+  for (int k = 0; k < nall; k++) {
+    const double dx = x[3 * k] - xref[3 * k], dy = x[3 * k + 1] - xref[3 * k + 1],
+                 dz = x[3 * k + 2] - xref[3 * k + 2];
+    if (dx * dx + dy * dy + dz * dz > contact_slack_of[k] * contact_slack_of[k])
+      contact_moved.push_back(k);
+  }
+  if (contact_moved.empty()) return;
 
-  // pairs within the largest contact distance plus the slacks (each pair once over all
-  // ranks, oriented by atom ID: which node's volume enters the force does not depend on
-  // the ranks), then within their own contact distance plus the slacks
-  const bool periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
-  const double dcap = contact_cut;
-  const double *slack = contact_slack_of.data();
+  // a moved node's new slack from its speed since its last reference: a fast fragment gets
+  // a wide margin and is not searched around again every few steps
+  const double smin = contact_slack(), smax = contact_slack_max();
+  contact_is_moved.assign(nall, 0);
+  for (int k : contact_moved) {
+    const double dx = x[3 * k] - xref[3 * k], dy = x[3 * k + 1] - xref[3 * k + 1],
+                 dz = x[3 * k + 2] - xref[3 * k + 2];
+    const double steps = (double) MAX(update->ntimestep - contact_ref_step[k], (bigint) 1);
+    const double ahead = kContactLookahead * sqrt(dx * dx + dy * dy + dz * dz) / steps;
+    contact_slack_of[k] = MIN(MAX(ahead, smin), smax);
+    for (int d = 0; d < 3; d++) xref[3 * k + d] = x[3 * k + d];
+    contact_ref_step[k] = update->ntimestep;
+    contact_is_moved[k] = 1;
+  }
+  size_t kept = 0;
+  for (const auto &p : contact_pairs)
+    if (!contact_is_moved[p.i] && !contact_is_moved[p.j]) contact_pairs[kept++] = p;
+  contact_pairs.resize(kept);
   contact_candidates.clear();
-  contact_search.find(atom->nlocal, nall, x[0], slack, atom->tag, dcap, contact_candidates);
+  contact_search.refresh(contact_moved, atom->nlocal, xref, contact_slack_of.data(), atom->tag,
+                         contact_cut, contact_candidates);
+  add_contact_pairs();
+}
+
+void PairPDBond::find_contact_pairs()
+{
+  const int nall = atom->nlocal + atom->nghost;
+  contact_xref.assign(atom->x[0], atom->x[0] + 3 * nall);
+  contact_slack_of.assign(nall, contact_slack());
+  contact_ref_step.assign(nall, update->ntimestep);
+  contact_pairs.clear();
+  contact_candidates.clear();
+  contact_search.find(atom->nlocal, nall, contact_xref.data(), contact_slack_of.data(), atom->tag,
+                      contact_cut, contact_candidates);
+  add_contact_pairs();
+}
+
+// the candidates within the largest contact distance plus the slacks (each pair once over
+// all ranks, oriented by atom ID: which node's volume enters the force does not depend on
+// the ranks) that are within their own contact distance plus the slacks
+void PairPDBond::add_contact_pairs()
+{
+  const double *xref = contact_xref.data();
+  double **x0 = atom->x0;
+  const double *slack = contact_slack_of.data();
+  const bool periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
   for (const auto &c : contact_candidates) {
     const int i = c.a, j = c.b;
-    const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+    const double dx = xref[3 * i] - xref[3 * j], dy = xref[3 * i + 1] - xref[3 * j + 1],
+                 dz = xref[3 * i + 2] - xref[3 * j + 2];
     const double rsq = dx * dx + dy * dy + dz * dz;
     double dx0 = x0[i][0] - x0[j][0], dy0 = x0[i][1] - x0[j][1], dz0 = x0[i][2] - x0[j][2];
     if (periodic) PDFRAC_COMPAT::minimum_image(domain, dx0, dy0, dz0);
-    const double d = MIN(0.9 * sqrt(dx0 * dx0 + dy0 * dy0 + dz0 * dz0), dcap);
+    const double d = MIN(0.9 * sqrt(dx0 * dx0 + dy0 * dy0 + dz0 * dz0), contact_cut);
     const double dmax = d + slack[i] + slack[j];
     if (rsq < dmax * dmax) contact_pairs.push_back({i, j, d});
   }
 }
 
-// a pair farther than d + slack_i + slack_j when the candidates were found can come closer
-// than d only after one of its nodes (local or ghost) moved more than its slack: then they
-// are found again; at reneighbouring (new local indices) they are found anyway, so a slack
-// above half the skin is never used up. The smallest slack is below the gap between the
-// nearest nodes of a grid and their contact distance (0.9 spacing), so that the nodes of
-// an intact body are no candidates at all.
+// the smallest slack is below the gap between the nearest nodes of a grid and their
+// contact distance (0.9 spacing), so that the nodes of an intact body are no candidates;
+// a slack above half the skin is never used up (reneighbouring comes first)
 double PairPDBond::contact_slack() const
 {
   return MIN(0.04 * max_spacing, 0.5 * neighbor->skin);
@@ -742,20 +770,6 @@ double PairPDBond::contact_slack() const
 double PairPDBond::contact_slack_max() const
 {
   return 0.5 * neighbor->skin;
-}
-
-bool PairPDBond::contact_pairs_stale()
-{
-  const int nall = atom->nlocal + atom->nghost;
-  if ((int) contact_xref.size() != 3 * nall || (int) contact_slack_of.size() != nall) return true;
-  const double *x = atom->x[0];
-  const double *slack = contact_slack_of.data();
-  for (int k = 0; k < nall; k++) {
-    const double dx = x[3 * k] - contact_xref[3 * k], dy = x[3 * k + 1] - contact_xref[3 * k + 1],
-                 dz = x[3 * k + 2] - contact_xref[3 * k + 2];
-    if (dx * dx + dy * dy + dz * dz > slack[k] * slack[k]) return true;
-  }
-  return false;
 }
 
 void PairPDBond::contact_loop(int kfrom, int kto, LoopOutput &out)
@@ -1354,6 +1368,7 @@ double PairPDBond::memory_usage()
   bytes += (double) coefs.capacity() * sizeof(BondCoef);
   bytes += (double) contact_pairs.capacity() * sizeof(ContactPair);
   bytes += (double) (contact_xref.capacity() + contact_slack_of.capacity()) * sizeof(double);
+  bytes += (double) contact_ref_step.capacity() * sizeof(bigint);
   return bytes;
 }
 

@@ -171,9 +171,11 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   std::vector<ContactPair> contact_pairs;    // closer than d + slack_i + slack_j: every step
   pdfrac::ContactSearch contact_search;
   std::vector<pdfrac::CandidatePair> contact_candidates;
-  std::vector<double> contact_xref;        // positions when the candidates were found
-  std::vector<double> contact_slack_of;    // each node's slack since then
-  bigint contact_step;                     // the step they were found
+  std::vector<double> contact_xref;        // each node's reference position
+  std::vector<double> contact_slack_of;    // its slack from there
+  std::vector<bigint> contact_ref_step;    // and the step it was set
+  std::vector<int> contact_moved;          // nodes out of their slack this step
+  std::vector<char> contact_is_moved;
 
   void allocate();
   void mix(int i, int j);
@@ -191,8 +193,9 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   LoopOutput serial_output();
   void bond_loop(int ifrom, int ito, LoopOutput &out);
   void contact_loop(int kfrom, int kto, LoopOutput &out);
-  void find_contact_pairs(bool reneighboured);
-  bool contact_pairs_stale();
+  void update_contact_pairs();
+  void find_contact_pairs();
+  void add_contact_pairs();
   double contact_slack() const;
   double contact_slack_max() const;
 

@@ -116,17 +116,24 @@ void ContactSearch::find(int nowned, int nall, const double *x, const double *sl
                          const Key *key, double base, std::vector<CandidatePair> &pairs)
 {
   nchecks = 0;
-  if (nall <= 0 || nowned <= 0) return;
-  double s_cut = slack_of[0], s_max = slack_of[0];
+  refreshed.assign(nall > 0 ? nall : 0, 0);
+  refreshed_nodes.clear();
+  slow.clear();
+  fast.clear();
+  if (nall <= 0 || nowned <= 0) {
+    slow_grid.build(slow, x, slack_of, 1.0);
+    fast_grid.build(fast, x, slack_of, 1.0);
+    return;
+  }
+  s_cut = slack_of[0];
+  s_max = slack_of[0];
   for (int k = 1; k < nall; k++) {
     s_cut = std::min(s_cut, slack_of[k]);
     s_max = std::max(s_max, slack_of[k]);
   }
-  slow.clear();
-  fast.clear();
   for (int k = 0; k < nall; k++) (slack_of[k] <= s_cut ? slow : fast).push_back(k);
   slow_grid.build(slow, x, slack_of, base + 2.0 * s_cut);
-  if (!fast.empty()) fast_grid.build(fast, x, slack_of, base + 2.0 * s_max);
+  fast_grid.build(fast, x, slack_of, base + 2.0 * s_max);
 
   const Grid &gs = slow_grid, &gf = fast_grid;
   // slow with slow: from the owned node with the smaller key
@@ -162,7 +169,61 @@ void ContactSearch::find(int nowned, int nall, const double *x, const double *sl
   }
 }
 
+template <class Key>
+void ContactSearch::refresh(const std::vector<int> &moved, int nowned, const double *x,
+                            const double *slack_of, const Key *key, double base,
+                            std::vector<CandidatePair> &pairs)
+{
+  nchecks = 0;
+  for (int r : moved)
+    if (!refreshed[r]) {
+      refreshed[r] = 1;
+      refreshed_nodes.push_back(r);
+    }
+  for (int r : moved) refreshed[r] = 2;    // moving now
+  // keep a pair of the moved node r and node b where the smaller key is owned; of two
+  // nodes moving now, only the search from the smaller key keeps it
+  const auto keep = [&](int r, int b) {
+    const Key kr = key[r], kb = key[b];
+    if (kr == kb || (refreshed[b] == 2 && kb < kr)) return;
+    if (kr < kb && r < nowned)
+      pairs.push_back({r, b});
+    else if (kb < kr && b < nowned)
+      pairs.push_back({b, r});
+  };
+  for (int r : moved) {
+    const double *p = x + 3 * r;
+    const double sr = slack_of[r], reach0 = base + sr;
+    // nodes still where the grids have them
+    for (const Grid *g : {&slow_grid, &fast_grid}) {
+      if (g->node.empty()) continue;
+      const double smax_grid = g == &slow_grid ? s_cut : s_max;
+      nchecks += near_nodes(*g, p, reach0 + smax_grid, reach0, hits);
+      for (int q : hits)
+        if (!refreshed[g->node[q]]) keep(r, g->node[q]);
+    }
+    // nodes given new positions since the last find, this one included
+    for (int b : refreshed_nodes) {
+      if (b == r) continue;
+      const double dx = x[3 * b] - p[0], dy = x[3 * b + 1] - p[1], dz = x[3 * b + 2] - p[2];
+      const double reach = reach0 + slack_of[b];
+      if (dx * dx + dy * dy + dz * dz < reach * reach) keep(r, b);
+    }
+    nchecks += (long) refreshed_nodes.size();
+  }
+  for (int r : moved) refreshed[r] = 1;
+}
+
 // LAMMPS's tagint is int or a 64-bit integer
+template void ContactSearch::refresh<int>(const std::vector<int> &, int, const double *,
+                                          const double *, const int *, double,
+                                          std::vector<CandidatePair> &);
+template void ContactSearch::refresh<long>(const std::vector<int> &, int, const double *,
+                                           const double *, const long *, double,
+                                           std::vector<CandidatePair> &);
+template void ContactSearch::refresh<long long>(const std::vector<int> &, int, const double *,
+                                                const double *, const long long *, double,
+                                                std::vector<CandidatePair> &);
 template void ContactSearch::find<int>(int, int, const double *, const double *, const int *,
                                        double, std::vector<CandidatePair> &);
 template void ContactSearch::find<long>(int, int, const double *, const double *, const long *,

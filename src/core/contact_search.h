@@ -26,6 +26,15 @@ class ContactSearch {
   void find(int nowned, int nall, const double *x, const double *slack, const Key *key, double base,
             std::vector<CandidatePair> &pairs);
 
+  // After find: the nodes in moved have new positions and slacks in x and slack (the other
+  // nodes must keep those of the last find or refresh). Appends every candidate pair with a
+  // node in moved, by the rules of find; the caller drops its old pairs of those nodes. The
+  // pairs of two nodes that did not move stay what they were, so one fast node costs a
+  // search around it, not a new search of every node.
+  template <class Key>
+  void refresh(const std::vector<int> &moved, int nowned, const double *x, const double *slack,
+               const Key *key, double base, std::vector<CandidatePair> &pairs);
+
   // distance checks done by the last find (for tests and the log)
   long checks() const { return nchecks; }
 
@@ -42,6 +51,10 @@ class ContactSearch {
   };
   Grid slow_grid, fast_grid;
   std::vector<int> slow, fast, hits;
+  double s_cut = 0.0, s_max = 0.0;    // slacks of the last find: slow nodes have s_cut
+  // nodes given new positions by refresh since the last find: the grids hold their old ones
+  std::vector<char> refreshed;
+  std::vector<int> refreshed_nodes;
   long nchecks = 0;
 };
 

@@ -164,3 +164,43 @@ TEST(ContactSearch, SlowLatticeChecksFewNodes)
   search.find(n.nowned, n.size(), n.x.data(), n.slack.data(), n.key.data(), 1.35, pairs);
   EXPECT_LT((double) search.checks() / n.nowned, 80.0);
 }
+
+// refresh after some nodes moved: the old pairs of the others plus the new ones are exactly
+// the pairs of the new positions (those of the last find for nodes that did not move)
+TEST(ContactSearch, RefreshGivesThePairsOfTheNewPositions)
+{
+  for (double share : {0.0, 0.1}) {
+    NodeSet n = lattice(9, 9, 8, 0.3, 0.03, 0.9, share, 7);
+    ContactSearch search;
+    std::vector<CandidatePair> pairs;
+    search.find(n.nowned, n.size(), n.x.data(), n.slack.data(), n.key.data(), 1.35, pairs);
+    std::mt19937 gen(8);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
+    for (int round = 0; round < 6; round++) {
+      // a few nodes, owned and ghosts, some twice in a row, move and get new slacks
+      std::vector<int> moved;
+      for (int k = 0; k < n.size(); k++)
+        if (u01(gen) < 0.03 || (round > 0 && k % 97 == 5)) moved.push_back(k);
+      std::vector<char> is_moved(n.size(), 0);
+      for (int k : moved) {
+        is_moved[k] = 1;
+        for (int d = 0; d < 3; d++) n.x[3 * k + d] += 0.8 * u(gen);
+        n.slack[k] = u01(gen) < 0.5 ? 0.03 : 0.6 * u01(gen);
+      }
+      std::vector<CandidatePair> kept;
+      for (const auto &p : pairs)
+        if (!is_moved[p.a] && !is_moved[p.b]) kept.push_back(p);
+      pairs = kept;
+      search.refresh(moved, n.nowned, n.x.data(), n.slack.data(), n.key.data(), 1.35, pairs);
+      std::set<std::pair<int, int>> got;
+      for (const auto &p : pairs) {
+        EXPECT_LT(p.a, n.nowned);
+        EXPECT_LT(n.key[p.a], n.key[p.b]);
+        EXPECT_TRUE(got.insert({p.a, p.b}).second) << "pair " << p.a << " " << p.b << " twice";
+      }
+      EXPECT_EQ(got, brute_force(n, 1.35)) << "share " << share << ", round " << round;
+      // a refresh searches around the moved nodes only
+      EXPECT_LT(search.checks(), 400L * (long) moved.size() + 1000L);
+    }
+  }
+}
