@@ -234,11 +234,13 @@ void FixPDFamily::keep_index_tags()
 void FixPDFamily::to_local()
 {
   const int nlocal = atom->nlocal;
+  // only periodic images give one atom ID several local indices
+  const bool periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
   bigint lost = 0;
   for (int i = 0; i < nlocal; i++)
     for (int b = 0; b < nbond[i]; b++) {
       int j = atom->map(partner[i][b]);
-      if (j >= 0) j = domain->closest_image(i, j);
+      if (j >= 0 && periodic) j = domain->closest_image(i, j);
       if (j < 0) {
         lost++;
         j = i;    // harmless until the error below

@@ -1067,8 +1067,7 @@ struct GatherInput {
 template <int DIM, class Law, class Geometry, int UNIFORM>
 PDFRAC_NOINLINE int gather_chunk(const GatherInput &in, const Geometry &geometry,
                                  const typename Geometry::Row &row, int b0, int b1,
-                                 pdfrac::BondChunk &__restrict ch, int *__restrict jnode,
-                                 double *__restrict vj)
+                                 pdfrac::BondChunk &__restrict ch, double *__restrict vj)
 {
   const double *__restrict const x = in.x;
   const tagint *__restrict const pj = in.pj;
@@ -1096,25 +1095,25 @@ PDFRAC_NOINLINE int gather_chunk(const GatherInput &in, const Geometry &geometry
       ch.alpha[m] = e.alpha;
     }
     if (!UNIFORM) vj[m] = in.vfrac[j];
-    jnode[m] = j;
     m++;
   }
   return m;
 }
 
-// f_i += F, f_j -= F for the chunk's bonds (times the other node's volume unless the
+// f_i += F, f_j -= F for the chunk's bonds pj (times the other node's volume unless the
 // volumes are in the coefficients); returns the sum for node i in fi. TRACK (peri/pmb
 // with alpha): each node's next s0 is the max of s00 - alpha s over both ends of its bonds
 // (1), or, with one s00 and alpha for all bonds, the max of -s that sets it (2)
 template <int DIM, int UNIFORM, int TRACK>
 PDFRAC_NOINLINE void scatter_chunk(int m, const pdfrac::BondChunk &__restrict ch,
-                                   const int *__restrict jnode, const double *__restrict vj,
+                                   const tagint *__restrict pj, const double *__restrict vj,
                                    double vi, double *__restrict f, double *__restrict fi,
                                    double *__restrict s0next, double *__restrict s0next_i)
 {
   double sx = 0.0, sy = 0.0, sz = 0.0, smax = TRACK ? *s0next_i : 0.0;
   for (int q = 0; q < m; q++) {
-    double *__restrict const fj = f + 3 * (long) jnode[q];
+    const long j = (long) pj[q];
+    double *__restrict const fj = f + 3 * j;
     const double wi = UNIFORM ? 1.0 : vj[q], wj = UNIFORM ? 1.0 : vi;
     sx += ch.fx[q] * wi;
     sy += ch.fy[q] * wi;
@@ -1128,7 +1127,6 @@ PDFRAC_NOINLINE void scatter_chunk(int m, const pdfrac::BondChunk &__restrict ch
       const double cand =
           TRACK == 2 ? -ch.stretch[q]
                      : PmbCriticalStretch::node_s0_candidate(ch.s00[q], ch.alpha[q], ch.stretch[q]);
-      const int j = jnode[q];
       smax = MAX(smax, cand);
       s0next[j] = MAX(s0next[j], cand);
     }
@@ -1180,7 +1178,6 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
   const double s0_uniform = s00[1][1];
   pdfrac::BondChunk ch;
   ch.clear();
-  int jnode[K];    // the chunk's partners
   std::vector<int> gone_buffer(MAX(family->maxbond, 1));
   int *const gone_bonds = gone_buffer.data();
   int ngone = 0;
@@ -1213,9 +1210,9 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
 
     for (int b0 = 0; b0 < n; b0 += K) {
       const int b1 = MIN(b0 + K, n);
-      const int m =
-          uniform ? gather_chunk<DIM, Law, Geometry, 1>(gin, geometry, grow, b0, b1, ch, jnode, vj)
-                  : gather_chunk<DIM, Law, Geometry, 0>(gin, geometry, grow, b0, b1, ch, jnode, vj);
+      const int m = uniform
+                        ? gather_chunk<DIM, Law, Geometry, 1>(gin, geometry, grow, b0, b1, ch, vj)
+                        : gather_chunk<DIM, Law, Geometry, 0>(gin, geometry, grow, b0, b1, ch, vj);
       if (m == 0) continue;
 
       // stretch and force: the vectorised kernel
@@ -1226,15 +1223,15 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
 
       constexpr int kTrack = kTracksS0 ? (Law::tracks_min_stretch ? 2 : 1) : 0;
       if (uniform)
-        scatter_chunk<DIM, 1, kTrack>(m, ch, jnode, vj, vi, f, fi, s0next, &s0next_i);
+        scatter_chunk<DIM, 1, kTrack>(m, ch, pj + b0, vj, vi, f, fi, s0next, &s0next_i);
       else
-        scatter_chunk<DIM, 0, kTrack>(m, ch, jnode, vj, vi, f, fi, s0next, &s0next_i);
+        scatter_chunk<DIM, 0, kTrack>(m, ch, pj + b0, vj, vi, f, fi, s0next, &s0next_i);
 
       // bookkeeping that only some laws and steps need
       if (Law::uses_damage || EVFLAG || nb) {
         for (int q = 0; q < m; q++) {
           const int b = b0 + q;
-          const int j = jnode[q];
+          const int j = (int) pj[b];
           const double s = ch.stretch[q];
           const PairPDBond::BondCoef &e = geometry.get(grow, b, itype, j);
           const bool over =
