@@ -692,6 +692,7 @@ void PairPDBond::update_contact_pairs()
   const double *x = atom->x[0];
   double *xref = contact_xref.data();
   contact_moved.clear();
+  if (pdfrac::count_beyond_slack(nall, x, xref, contact_slack_of.data()) == 0) return;
   for (int k = 0; k < nall; k++) {
     const double dx = x[3 * k] - xref[3 * k], dy = x[3 * k + 1] - xref[3 * k + 1],
                  dz = x[3 * k + 2] - xref[3 * k + 2];

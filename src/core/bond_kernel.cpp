@@ -2,18 +2,9 @@
 
 #include "core/bond_kernel.h"
 #include "core/damage_law.h"
+#include "core/vector_clones.h"
 
 #include <cmath>
-
-// GCC on x86-64 Linux: one clone per instruction-set level, chosen at load time (ifunc)
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) &&       \
-    !defined(PDFRAC_NO_CLONES)
-#define PDFRAC_VECTOR_CLONES                                                                       \
-  __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
-#define PDFRAC_CLONES_ACTIVE
-#else
-#define PDFRAC_VECTOR_CLONES
-#endif
 
 namespace pdfrac {
 

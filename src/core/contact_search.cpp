@@ -1,6 +1,7 @@
 /* PDFRAC: candidate pairs for node-node contact (see contact_search.h) */
 
 #include "core/contact_search.h"
+#include "core/vector_clones.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +13,19 @@ namespace {
   // off) get larger cells rather than a grid of mostly empty cells
   constexpr double kCellsPerNode = 4.0;
 }    // namespace
+
+PDFRAC_VECTOR_CLONES int count_beyond_slack(int n, const double *__restrict x,
+                                            const double *__restrict xref,
+                                            const double *__restrict slack)
+{
+  int count = 0;
+  for (int k = 0; k < n; k++) {
+    const double dx = x[3 * k] - xref[3 * k], dy = x[3 * k + 1] - xref[3 * k + 1],
+                 dz = x[3 * k + 2] - xref[3 * k + 2];
+    count += dx * dx + dy * dy + dz * dz > slack[k] * slack[k] ? 1 : 0;
+  }
+  return count;
+}
 
 void ContactSearch::Grid::build(const std::vector<int> &members, const double *x,
                                 const double *slack_of, double h_min)

@@ -16,6 +16,10 @@ struct CandidatePair {
   int a, b;    // node indices, key[a] < key[b]
 };
 
+// how many of nodes [0, n) are farther than their slack from their reference positions
+// (x and xref: 3 coordinates per node); vectorised, it runs every step
+int count_beyond_slack(int n, const double *x, const double *xref, const double *slack);
+
 class ContactSearch {
  public:
   // Nodes [0, nall) at x (3 coordinates each) with their slacks (>= 0) and keys (unique per

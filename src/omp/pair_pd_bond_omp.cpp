@@ -7,6 +7,8 @@
 #include "atom.h"
 #include "comm.h"
 #include "memory.h"
+#include "neighbor.h"
+#include "fix_pd_family.h"
 #include "suffix.h"
 
 #include <cfloat>
@@ -16,7 +18,8 @@
 using namespace LAMMPS_NS;
 
 PairPDBondOMP::PairPDBondOMP(LAMMPS *lmp) :
-    PairPDBond(lmp), ThrOMP(lmp, THR_PAIR), thread_sums(nullptr), nthread_sums(0)
+    PairPDBond(lmp), ThrOMP(lmp, THR_PAIR), thread_sums(nullptr), nthread_sums(0),
+    bonds_changed(true)
 {
   suffix_flag |= Suffix::OMP;
   respa_enable = 0;
@@ -56,6 +59,9 @@ void PairPDBondOMP::compute(int eflag, int vflag)
   LoopOutput total = serial_output();
   bigint nbreak = 0;
   tagint nonfinite = 0;
+  if (bonds_changed || neighbor->ago == 0 || (int) thread_first.size() != nthreads + 1 ||
+      thread_first[nthreads] != nlocal)
+    split_nodes_by_bonds(nlocal, nthreads);
 
 #if defined(_OPENMP)
 #pragma omp parallel
@@ -63,6 +69,8 @@ void PairPDBondOMP::compute(int eflag, int vflag)
   {
     int ifrom, ito, tid;
     loop_setup_thr(ifrom, ito, tid, nlocal, nthreads);
+    ifrom = thread_first[tid];
+    ito = thread_first[tid + 1];
     ThrData *thr = fix->get_thr(tid);
     thr->timer(Timer::START);
     ev_setup_thr(eflag, vflag, nall, eatom, vatom, nullptr, thr);
@@ -116,7 +124,27 @@ void PairPDBondOMP::compute(int eflag, int vflag)
 
   total.nbreak = nbreak;
   total.nonfinite = nonfinite;
+  bonds_changed = nbreak > 0;
   end_step(total);
+}
+
+// a node costs about as much as this many bonds besides its bonds (its chunks, its sums)
+static constexpr double kNodeCostInBonds = 4.0;
+
+void PairPDBondOMP::split_nodes_by_bonds(int nlocal, int nthreads)
+{
+  const int *nbond = family->nbond;
+  double total = 0.0;
+  for (int i = 0; i < nlocal; i++) total += nbond[i] + kNodeCostInBonds;
+  thread_first.assign(nthreads + 1, nlocal);
+  thread_first[0] = 0;
+  double sum = 0.0;
+  int t = 1;
+  for (int i = 0; i < nlocal && t < nthreads; i++) {
+    // thread t starts at the first node past its share
+    while (t < nthreads && sum >= total * t / nthreads) thread_first[t++] = i;
+    sum += nbond[i] + kNodeCostInBonds;
+  }
 }
 
 double PairPDBondOMP::memory_usage()

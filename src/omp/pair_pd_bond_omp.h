@@ -16,6 +16,8 @@ PairStyle(pd/bond/omp,PairPDBondOMP);
 #include "pair_pd_bond.h"
 #include "thr_omp.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 class PairPDBondOMP : public PairPDBond, public ThrOMP {
@@ -29,6 +31,12 @@ class PairPDBondOMP : public PairPDBond, public ThrOMP {
   // threads other than the first keep their node sums (next s0, intact volume) here
   double *thread_sums;
   bigint nthread_sums;
+  // each thread's first node: the threads get equal numbers of bonds, not of nodes (bonds
+  // are stored once, so their count per node varies); found again when bonds broke or
+  // the nodes changed
+  std::vector<int> thread_first;
+  bool bonds_changed;
+  void split_nodes_by_bonds(int nlocal, int nthreads);
 };
 
 }    // namespace LAMMPS_NS

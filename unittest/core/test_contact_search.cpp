@@ -204,3 +204,27 @@ TEST(ContactSearch, RefreshGivesThePairsOfTheNewPositions)
     }
   }
 }
+
+TEST(ContactSearch, CountBeyondSlack)
+{
+  const int n = 1003;    // not a multiple of any vector length
+  std::vector<double> x(3 * n), xref(3 * n), slack(n);
+  std::mt19937 gen(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int expected = 0;
+  for (int k = 0; k < n; k++) {
+    slack[k] = 0.5 + 0.25 * u(gen);
+    double d2 = 0.0;
+    for (int c = 0; c < 3; c++) {
+      xref[3 * k + c] = 10.0 * u(gen);
+      const double dx = 0.45 * u(gen);
+      x[3 * k + c] = xref[3 * k + c] + dx;
+      d2 += (x[3 * k + c] - xref[3 * k + c]) * (x[3 * k + c] - xref[3 * k + c]);
+    }
+    expected += d2 > slack[k] * slack[k];
+  }
+  EXPECT_GT(expected, 10);
+  EXPECT_LT(expected, n - 10);
+  EXPECT_EQ(pdfrac::count_beyond_slack(n, x.data(), xref.data(), slack.data()), expected);
+  EXPECT_EQ(pdfrac::count_beyond_slack(n, xref.data(), xref.data(), slack.data()), 0);
+}
