@@ -73,7 +73,8 @@ PairPDBond::PairPDBond(LAMMPS *lmp) :
     node_damage(nullptr), intact_now(nullptr), nmax(0), nmax_stiffness(0), nmax_damage(0),
     coef_version(-1), pmb_tracking(false), all_alpha_zero(false), s0_track_next(true),
     uniform_s00(false), s0_from_bonds(false), threshold_is_s00(false), uniform_pmb_alpha(false),
-    track_min_stretch(false), uniform_volume(false), uniform_v(1.0), kernel_logged(false)
+    track_min_stretch(false), uniform_volume(false), uniform_v(1.0), kernel_logged(false),
+    contact_found_now(false)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pdfrac);
   single_enable = 0;
@@ -580,7 +581,7 @@ PairPDBond::LoopOutput PairPDBond::serial_output()
   return out;
 }
 
-void PairPDBond::begin_step()
+void PairPDBond::begin_step(bool contact_scan)
 {
   // a run without setup ('run N pre no') finds the partners as IDs
   family->ensure_local();
@@ -603,7 +604,7 @@ void PairPDBond::begin_step()
     if (neighbor->ago == 0) recount_node_damage();
     for (int i = 0; i < nall; i++) intact_now[i] = 0.0;
   }
-  if (contact != CONTACT_NONE) update_contact_pairs();
+  contact_found_now = contact != CONTACT_NONE && update_contact_pairs(contact_scan);
 }
 
 void PairPDBond::end_step(const LoopOutput &total)
@@ -682,17 +683,33 @@ void PairPDBond::update_bond_coefficients()
    pairs of the nodes that moved out of their slack are found again.
 ------------------------------------------------------------------------- */
 
-void PairPDBond::update_contact_pairs()
+// scan = false: only the full search after reneighbouring; the caller counts the nodes out
+// of their slack itself (count_contact_moved) and calls refresh_contact_pairs if there are
+// any. Returns whether the full search ran.
+bool PairPDBond::update_contact_pairs(bool scan)
 {
   const int nall = atom->nlocal + atom->nghost;
   if (neighbor->ago == 0 || (int) contact_slack_of.size() != nall) {
     find_contact_pairs();
-    return;
+    return true;
   }
+  if (scan && count_contact_moved(0, nall) > 0) refresh_contact_pairs();
+  return false;
+}
+
+int PairPDBond::count_contact_moved(int kfrom, int kto) const
+{
+  if (kto <= kfrom) return 0;
+  return pdfrac::count_beyond_slack(kto - kfrom, atom->x[kfrom], &contact_xref[3 * kfrom],
+                                    &contact_slack_of[kfrom]);
+}
+
+void PairPDBond::refresh_contact_pairs()
+{
+  const int nall = atom->nlocal + atom->nghost;
   const double *x = atom->x[0];
   double *xref = contact_xref.data();
   contact_moved.clear();
-  if (pdfrac::count_beyond_slack(nall, x, xref, contact_slack_of.data()) == 0) return;
   for (int k = 0; k < nall; k++) {
     const double dx = x[3 * k] - xref[3 * k], dy = x[3 * k + 1] - xref[3 * k + 1],
                  dz = x[3 * k + 2] - xref[3 * k + 2];

@@ -188,14 +188,17 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   void update_bond_coefficients();
 
   // one step, split so that a threaded variant reuses all but the loops
-  void begin_step();
+  void begin_step(bool contact_scan = true);
   void end_step(const LoopOutput &total);
   LoopOutput serial_output();
   void bond_loop(int ifrom, int ito, LoopOutput &out);
   void contact_loop(int kfrom, int kto, LoopOutput &out);
-  void update_contact_pairs();
+  bool update_contact_pairs(bool scan);
+  int count_contact_moved(int kfrom, int kto) const;
+  void refresh_contact_pairs();
   void find_contact_pairs();
   void add_contact_pairs();
+  bool contact_found_now;    // all candidates were found this step
   double contact_slack() const;
   double contact_slack_max() const;
 

@@ -40,12 +40,17 @@ PairPDBondOMP::~PairPDBondOMP()
 void PairPDBondOMP::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
-  begin_step();
+  // the threads count the nodes out of their contact slack themselves
+  begin_step(false);
 
   const int nall = atom->nlocal + atom->nghost;
   const int nlocal = atom->nlocal;
-  const int ncontact = (int) contact_pairs.size();
   const int nthreads = comm->nthreads;
+  const bool scan = contact != CONTACT_NONE && !contact_found_now;
+  // one atomic word: the threads that have counted, plus kMovedFlag if one found a node
+  // out of its slack (one word, so that no memory order between two is needed)
+  constexpr int kMovedFlag = 1 << 20;
+  int count_state = 0;
   // which per-node sum the loop scatters this step, and how it combines
   const bool max_sum = pmb_tracking;
   const bool add_sum = !compat_pmb && damage_beta > 0.0;
@@ -89,9 +94,38 @@ void PairPDBondOMP::compute(int eflag, int vflag)
         out.intact = mine;
     }
 
+    if (scan) {
+      int kfrom, kto, ktid;
+      loop_setup_thr(kfrom, kto, ktid, nall, nthreads);
+      const int mine = 1 + (count_contact_moved(kfrom, kto) > 0 ? kMovedFlag : 0);
+#if defined(_OPENMP)
+#pragma omp atomic
+#endif
+      count_state += mine;
+    }
+
     bond_loop(ifrom, ito, out);
+
+    if (scan) {
+      // every thread has counted long before its bonds are done: no barrier unless a
+      // node moved out of its slack, when one thread finds its pairs again
+      int seen = 0;
+      do {
+#if defined(_OPENMP)
+#pragma omp atomic read
+#endif
+        seen = count_state;
+      } while (seen % kMovedFlag < nthreads);
+      if (seen >= kMovedFlag) {
+#if defined(_OPENMP)
+#pragma omp barrier
+#pragma omp single
+#endif
+        refresh_contact_pairs();
+      }
+    }
     int kfrom, kto, ktid;
-    loop_setup_thr(kfrom, kto, ktid, ncontact, nthreads);
+    loop_setup_thr(kfrom, kto, ktid, (int) contact_pairs.size(), nthreads);
     contact_loop(kfrom, kto, out);
 
 #if defined(_OPENMP)

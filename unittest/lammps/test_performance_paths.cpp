@@ -171,6 +171,25 @@ TEST(Threads, CompatPmbWithAlphaTwoThreadsMatchOneThread)
   EXPECT_LT(ds, 1e-15);
 }
 
+// contact: the threads count the nodes out of their slack, one of them finds their pairs
+// again (the squeezed block: contact engaged, candidates refreshed during the run)
+TEST(Threads, ContactTwoThreadsMatchOneThread)
+{
+  ThreadPair t;
+  t.both(pdtest::squeezed_block_nodes("s s s") +
+         "pair_style pd/bond compat pmb\npair_coeff * * raw 1.6863e22 0.0015001 0.5" +
+         pdtest::squeezed_block_run() + "thermo_style custom step pe press\nrun 0 post no");
+  LAMMPS *none = pdtest::open_lammps();
+  run(none, pdtest::squeezed_block_nodes("s s s") +
+                "pair_style pd/bond compat pmb contact none\npair_coeff * * raw 1.6863e22 "
+                "0.0015001 0.5" +
+                pdtest::squeezed_block_run());
+  EXPECT_GT(pdtest::max_difference(pdtest::positions(t.one), pdtest::positions(none)), 1e-9)
+      << "contact must be engaged in this run";
+  pdtest::close_lammps(none);
+  expect_same_state(t.one, t.two, 0.0005);
+}
+
 TEST(Threads, DamageLawTwoThreadsMatchOneThread)
 {
   ThreadPair t;
