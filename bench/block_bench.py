@@ -59,9 +59,13 @@ def block_lines(n):
     return lb.sc_block_lines(n, A_LAT, DENSITY)
 
 
-def make_baseline_input(n):
-    """Same box, atoms and ghost cutoff, no bonds: pair_style zero with cutoff delta."""
-    return f"""# PDFRAC bench: memory baseline, {n}^3 sc block without bonds
+def make_baseline_input(n, nsteps=0):
+    """Same box, atoms and ghost cutoff, no bonds: pair_style zero with cutoff delta; with
+    nsteps, a timed NVE run of what LAMMPS does in a step besides the pair style."""
+    timed = (f"{lb.displacement_lines(DISP_AMP)}variable        vx atom {VEL_AMP:.17g}*sin(2*PI*z/v_L)\n"
+             f"velocity        all set v_vx 0 0 units box\ntimestep        {DT:.17g}\n"
+             f"thermo          0\nrun             {nsteps}\n") if nsteps else ""
+    return f"""# PDFRAC bench: baseline, {n}^3 sc block without bonds
 {block_lines(n)}pair_style      zero {DELTA:.17g} nocoeff
 pair_coeff      * *
 neighbor        {SKIN:.17g} bin
@@ -69,7 +73,7 @@ neigh_modify    every 1 delay 0 check yes
 fix             1 all nve
 run             0
 run             0
-"""
+{timed}"""
 
 
 def make_input(style, n, nsteps, out_prefix):
@@ -154,7 +158,7 @@ def run_lammps(lmp, style, n, nsteps, workdir, tag, key=None, threads=None):
     OMP_NUM_THREADS=THREADS, else OMP_NUM_THREADS=1."""
     prefix = os.path.join(workdir, f"{key or style}-{tag}")
     with open(prefix + ".in", "w") as fh:
-        fh.write(make_baseline_input(n) if style == "zero" else
+        fh.write(make_baseline_input(n, nsteps) if style == "zero" else
                  make_input(style, n, nsteps, prefix))
     cmd = [lmp, "-nocite", "-in", prefix + ".in", "-log", prefix + ".log", "-screen", "none"]
     if threads:
@@ -236,6 +240,13 @@ def main():
                     f"wall {r['wall']:.1f} s"
                     + (f", {r['cpu_use']:.0f} % CPU use" if threads and r["cpu_use"] else ""))
         base = run_lammps(lmp, "zero", n, 0, workdir, "base")
+        # LAMMPS's step without the pair style (ghost copies, fix nve/omp, thread arrays),
+        # with 1 and with T threads: the part of the step that threads in the pair cannot speed up
+        zero_runs = {t: [] for t in ((1, args.threads) if args.threads else ())}
+        for k in range(args.repeat if args.threads else 0):
+            for t in zero_runs:
+                zero_runs[t].append(run_lammps(lmp, "zero", n, args.steps, workdir, f"t{t}-{k}",
+                                               f"zero{t}", t))
     except RuntimeError as e:
         say(f"ERROR: {e}")
         say.data.update(ok=False, run_failed=str(e))
@@ -368,6 +379,15 @@ def main():
         say(f"  pd/bond/omp with 1 thread vs pd/bond: loop {ov:.3f}x ({100 * (ov - 1):+.1f} %; "
             f"median of the run pairs {100 * (ov_med - 1):+.1f} %), Pair only "
             f"{100 * (ov_pair - 1):+.1f} % (overhead of the threaded style)")
+        z1 = min(r["loop"] for r in zero_runs[1]) / args.steps
+        zN = min(r["loop"] for r in zero_runs[T]) / args.steps
+        p1 = best[o1]["breakdown"]["Pair"][0] / args.steps
+        bound = (p1 + z1) / (p1 / T + zN)
+        say(f"  LAMMPS's step without bonds (pair_style zero, same atoms and ghosts, fix nve/omp): "
+            f"{1e3 * z1:.3f} ms with 1 thread, {1e3 * zN:.3f} ms with {T}; with {T}x in Pair the "
+            f"step could be at most {bound:.2f}x faster ((Pair_1 + that_1) / (Pair_1 / {T} + "
+            f"that_{T}))")
+        say.data.update(zero_ms_1=1e3 * z1, zero_ms_T=1e3 * zN, thread_speedup_bound=bound)
         say.data.update(thread_speedup=sp, thread_speedup_pair=sp_pair,
                         thread_speedup_median=sp_med, thread_efficiency=sp / T,
                         thread_efficiency_pair=sp_pair / T, omp1_overhead=ov - 1,

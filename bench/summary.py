@@ -128,6 +128,11 @@ def block_section(d, txt):
                  ["speed-up, Pair time only", f"{d['thread_speedup_pair']:.2f}x", ""],
                  [f"thread efficiency (speed-up / {T})", f"{100 * d['thread_efficiency']:.1f} % "
                   f"(Pair {100 * d['thread_efficiency_pair']:.1f} %)", ""],
+                 [f"LAMMPS's step without bonds, 1 / {T} threads; whole-step speed-up a {T}x "
+                  "Pair would allow",
+                  f"{d['zero_ms_1']:.3f} / {d['zero_ms_T']:.3f} ms; "
+                  f"{d['thread_speedup_bound']:.2f}x" if "zero_ms_1" in d else "not measured",
+                  ""],
                  ["pd/bond/omp 1 thread vs pd/bond (overhead, loop)",
                   f"{100 * d['omp1_overhead']:+.1f} % (median {100 * d['omp1_overhead_median']:+.1f} "
                   f"%; Pair {100 * d['omp1_overhead_pair']:+.1f} %)", ""],
