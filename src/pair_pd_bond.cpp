@@ -1384,6 +1384,9 @@ double PairPDBond::memory_usage()
   bytes += (double) contact_pairs.capacity() * sizeof(ContactPair);
   bytes += (double) (contact_xref.capacity() + contact_slack_of.capacity()) * sizeof(double);
   bytes += (double) contact_ref_step.capacity() * sizeof(bigint);
+  bytes += (double) contact_candidates.capacity() * sizeof(pdfrac::CandidatePair);
+  bytes += (double) (contact_moved.capacity() * sizeof(int) + contact_is_moved.capacity());
+  bytes += contact_search.bytes();
   return bytes;
 }
 

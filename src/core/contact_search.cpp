@@ -228,6 +228,19 @@ void ContactSearch::refresh(const std::vector<int> &moved, int nowned, const dou
   for (int r : moved) refreshed[r] = 1;
 }
 
+double ContactSearch::bytes() const
+{
+  double b = 0.0;
+  for (const Grid *g : {&slow_grid, &fast_grid})
+    b += (double) (g->start.capacity() + g->node.capacity()) * sizeof(int) +
+         (double) (g->xs.capacity() + g->ys.capacity() + g->zs.capacity() + g->slack.capacity()) *
+             sizeof(double);
+  b += (double) (slow.capacity() + fast.capacity() + hits.capacity() + refreshed_nodes.capacity()) *
+           sizeof(int) +
+       (double) refreshed.capacity();
+  return b;
+}
+
 // LAMMPS's tagint is int or a 64-bit integer
 template void ContactSearch::refresh<int>(const std::vector<int> &, int, const double *,
                                           const double *, const int *, double,

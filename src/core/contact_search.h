@@ -41,6 +41,8 @@ class ContactSearch {
 
   // distance checks done by the last find (for tests and the log)
   long checks() const { return nchecks; }
+  // memory held (grids and work lists)
+  double bytes() const;
 
  private:
   struct Grid {
