@@ -40,8 +40,12 @@ void ContactSearch::Grid::build(const std::vector<int> &members, const double *x
         hi[d] = std::max(hi[d], x[3 * k + d]);
       }
   }
+  // a non-finite coordinate (a run gone unstable, which the pair style reports) must not
+  // hang the search: such a dimension gets one cell
+  for (int d = 0; d < 3; d++)
+    if (!std::isfinite(hi[d] - lo[d])) lo[d] = hi[d] = 0.0;
   const double limit = std::max(27.0, kCellsPerNode * (double) members.size());
-  h = h_min > 0.0 ? h_min : 1.0;
+  h = h_min > 0.0 && std::isfinite(h_min) ? h_min : 1.0;
   for (;;) {
     double ncell = 1.0;
     for (int d = 0; d < 3; d++) ncell *= std::floor((hi[d] - lo[d]) / h) + 1.0;
@@ -78,8 +82,9 @@ void ContactSearch::Grid::build(const std::vector<int> &members, const double *x
 
 int ContactSearch::Grid::cell_of(const double *p, int d) const
 {
-  const int c = (int) std::floor((p[d] - lo[d]) / h);
-  return std::min(std::max(c, 0), n[d] - 1);
+  const double c = std::floor((p[d] - lo[d]) / h);
+  if (!(c > 0.0)) return 0;    // also NaN
+  return c < n[d] - 1.0 ? (int) c : n[d] - 1;
 }
 
 namespace {
@@ -92,9 +97,14 @@ namespace {
     hits.clear();
     int cl[3], ch[3];
     for (int d = 0; d < 3; d++) {
+      // one cell holds every node (also a dimension with a non-finite extent)
+      if (g.n[d] == 1) {
+        cl[d] = ch[d] = 0;
+        continue;
+      }
       const double a = std::floor((p[d] - R - g.lo[d]) / g.h);
       const double b = std::floor((p[d] + R - g.lo[d]) / g.h);
-      if (b < 0.0 || a > g.n[d] - 1.0) return 0;
+      if (!(b >= 0.0) || !(a <= g.n[d] - 1.0)) return 0;    // also NaN
       cl[d] = a < 0.0 ? 0 : (int) a;
       ch[d] = b > g.n[d] - 1.0 ? g.n[d] - 1 : (int) b;
     }

@@ -228,3 +228,21 @@ TEST(ContactSearch, CountBeyondSlack)
   EXPECT_EQ(pdfrac::count_beyond_slack(n, x.data(), xref.data(), slack.data()), expected);
   EXPECT_EQ(pdfrac::count_beyond_slack(n, xref.data(), xref.data(), slack.data()), 0);
 }
+
+// a node with a non-finite position (a run gone unstable, reported by the pair style) must
+// not hang or break the search: the finite nodes keep their pairs
+TEST(ContactSearch, NonFinitePositionNeitherHangsNorBreaksTheOthers)
+{
+  NodeSet n = lattice(5, 5, 5, 0.3, 0.05, 0.05, 0.0, 10);
+  n.nowned = n.size();
+  const auto ref = brute_force(n, 1.35);
+  n.add(std::nan(""), 0.0, 0.0, 0.05, 99999);
+  n.add(INFINITY, 1.0, 1.0, 0.05, 99998);
+  n.nowned = n.size();
+  ContactSearch search;
+  EXPECT_EQ(found(search, n, 1.35), ref);
+  std::vector<int> moved = {n.size() - 1, 0};
+  std::vector<CandidatePair> pairs;
+  search.refresh(moved, n.nowned, n.x.data(), n.slack.data(), n.key.data(), 1.35, pairs);
+  for (const auto &p : pairs) EXPECT_TRUE(p.a < n.size() - 2 && p.b < n.size() - 2);
+}
