@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -630,4 +631,59 @@ TEST(StableTimestepReport, WarnsAboveTheBoundOnly)
   const std::string below = run_logged_plate(0.9);
   EXPECT_NE(below.find("= 0.9 of it"), std::string::npos) << below;
   EXPECT_EQ(below.find("WARNING: Pair style pd/bond"), std::string::npos) << below;
+}
+
+// 2D: two glass plates 5 mm apart (more than the horizon: no bonds between them) fly at each
+// other at 20 m/s. With contact pmb they touch, rebound and keep their total momentum; no node
+// of one passes a node of the other. Without contact they run into each other unhindered.
+namespace {
+struct Collision {
+  double v_left, v_right, p_total, gap_min;
+};
+
+Collision collide(const std::string &contact)
+{
+  LAMMPS *lmp = pdtest::open_lammps();
+  run(lmp, "units si\ndimension 2\nboundary s s p\natom_style peri\natom_modify map array\n"
+           "lattice sq 0.001 origin 0.5 0.5 0\nregion box block -1 25 -1 11 -0.5 0.5\n"
+           "create_box 1 box\nregion left block 0 10 0 10 -0.5 0.5\n"
+           "region right block 14 24 0 10 -0.5 0.5\ncreate_atoms 1 region left\n"
+           "create_atoms 1 region right\ngroup left region left\ngroup right region right\n"
+           "set group all volume 1.0e-6\nset group all density 2440\n"
+           "pair_style pd/bond" +
+               contact +
+               "\npair_coeff * * 72.0e9 1.0e12 0.003\n"
+               "velocity left set 20 0 0 units box\nvelocity right set -20 0 0 units box\n"
+               "fix nve all nve\ntimestep 1.0e-7\nneighbor 0.0005 bin\n"
+               "variable gap equal bound(right,xmin)-bound(left,xmax)\n"
+               "thermo_style custom step v_gap\nthermo 40\nrun 0\n");
+  Collision c;
+  c.gap_min = evaluate(lmp, "v_gap");
+  for (int chunk = 0; chunk < 40; chunk++) {
+    run(lmp, "run 40 post no");
+    c.gap_min = std::min(c.gap_min, evaluate(lmp, "v_gap"));
+  }
+  c.v_left = evaluate(lmp, "vcm(left,x)");
+  c.v_right = evaluate(lmp, "vcm(right,x)");
+  c.p_total = evaluate(lmp, "mass(left)*vcm(left,x)+mass(right)*vcm(right,x)") /
+              (evaluate(lmp, "mass(left)") * 20.0);
+  pdtest::close_lammps(lmp);
+  return c;
+}
+}    // namespace
+
+TEST(Contact, PlatesCollideAndReboundIn2D)
+{
+  const Collision with = collide(" contact pmb"), without = collide(" contact none");
+  pdtest::report(format(
+      "2D plates at +-20 m/s, 1600 steps: with contact v = %.4g / %.4g m/s, smallest "
+      "gap %.3g m, total momentum %.2g of one plate's; without contact v = %.4g m/s, "
+      "gap %.3g m",
+      with.v_left, with.v_right, with.gap_min, with.p_total, without.v_left, without.gap_min));
+  EXPECT_LT(with.v_left, -5.0) << "the left plate must have rebounded";
+  EXPECT_GT(with.v_right, 5.0);
+  EXPECT_GT(with.gap_min, 0.0) << "no node may pass the other plate's surface";
+  EXPECT_LT(std::fabs(with.p_total), 1e-10);
+  EXPECT_GT(without.v_left, 19.0) << "without contact nothing stops the plates";
+  EXPECT_LT(without.gap_min, -0.001) << "without contact the plates overlap";
 }
