@@ -179,9 +179,7 @@ void FixPDFamily::init()
   if (!atom->peri_flag) error->all(FLERR, "Fix PD_FAMILY requires atom_style peri");
   if (atom->map_style == Atom::MAP_NONE)
     error->all(FLERR, "Fix PD_FAMILY requires an atom map, see atom_modify");
-  if (!built_flag)
-    PDFRAC_COMPAT::request_neighbors(neighbor, this, instance_me,
-                                     PDFRAC_COMPAT::REQ_FULL_OCCASIONAL, true);
+  if (!built_flag) PDFRAC_COMPAT::request_occasional_full_list(neighbor, this, instance_me);
 }
 
 void FixPDFamily::init_list(int, NeighList *ptr)

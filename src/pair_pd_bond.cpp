@@ -20,7 +20,6 @@
 #include "group.h"
 #include "memory.h"
 #include "modify.h"
-#include "neigh_list.h"
 #include "neighbor.h"
 #include "pdfrac_compat.h"
 #include "math_const.h"

@@ -31,38 +31,23 @@
 
 namespace PDFRAC_COMPAT {
 
-// new-style neighbour request flags, mapped onto the old request object where needed
-enum RequestKind { REQ_HALF = 0, REQ_FULL = 1, REQ_FULL_OCCASIONAL = 2 };
-
-// custom_cutoff > 0: a list of that cutoff (skin included) instead of the force cutoff
+// a fix's occasional full neighbour list (the families are built from it once)
 template <class Style>
-inline void request_neighbors(LAMMPS_NS::Neighbor *neighbor, Style *style, int instance,
-                              RequestKind kind, bool from_fix, double custom_cutoff = 0.0)
+inline void request_occasional_full_list(LAMMPS_NS::Neighbor *neighbor, Style *fix, int instance)
 {
 #if LAMMPS_VERSION_NUMBER < 20220324
-  int irequest = neighbor->request(style, instance);
+  // (request() may grow the requests array: index it afterwards)
+  const int irequest = neighbor->request(fix, instance);
   auto *req = neighbor->requests[irequest];
-  if (from_fix) {
-    req->pair = 0;
-    req->fix = 1;
-  }
-  if (kind != REQ_HALF) {
-    req->half = 0;
-    req->full = 1;
-  }
-  if (kind == REQ_FULL_OCCASIONAL) req->occasional = 1;
-  if (custom_cutoff > 0.0) {
-    req->cut = 1;
-    req->cutoff = custom_cutoff;
-  }
+  req->pair = 0;
+  req->fix = 1;
+  req->half = 0;
+  req->full = 1;
+  req->occasional = 1;
 #else
-  (void) from_fix;
-  int flags = 0;
-  if (kind != REQ_HALF) flags |= LAMMPS_NS::NeighConst::REQ_FULL;
-  if (kind == REQ_FULL_OCCASIONAL) flags |= LAMMPS_NS::NeighConst::REQ_OCCASIONAL;
-  auto *req = neighbor->add_request(style, flags);
+  auto *req = neighbor->add_request(fix, LAMMPS_NS::NeighConst::REQ_FULL |
+                                             LAMMPS_NS::NeighConst::REQ_OCCASIONAL);
   req->set_id(instance);
-  if (custom_cutoff > 0.0) req->set_cutoff(custom_cutoff);
 #endif
 }
 

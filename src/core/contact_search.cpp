@@ -160,14 +160,18 @@ void ContactSearch::find(int nowned, int nall, const double *x, const double *sl
   fast_grid.build(fast, x, slack_of, base + 2.0 * s_max);
 
   const Grid &gs = slow_grid, &gf = fast_grid;
-  // slow with slow: from the owned node with the smaller key
-  for (int a : slow) {
-    if (a >= nowned) continue;
-    const Key ka = key[a];
-    nchecks += near_nodes(gs, x + 3 * a, base + slack_of[a] + s_cut, base + slack_of[a], hits);
-    for (int q : hits)
-      if (ka < key[gs.node[q]]) pairs.push_back({a, gs.node[q]});
-  }
+  // pairs within one class (its grid, its largest slack): from the owned node with the
+  // smaller key
+  const auto within = [&](const std::vector<int> &nodes, const Grid &g, double s_class) {
+    for (int a : nodes) {
+      if (a >= nowned) continue;
+      const Key ka = key[a];
+      nchecks += near_nodes(g, x + 3 * a, base + slack_of[a] + s_class, base + slack_of[a], hits);
+      for (int q : hits)
+        if (ka < key[g.node[q]]) pairs.push_back({a, g.node[q]});
+    }
+  };
+  within(slow, gs, s_cut);
   // fast with slow: from the fast node, owned or not; the pair is kept where the node with
   // the smaller key is owned
   for (int f : fast) {
@@ -183,14 +187,7 @@ void ContactSearch::find(int nowned, int nall, const double *x, const double *sl
         pairs.push_back({b, f});
     }
   }
-  // fast with fast: from the owned node with the smaller key
-  for (int a : fast) {
-    if (a >= nowned) continue;
-    const Key ka = key[a];
-    nchecks += near_nodes(gf, x + 3 * a, base + slack_of[a] + s_max, base + slack_of[a], hits);
-    for (int q : hits)
-      if (ka < key[gf.node[q]]) pairs.push_back({a, gf.node[q]});
-  }
+  within(fast, gf, s_max);
 }
 
 template <class Key>
