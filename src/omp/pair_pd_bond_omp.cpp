@@ -95,9 +95,14 @@ void PairPDBondOMP::compute(int eflag, int vflag)
     }
 
     if (scan) {
+      // each thread counts the local nodes fix nve/omp moves on it (the same split), the
+      // first also the ghosts, which it writes in the forward communication: no thread pulls
+      // lines that another core writes next
       int kfrom, kto, ktid;
-      loop_setup_thr(kfrom, kto, ktid, nall, nthreads);
-      const int mine = 1 + (count_contact_moved(kfrom, kto) > 0 ? kMovedFlag : 0);
+      loop_setup_thr(kfrom, kto, ktid, nlocal, nthreads);
+      bigint moved = count_contact_moved(kfrom, kto);
+      if (tid == 0) moved += count_contact_moved(nlocal, nall);
+      const int mine = 1 + (moved > 0 ? kMovedFlag : 0);
 #if defined(_OPENMP)
 #pragma omp atomic
 #endif
