@@ -35,6 +35,7 @@ DT = 1.0e-7                    # s; stable limit sqrt(2 rho / sum_j V c/|xi|) = 
 SKIN = 0.0001                  # neighbour skin (m) = 0.2 a; nothing moves that far here
 DISP_AMP = 2.0e-6              # displacement amplitude (m): max strain ~ 2 pi A/L * 1.5 ~ 2e-3
 VEL_AMP = 0.5                  # velocity amplitude (m/s)
+LJ_CUT = 0.8 * DELTA           # reference lj/cut: 56 pairs per atom in range, 80 in its list
 
 STYLES = {
     "pmb": {
@@ -59,16 +60,22 @@ def block_lines(n):
     return lb.sc_block_lines(n, A_LAT, DENSITY)
 
 
-def make_baseline_input(n, nsteps=0):
+def make_baseline_input(n, nsteps=0, pair="zero"):
     """Same box, atoms and ghost cutoff, no bonds: pair_style zero with cutoff delta; with
-    nsteps, a timed NVE run of what LAMMPS does in a step besides the pair style."""
-    timed = (f"{lb.displacement_lines(DISP_AMP)}variable        vx atom {VEL_AMP:.17g}*sin(2*PI*z/v_L)\n"
+    nsteps, a timed NVE run of what LAMMPS does in a step besides the pair style. With
+    pair="lj": LAMMPS's own lj/cut (negligible epsilon, cutoff 0.8 delta, about pd/bond's pair
+    time) with the same ghost shell, the reference for what threads give a LAMMPS pair style."""
+    timed = (f"{lb.displacement_lines(DISP_AMP)}displace_atoms  all move v_ux v_uy v_uz units box\n"
+             f"variable        vx atom {VEL_AMP:.17g}*sin(2*PI*z/v_L)\n"
              f"velocity        all set v_vx 0 0 units box\ntimestep        {DT:.17g}\n"
              f"thermo          0\nrun             {nsteps}\n") if nsteps else ""
-    return f"""# PDFRAC bench: baseline, {n}^3 sc block without bonds
-{block_lines(n)}pair_style      zero {DELTA:.17g} nocoeff
-pair_coeff      * *
-neighbor        {SKIN:.17g} bin
+    if pair == "lj":
+        pair_lines = (f"pair_style      lj/cut {LJ_CUT:.17g}\npair_coeff      * * 1e-30 {0.8 * A_LAT:.17g}\n"
+                      f"comm_modify     cutoff {DELTA + SKIN:.17g}\n")
+    else:
+        pair_lines = f"pair_style      zero {DELTA:.17g} nocoeff\npair_coeff      * *\n"
+    return f"""# PDFRAC bench: baseline, {n}^3 sc block without bonds ({pair})
+{block_lines(n)}{pair_lines}neighbor        {SKIN:.17g} bin
 neigh_modify    every 1 delay 0 check yes
 fix             1 all nve
 run             0
@@ -158,7 +165,7 @@ def run_lammps(lmp, style, n, nsteps, workdir, tag, key=None, threads=None):
     OMP_NUM_THREADS=THREADS, else OMP_NUM_THREADS=1."""
     prefix = os.path.join(workdir, f"{key or style}-{tag}")
     with open(prefix + ".in", "w") as fh:
-        fh.write(make_baseline_input(n, nsteps) if style == "zero" else
+        fh.write(make_baseline_input(n, nsteps, style) if style in ("zero", "lj") else
                  make_input(style, n, nsteps, prefix))
     cmd = [lmp, "-nocite", "-in", prefix + ".in", "-log", prefix + ".log", "-screen", "none"]
     if threads:
@@ -230,6 +237,11 @@ def main():
     say()
 
     try:
+        # LAMMPS's step without the pair style (ghost copies, fix nve/omp, thread arrays) and
+        # LAMMPS's own lj/cut/omp, with 1 and with T threads, in the same rounds as the
+        # pd/bond/omp runs: the cost of the cores' exchange changes from minute to minute
+        zero_runs = {t: [] for t in ((1, args.threads) if args.threads else ())}
+        lj_runs = {t: [] for t in zero_runs}
         for k in range(args.repeat):
             for key, style, threads, _ in var:
                 r = run_lammps(lmp, style, n, args.steps, workdir, str(k), key, threads)
@@ -239,14 +251,12 @@ def main():
                     f"{r['breakdown']['Pair'][0]:.4f} s ({r['breakdown']['Pair'][1]:.1f} %), "
                     f"wall {r['wall']:.1f} s"
                     + (f", {r['cpu_use']:.0f} % CPU use" if threads and r["cpu_use"] else ""))
-        base = run_lammps(lmp, "zero", n, 0, workdir, "base")
-        # LAMMPS's step without the pair style (ghost copies, fix nve/omp, thread arrays),
-        # with 1 and with T threads: the part of the step that threads in the pair cannot speed up
-        zero_runs = {t: [] for t in ((1, args.threads) if args.threads else ())}
-        for k in range(args.repeat if args.threads else 0):
             for t in zero_runs:
                 zero_runs[t].append(run_lammps(lmp, "zero", n, args.steps, workdir, f"t{t}-{k}",
                                                f"zero{t}", t))
+                lj_runs[t].append(run_lammps(lmp, "lj", n, args.steps, workdir, f"t{t}-{k}",
+                                             f"lj{t}", t))
+        base = run_lammps(lmp, "zero", n, 0, workdir, "base")
     except RuntimeError as e:
         say(f"ERROR: {e}")
         say.data.update(ok=False, run_failed=str(e))
@@ -387,7 +397,31 @@ def main():
             f"{1e3 * z1:.3f} ms with 1 thread, {1e3 * zN:.3f} ms with {T}; with {T}x in Pair the "
             f"step could be at most {bound:.2f}x faster ((Pair_1 + that_1) / (Pair_1 / {T} + "
             f"that_{T}))")
-        say.data.update(zero_ms_1=1e3 * z1, zero_ms_T=1e3 * zN, thread_speedup_bound=bound)
+        # the same bound from the timed runs' own rest of the step (loop - Pair), which
+        # includes the cost of reading across cores what the pair threads wrote
+        r1 = best[o1]["loop"] / args.steps - p1
+        rN = best[oN]["loop"] / args.steps - best[oN]["breakdown"]["Pair"][0] / args.steps
+        bound_run = (p1 + r1) / (p1 / T + rN)
+        say(f"  rest of the step in these runs (loop - Pair): {1e3 * r1:.3f} ms with 1 thread, "
+            f"{1e3 * rN:.3f} ms with {T}; with {T}x in Pair and that rest the step could be at "
+            f"most {bound_run:.2f}x faster")
+        lj1 = min(lj_runs[1], key=lambda r: r["loop"])
+        ljN = min(lj_runs[T], key=lambda r: r["loop"])
+        lj_sp = lj1["loop"] / ljN["loop"]
+        lj_sp_pair = lj1["breakdown"]["Pair"][0] / ljN["breakdown"]["Pair"][0]
+        lj_rounds = [a["loop"] / b["loop"] for a, b in zip(lj_runs[1], lj_runs[T])]
+        pd_rounds = [a["loop"] / b["loop"] for a, b in zip(runs[o1], runs[oN])]
+        say(f"  LAMMPS's own threaded pair style on the same atoms and ghosts (lj/cut/omp, cutoff "
+            f"0.8 delta, Pair {1e3 * lj1['breakdown']['Pair'][0] / args.steps:.3f} ms/step with "
+            f"1 thread): {T} threads vs 1: loop {lj_sp:.2f}x, Pair only {lj_sp_pair:.2f}x")
+        say(f"  loop speed-up round by round, pd/bond/omp | lj/cut/omp: "
+            + ", ".join(f"{a:.2f} | {b:.2f}" for a, b in zip(pd_rounds, lj_rounds)))
+        say.data.update(lj_speedup=lj_sp, lj_speedup_pair=lj_sp_pair, lj_rounds=lj_rounds,
+                        pd_rounds=pd_rounds,
+                        lj_pair_ms_1=1e3 * lj1["breakdown"]["Pair"][0] / args.steps)
+        say.data.update(zero_ms_1=1e3 * z1, zero_ms_T=1e3 * zN, thread_speedup_bound=bound,
+                        rest_ms_1=1e3 * r1, rest_ms_T=1e3 * rN,
+                        thread_speedup_bound_run=bound_run)
         say.data.update(thread_speedup=sp, thread_speedup_pair=sp_pair,
                         thread_speedup_median=sp_med, thread_efficiency=sp / T,
                         thread_efficiency_pair=sp_pair / T, omp1_overhead=ov - 1,
