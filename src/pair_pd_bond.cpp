@@ -573,11 +573,28 @@ PairPDBond::LoopOutput PairPDBond::serial_output()
   out.vatom = vatom;
   out.s0next = s0_new;
   out.intact = intact_now;
+  grow_partner_rows(1);
+  out.partner = partner_rows(0);
   out.eng = 0.0;
   for (double &v : out.virial) v = 0.0;
   out.nbreak = 0;
   out.nonfinite = 0;
   return out;
+}
+
+void PairPDBond::grow_partner_rows(int nslots)
+{
+  if ((int) partner_store.size() < nslots) partner_store.resize(nslots);
+  const size_t need = 4 * (size_t) atom->nmax + 4;
+  for (int k = 0; k < nslots; k++)
+    if (partner_store[k].size() < need) partner_store[k].resize(need);
+}
+
+double *PairPDBond::partner_rows(int slot)
+{
+  // a row never straddles two cache lines
+  const auto at = reinterpret_cast<std::uintptr_t>(partner_store[slot].data());
+  return reinterpret_cast<double *>((at + 31) & ~(std::uintptr_t) 31);
 }
 
 void PairPDBond::begin_step(bool contact_scan)
@@ -1118,34 +1135,36 @@ PDFRAC_NOINLINE int gather_chunk(const GatherInput &in, const Geometry &geometry
 }
 
 // f_i += F, f_j -= F for the chunk's bonds pj (times the other node's volume unless the
-// volumes are in the coefficients); returns the sum for node i in fi. TRACK (peri/pmb
-// with alpha): each node's next s0 is the max of s00 - alpha s over both ends of its bonds
-// (1), or, with one s00 and alpha for all bonds, the max of -s that sets it (2)
+// volumes are in the coefficients); returns the sum for node i in fi. The partners' side
+// goes to their rows of four in acc (force, and in lane 3 the running max that sets the
+// next s0 when TRACK): one cache line per partner, where f and a separate array of s0 take
+// two. TRACK (peri/pmb with alpha): each node's next s0 is the max of s00 - alpha s over
+// both ends of its bonds (1), or, with one s00 and alpha for all bonds, the max of -s that
+// sets it (2)
 template <int DIM, int UNIFORM, int TRACK>
 PDFRAC_NOINLINE void scatter_chunk(int m, const pdfrac::BondChunk &__restrict ch,
                                    const tagint *__restrict pj, const double *__restrict vj,
-                                   double vi, double *__restrict f, double *__restrict fi,
-                                   double *__restrict s0next, double *__restrict s0next_i)
+                                   double vi, double *__restrict acc, double *__restrict fi,
+                                   double *__restrict s0next_i)
 {
   double sx = 0.0, sy = 0.0, sz = 0.0, smax = TRACK ? *s0next_i : 0.0;
   for (int q = 0; q < m; q++) {
-    const long j = (long) pj[q];
-    double *__restrict const fj = f + 3 * j;
+    double *__restrict const aj = acc + 4 * (long) pj[q];
     const double wi = UNIFORM ? 1.0 : vj[q], wj = UNIFORM ? 1.0 : vi;
     sx += ch.fx[q] * wi;
     sy += ch.fy[q] * wi;
-    fj[0] -= ch.fx[q] * wj;
-    fj[1] -= ch.fy[q] * wj;
+    aj[0] -= ch.fx[q] * wj;
+    aj[1] -= ch.fy[q] * wj;
     if (DIM == 3) {
       sz += ch.fz[q] * wi;
-      fj[2] -= ch.fz[q] * wj;
+      aj[2] -= ch.fz[q] * wj;
     }
     if (TRACK) {
       const double cand =
           TRACK == 2 ? -ch.stretch[q]
                      : PmbCriticalStretch::node_s0_candidate(ch.s00[q], ch.alpha[q], ch.stretch[q]);
       smax = MAX(smax, cand);
-      s0next[j] = MAX(s0next[j], cand);
+      aj[3] = MAX(aj[3], cand);
     }
   }
   fi[0] += sx;
@@ -1178,6 +1197,13 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
   double *__restrict const intact = out.intact;
   const double beta = damage_beta, phic = damage_phic;
 
+  // the partners' sums, in rows of four per node (see scatter_chunk), folded in at the end
+  const int nall = atom->nlocal + atom->nghost;
+  double *__restrict const acc = out.partner;
+  for (int j = 0; j < nall; j++) {
+    acc[4 * j] = acc[4 * j + 1] = acc[4 * j + 2] = 0.0;
+    acc[4 * j + 3] = kTracksS0 ? s0next[j] : 0.0;
+  }
   GatherInput gin;
   gin.x = x;
   gin.phi = phi;
@@ -1213,7 +1239,7 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
     const typename Geometry::Row grow = geometry.row(i);
     const double s0i = kPmbOrder ? s0node[i] : 0.0;
     double fi[3] = {0.0, 0.0, 0.0};
-    double s0next_i = kTracksS0 ? s0next[i] : 0.0;
+    double s0next_i = kTracksS0 ? acc[4 * i + 3] : 0.0;
     double intact_i = 0.0;
     gin.pj = pj;
     gin.xi = xi;
@@ -1240,9 +1266,9 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
 
       constexpr int kTrack = kTracksS0 ? (Law::tracks_min_stretch ? 2 : 1) : 0;
       if (uniform)
-        scatter_chunk<DIM, 1, kTrack>(m, ch, pj + b0, vj, vi, f, fi, s0next, &s0next_i);
+        scatter_chunk<DIM, 1, kTrack>(m, ch, pj + b0, vj, vi, acc, fi, &s0next_i);
       else
-        scatter_chunk<DIM, 0, kTrack>(m, ch, pj + b0, vj, vi, f, fi, s0next, &s0next_i);
+        scatter_chunk<DIM, 0, kTrack>(m, ch, pj + b0, vj, vi, acc, fi, &s0next_i);
 
       // bookkeeping that only some laws and steps need
       if (Law::uses_damage || EVFLAG || nb) {
@@ -1295,12 +1321,18 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
       family->remove_bonds(i, gone_bonds, ngone);
       ngone = 0;
     }
-    if (kTracksS0) s0next[i] = MAX(s0next[i], s0next_i);
+    if (kTracksS0) acc[4 * i + 3] = MAX(acc[4 * i + 3], s0next_i);
     if (Law::uses_damage) intact[i] += intact_i;
     f[3 * i] += fi[0];
     f[3 * i + 1] += fi[1];
     if (DIM == 3) f[3 * i + 2] += fi[2];
     if (!std::isfinite(fi[0] + fi[1] + fi[2]) && !out.nonfinite) out.nonfinite = atom->tag[i];
+  }
+  for (int j = 0; j < nall; j++) {
+    f[3 * j] += acc[4 * j];
+    f[3 * j + 1] += acc[4 * j + 1];
+    if (DIM == 3) f[3 * j + 2] += acc[4 * j + 2];
+    if (kTracksS0) s0next[j] = acc[4 * j + 3];
   }
   out.eng += eng;
   for (int k = 0; k < 6; k++) out.virial[k] += vir[k];
@@ -1386,6 +1418,7 @@ double PairPDBond::memory_usage()
   bytes += (double) contact_candidates.capacity() * sizeof(pdfrac::CandidatePair);
   bytes += (double) (contact_moved.capacity() * sizeof(int) + contact_is_moved.capacity());
   bytes += contact_search.bytes();
+  for (const auto &rows : partner_store) bytes += (double) rows.capacity() * sizeof(double);
   return bytes;
 }
 

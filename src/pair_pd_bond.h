@@ -141,8 +141,9 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
     double **f;
     double *eatom;
     double **vatom;
-    double *s0next;    // compat pmb: running max of the next critical stretch
-    double *intact;    // damage law: intact family volume
+    double *s0next;     // compat pmb: running max of the next critical stretch
+    double *intact;     // damage law: intact family volume
+    double *partner;    // rows of four per node: the partners' sums (see scatter_chunk)
     double eng, virial[6];
     bigint nbreak;
     tagint nonfinite;    // ID of a node with a non-finite force (0: none)
@@ -191,6 +192,11 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   void begin_step(bool contact_scan = true);
   void end_step(const LoopOutput &total);
   LoopOutput serial_output();
+  // the rows of LoopOutput::partner, 32-byte aligned, one set per thread (slot); grown for
+  // nslots before a parallel region
+  void grow_partner_rows(int nslots);
+  double *partner_rows(int slot);
+  std::vector<std::vector<double>> partner_store;
   void bond_loop(int ifrom, int ito, LoopOutput &out);
   void contact_loop(int kfrom, int kto, LoopOutput &out);
   bool update_contact_pairs(bool scan);

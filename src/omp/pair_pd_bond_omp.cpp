@@ -62,6 +62,7 @@ void PairPDBondOMP::compute(int eflag, int vflag)
   }
 
   LoopOutput total = serial_output();
+  grow_partner_rows(nthreads);
   bigint nbreak = 0;
   tagint nonfinite = 0;
   if (bonds_changed || neighbor->ago == 0 || (int) thread_first.size() != nthreads + 1 ||
@@ -82,6 +83,7 @@ void PairPDBondOMP::compute(int eflag, int vflag)
 
     LoopOutput out = serial_output();
     out.f = thr->get_f();
+    out.partner = partner_rows(tid);
     out.eatom = eflag_atom ? eatom + (bigint) tid * nall : nullptr;
     out.vatom = vflag_atom ? vatom + (bigint) tid * nall : nullptr;
     if (shared_sum && tid > 0) {
