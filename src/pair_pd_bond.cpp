@@ -585,7 +585,7 @@ PairPDBond::LoopOutput PairPDBond::serial_output()
 void PairPDBond::grow_partner_rows(int nslots)
 {
   if ((int) partner_store.size() < nslots) partner_store.resize(nslots);
-  const size_t need = 4 * (size_t) atom->nmax + 4;
+  const size_t need = 4 * (size_t) (atom->nlocal + atom->nghost) + 4;
   for (int k = 0; k < nslots; k++)
     if (partner_store[k].size() < need) partner_store[k].resize(need);
 }
