@@ -198,7 +198,9 @@ void FixPDFamily::setup_pre_exchange()
 
 void FixPDFamily::pre_exchange()
 {
-  if (local_mode) to_tags();
+  // on one rank no atom leaves with its row: the rows keep their local indices, which stay
+  // valid unless atoms move in memory (copy_arrays switches to IDs then); see post_neighbor
+  if (local_mode && comm->nprocs > 1) to_tags();
 }
 
 void FixPDFamily::post_run()
@@ -276,7 +278,20 @@ void FixPDFamily::setup_post_neighbor()
 
 void FixPDFamily::post_neighbor()
 {
-  to_local();
+  if (local_mode && !indices_still_valid()) to_tags();
+  if (!local_mode) to_local();
+}
+
+// the same node at every local and ghost index as at the last reneighbouring, and no
+// periodic images (whose closest choice may change; z of a 2D run has none): the partners'
+// indices hold
+bool FixPDFamily::indices_still_valid() const
+{
+  if (domain->xperiodic || domain->yperiodic || (domain->dimension == 3 && domain->zperiodic))
+    return false;
+  const int nall = atom->nlocal + atom->nghost;
+  if ((int) index_tags.size() != nall) return false;
+  return std::equal(index_tags.begin(), index_tags.end(), atom->tag);
 }
 
 /* ---------------------------------------------------------------------- */

@@ -180,6 +180,7 @@ class FixPDFamily : public Fix {
   void to_local();
   void to_tags();
   void keep_index_tags();
+  bool indices_still_valid() const;
   int pack_exchange_ids(int i, double *buf) const;
   void compute_family_volumes();
   void apply_precracks_and_nofail();

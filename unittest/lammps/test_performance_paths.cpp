@@ -10,6 +10,7 @@
 #include "force.h"
 #include "lammps.h"
 #include "modify.h"
+#include "neighbor.h"
 #include "pdfrac_compat.h"
 
 #include <gtest/gtest.h>
@@ -222,6 +223,44 @@ TEST(Storage, TableAndPerBondStorageGiveTheSameCrack)
   EXPECT_EQ(pdtest::max_difference(pdtest::positions(table), pdtest::positions(bond)), 0.0);
   pdtest::close_lammps(table);
   pdtest::close_lammps(bond);
+}
+
+// One rank, no periodic images: a reneighbouring that moves no atom in memory keeps the
+// partners' local indices (no round trip through the atom IDs); when LAMMPS sorts the atoms
+// during the run, the partners go through their IDs. Both follow the run without
+// reneighbouring to round-off (the order of the sums; partners mixed up would move nodes by
+// a good part of a spacing).
+TEST(Storage, ReneighbouringOnOneRankKeepsOrMapsThePartners)
+{
+  const std::string often = "neighbor 0.00002 bin\nneigh_modify every 1 delay 0 check yes\n";
+  LAMMPS *kept = pdtest::open_lammps();
+  LAMMPS *never = pdtest::open_lammps();
+  LAMMPS *sorted = pdtest::open_lammps();
+  run(kept, cracked_plate("pair_style pd/bond") + often + "atom_modify sort 0 0.0\nrun 300");
+  run(never,
+      cracked_plate("pair_style pd/bond") + "neighbor 0.003 bin\natom_modify sort 0 0.0\nrun 300");
+  run(sorted, cracked_plate("pair_style pd/bond") + often + "atom_modify sort 10 0.0005\nrun 300");
+  const double broken = evaluate(kept, "f_PD_FAMILY[2]");
+  report(format("reneighbourings: %.0f, %.0f without sorting and %.0f with a larger skin; "
+                "broken bonds %.0f",
+                (double) sorted->neighbor->ncalls, (double) kept->neighbor->ncalls,
+                (double) never->neighbor->ncalls, broken));
+  EXPECT_GT(kept->neighbor->ncalls, 20);
+  EXPECT_GT(sorted->neighbor->ncalls, 20);
+  EXPECT_LT(never->neighbor->ncalls, 3);
+  EXPECT_GT(broken, 100.0) << "the crack must grow";
+  EXPECT_EQ(evaluate(never, "f_PD_FAMILY[2]"), broken);
+  EXPECT_EQ(evaluate(sorted, "f_PD_FAMILY[2]"), broken);
+  const double dkept = pdtest::max_difference(pdtest::positions(kept), pdtest::positions(never));
+  const double dsorted =
+      pdtest::max_difference(pdtest::positions(sorted), pdtest::positions(never));
+  report(format("max |x - x_never|: %.3g spacings kept, %.3g sorted", dkept / 0.0005,
+                dsorted / 0.0005));
+  EXPECT_LT(dkept, 1e-10 * 0.0005);
+  EXPECT_LT(dsorted, 1e-10 * 0.0005);
+  pdtest::close_lammps(kept);
+  pdtest::close_lammps(never);
+  pdtest::close_lammps(sorted);
 }
 
 TEST(Storage, GridBlockNeedsAtMost12BytesPerBond)
