@@ -171,7 +171,49 @@ void ContactSearch::find(int nowned, int nall, const double *x, const double *sl
         if (ka < key[g.node[q]]) pairs.push_back({a, g.node[q]});
     }
   };
-  within(slow, gs, s_cut);
+  // two slow nodes (most pairs): each pair once, from the node that comes first cell by cell,
+  // in the rest of its cell and 13 of the 26 cells around it; kept where the smaller key is
+  // owned. (A cell is at least the reach wide, so no pair is farther than one cell.)
+  {
+    const double reach = base + 2.0 * s_cut, r2max = reach * reach;
+    const int n0 = gs.n[0], n1 = gs.n[1], n2 = gs.n[2];
+    const int *start = gs.start.data();
+    const double *xs = gs.xs.data(), *ys = gs.ys.data(), *zs = gs.zs.data();
+    for (int iz = 0; iz < n2; iz++)
+      for (int iy = 0; iy < n1; iy++)
+        for (int ix = 0; ix < n0; ix++) {
+          const int row = (iz * n1 + iy) * n0, c = row + ix;
+          const int xlo = ix > 0 ? ix - 1 : 0, xhi = ix + 1 < n0 ? ix + 1 : n0 - 1;
+          for (int qa = start[c]; qa < start[c + 1]; qa++) {
+            const int a = gs.node[qa];
+            const Key ka = key[a];
+            const double px = xs[qa], py = ys[qa], pz = zs[qa];
+            const auto scan = [&](int qlo, int qhi) {
+              nchecks += qhi > qlo ? qhi - qlo : 0;
+              for (int q = qlo; q < qhi; q++) {
+                const double dx = xs[q] - px, dy = ys[q] - py, dz = zs[q] - pz;
+                if (!(dx * dx + dy * dy + dz * dz < r2max)) continue;    // also NaN
+                const int b = gs.node[q];
+                const Key kb = key[b];
+                if (ka < kb && a < nowned)
+                  pairs.push_back({a, b});
+                else if (kb < ka && b < nowned)
+                  pairs.push_back({b, a});
+              }
+            };
+            scan(qa + 1, start[row + xhi + 1]);
+            if (iy + 1 < n1) {
+              const int r = row + n0;
+              scan(start[r + xlo], start[r + xhi + 1]);
+            }
+            if (iz + 1 < n2)
+              for (int jy = iy > 0 ? iy - 1 : 0; jy <= (iy + 1 < n1 ? iy + 1 : n1 - 1); jy++) {
+                const int r = ((iz + 1) * n1 + jy) * n0;
+                scan(start[r + xlo], start[r + xhi + 1]);
+              }
+          }
+        }
+  }
   // fast with slow: from the fast node, owned or not; the pair is kept where the node with
   // the smaller key is owned
   for (int f : fast) {
