@@ -1215,8 +1215,15 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
   // are tested against min(s0_i, s0_j) (and for no-fail) here
   const bool exact_s0_later = kPmbOrder && may_break_pmb && !s00_threshold;
   double s0_floor = DBL_MAX;
-  if (exact_s0_later)
-    for (int j = 0; j < atom->nlocal + atom->nghost; j++) s0_floor = MIN(s0_floor, s0node[j]);
+  if (exact_s0_later) {
+    // four running minima: one would wait for each comparison before the next
+    double m[4] = {DBL_MAX, DBL_MAX, DBL_MAX, DBL_MAX};
+    int j = 0;
+    for (; j + 3 < nall; j += 4)
+      for (int k = 0; k < 4; k++) m[k] = MIN(m[k], s0node[j + k]);
+    for (; j < nall; j++) m[0] = MIN(m[0], s0node[j]);
+    s0_floor = MIN(MIN(m[0], m[1]), MIN(m[2], m[3]));
+  }
   // (compat pmb has no fiber bonds: with s00_threshold every bond's s0 is s00)
   const double s0_uniform = s00[1][1];
   pdfrac::BondChunk ch;
