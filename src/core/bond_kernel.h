@@ -14,7 +14,8 @@ namespace pdfrac {
 // a threshold that no stretch exceeds (clear() sets them up once, kNever).
 struct BondChunk {
   static constexpr int kSize = 64;
-  static constexpr int kLanes = 8;
+  // (four doubles, an AVX2 vector: rows are short after breaking, padding to 8 cost more)
+  static constexpr int kLanes = 4;
   // one cache line of padding: no two arrays 4 KiB apart (load/store aliasing)
   static constexpr int kPad = kSize + 8;
   static constexpr double kNever = 1.0e300;
