@@ -1,8 +1,9 @@
 /* PDFRAC: candidate pairs for node-node contact, from a grid of cells.
    A pair (a, b) is a candidate when |x_a - x_b| < base + slack_a + slack_b: the contact
    distance (at most base) plus how far each node may move before the candidates are found
-   again. Most nodes have the smallest slack and find their partners in the 27 cells around
-   them; a node with a larger slack (a fast fragment) looks further, so that only it pays for
+   again. Most nodes have the smallest slack: each pair of them is checked once, from the
+   node that comes first cell by cell, in the rest of its cell and 13 of the 26 cells around
+   it; a node with a larger slack (a fast fragment) looks further, so that only it pays for
    its wider margin. The nodes are sorted by cell first: each row of cells is one contiguous
    stretch of the sorted coordinates. */
 #ifndef PDFRAC_CORE_CONTACT_SEARCH_H
