@@ -573,7 +573,6 @@ PairPDBond::LoopOutput PairPDBond::serial_output()
   out.vatom = vatom;
   out.s0next = s0_new;
   out.intact = intact_now;
-  grow_partner_rows(1);
   out.partner = partner_rows(0);
   out.eng = 0.0;
   for (double &v : out.virial) v = 0.0;
@@ -621,6 +620,8 @@ void PairPDBond::begin_step(bool contact_scan)
     for (int i = 0; i < nall; i++) intact_now[i] = 0.0;
   }
   contact_found_now = contact != CONTACT_NONE && update_contact_pairs(contact_scan);
+  // (a threaded variant grows one set per thread before its parallel region)
+  grow_partner_rows(1);
 }
 
 void PairPDBond::end_step(const LoopOutput &total)

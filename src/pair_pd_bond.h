@@ -192,8 +192,8 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   void begin_step(bool contact_scan = true);
   void end_step(const LoopOutput &total);
   LoopOutput serial_output();
-  // the rows of LoopOutput::partner, 32-byte aligned, one set per thread (slot); grown for
-  // nslots before a parallel region
+  // the rows of LoopOutput::partner, 32-byte aligned, one set per thread (slot); grown by
+  // begin_step for one slot, and for nslots before a parallel region (never inside it)
   void grow_partner_rows(int nslots);
   double *partner_rows(int slot);
   std::vector<std::vector<double>> partner_store;

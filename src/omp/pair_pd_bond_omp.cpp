@@ -61,8 +61,8 @@ void PairPDBondOMP::compute(int eflag, int vflag)
     memory->create(thread_sums, nthread_sums, "pair:thread_sums");
   }
 
-  LoopOutput total = serial_output();
   grow_partner_rows(nthreads);
+  LoopOutput total = serial_output();
   bigint nbreak = 0;
   tagint nonfinite = 0;
   if (bonds_changed || neighbor->ago == 0 || (int) thread_first.size() != nthreads + 1 ||

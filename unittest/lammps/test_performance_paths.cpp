@@ -239,7 +239,7 @@ TEST(Storage, ReneighbouringOnOneRankKeepsOrMapsThePartners)
   run(kept, cracked_plate("pair_style pd/bond") + often + "atom_modify sort 0 0.0\nrun 300");
   run(never,
       cracked_plate("pair_style pd/bond") + "neighbor 0.003 bin\natom_modify sort 0 0.0\nrun 300");
-  run(sorted, cracked_plate("pair_style pd/bond") + often + "atom_modify sort 10 0.0005\nrun 300");
+  run(sorted, cracked_plate("pair_style pd/bond") + often + "atom_modify sort 10 0.0023\nrun 300");
   const double broken = evaluate(kept, "f_PD_FAMILY[2]");
   report(format("reneighbourings: %.0f, %.0f without sorting and %.0f with a larger skin; "
                 "broken bonds %.0f",
@@ -248,6 +248,11 @@ TEST(Storage, ReneighbouringOnOneRankKeepsOrMapsThePartners)
   EXPECT_GT(kept->neighbor->ncalls, 20);
   EXPECT_GT(sorted->neighbor->ncalls, 20);
   EXPECT_LT(never->neighbor->ncalls, 3);
+  // the sorted run did move the atoms in memory (the ID path was taken)
+  int moved_in_memory = 0;
+  for (int i = 0; i < kept->atom->nlocal; i++)
+    moved_in_memory += kept->atom->tag[i] != sorted->atom->tag[i] ? 1 : 0;
+  EXPECT_GT(moved_in_memory, 0);
   EXPECT_GT(broken, 100.0) << "the crack must grow";
   EXPECT_EQ(evaluate(never, "f_PD_FAMILY[2]"), broken);
   EXPECT_EQ(evaluate(sorted, "f_PD_FAMILY[2]"), broken);
