@@ -56,7 +56,8 @@ FixPDFamily::FixPDFamily(LAMMPS *lmp, int narg, char **arg) :
     vfamily0(nullptr), vfiber0(nullptr), fresh(false), dt_stable(0.0), dt_reference(0.0),
     built_flag(0), grown(0), grown_fiber(0), nrows(0), local_mode(false), list(nullptr),
     nbond_total(0), use_table(false), gindex(nullptr), r0_direct(nullptr), weight_direct(nullptr),
-    nofail_direct(nullptr), version(0), fibers(false), comm_array(nullptr), comm_width(1)
+    nofail_direct(nullptr), version(0), partner_version_(0), fibers(false), comm_array(nullptr),
+    comm_width(1)
 {
   if (narg != 3) error->all(FLERR, "Illegal fix PD_FAMILY command: takes no arguments");
 
@@ -149,6 +150,75 @@ void FixPDFamily::remove_bonds(int i, const int *b, int n)
     nbond[i]--;
     nbroken[i]++;
   }
+}
+
+void FixPDFamily::remove_bonds(int i, const int *b, int n, int *split)
+{
+  // from the back: a bond of the second part is replaced by the row's last bond, one of the
+  // first part by the first part's last, whose place the row's last bond takes
+  for (int k = n - 1; k >= 0; k--) {
+    const int last = nbond[i] - 1;
+    if (b[k] >= *split)
+      copy_bond(i, last, b[k]);
+    else {
+      const int first_last = *split - 1;
+      copy_bond(i, first_last, b[k]);
+      copy_bond(i, last, first_last);
+      (*split)--;
+    }
+    nbond[i]--;
+    nbroken[i]++;
+  }
+}
+
+namespace {
+template <class T>
+void permute_row(T *row, int n, const std::vector<int> &order, std::vector<T> &scratch)
+{
+  scratch.assign(row, row + n);
+  for (int q = 0; q < n; q++) row[q] = scratch[order[q]];
+}
+}    // namespace
+
+bigint FixPDFamily::order_local_partners_first(int *local_first)
+{
+  const int nlocal = atom->nlocal;
+  bigint to_ghosts = 0;
+  std::vector<int> order;
+  std::vector<tagint> partners;
+  std::vector<std::uint16_t> indices;
+  std::vector<double> r0s, weights;
+  std::vector<unsigned char> flags;
+  for (int i = 0; i < nlocal; i++) {
+    const int n = nbond[i];
+    const tagint *p = partner[i];
+    int k = 0;
+    while (k < n && p[k] < nlocal) k++;
+    int b = k;
+    while (b < n && p[b] >= nlocal) b++;
+    if (b == n) {
+      // in order already
+      local_first[i] = k;
+      to_ghosts += n - k;
+      continue;
+    }
+    order.clear();
+    for (b = 0; b < n; b++)
+      if (p[b] < nlocal) order.push_back(b);
+    local_first[i] = (int) order.size();
+    to_ghosts += n - local_first[i];
+    for (b = 0; b < n; b++)
+      if (p[b] >= nlocal) order.push_back(b);
+    permute_row(partner[i], n, order, partners);
+    if (use_table)
+      permute_row(gindex[i], n, order, indices);
+    else {
+      permute_row(r0_direct[i], n, order, r0s);
+      permute_row(weight_direct[i], n, order, weights);
+      permute_row(nofail_direct[i], n, order, flags);
+    }
+  }
+  return to_ghosts;
 }
 
 void FixPDFamily::set_nofail(int i, int b, bool on)
@@ -248,6 +318,7 @@ void FixPDFamily::to_local()
       partner[i][b] = j;
     }
   local_mode = true;
+  partner_version_++;
   keep_index_tags();
   bigint lost_all = 0;
   MPI_Allreduce(&lost, &lost_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
@@ -361,6 +432,7 @@ void FixPDFamily::build_families()
   compute_family_volumes();
   dt_reference = 0.0;
   version++;
+  partner_version_++;
 
   if (comm->me == 0) {
     utils::logmesg(lmp,
@@ -654,6 +726,7 @@ void FixPDFamily::apply_precracks_and_nofail()
     if (!gone.empty()) remove_bonds(i, gone.data(), (int) gone.size());
     cut += gone.size();
   }
+  if (cut) partner_version_++;
   if (!cracks.empty()) {
     bigint cut_all = 0;
     MPI_Allreduce(&cut, &cut_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
@@ -846,6 +919,7 @@ void FixPDFamily::restart(char *buf)
     table.push_back({(int) g[0], (int) g[1], g[2], g[3], per_entry == 5 ? (int) g[4] : 0});
   }
   version++;
+  partner_version_++;
   local_mode = false;
   set_exchange_size();
   // rows are re-sized before the per-atom data is unpacked

@@ -129,6 +129,15 @@ class FixPDFamily : public Fix {
 
   // bonds of node i that broke: removed (indices ascending), the node counts them
   void remove_bonds(int i, const int *b, int n);
+  // the same, keeping the row's bonds [0, *split) and [*split, nbond) apart (*split follows)
+  void remove_bonds(int i, const int *b, int n, int *split);
+
+  // each row's bonds to local partners ahead of those to ghosts, in their order; the number
+  // of each row's bonds to local partners in local_first[i]; returns the bonds to ghosts
+  bigint order_local_partners_first(int *local_first);
+  // changes whenever the partners' indices or the order of the bonds in the rows may have
+  // changed other than by remove_bonds (reneighbouring, build, pre-cracks)
+  int partner_version() const { return partner_version_; }
 
   bool built() const { return built_flag != 0; }
   // true until the first force computation after the families were built here
@@ -165,6 +174,7 @@ class FixPDFamily : public Fix {
   double **r0_direct, **weight_direct;
   unsigned char **nofail_direct;
   int version;
+  int partner_version_;
   bool fibers;
 
   double *comm_array;    // what forward/reverse communication moves

@@ -1201,10 +1201,14 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
   // the partners' sums, in rows of four per node (see scatter_chunk), folded in at the end
   const int nall = atom->nlocal + atom->nghost;
   double *__restrict const acc = out.partner;
-  for (int j = 0; j < nall; j++) {
-    acc[4 * j] = acc[4 * j + 1] = acc[4 * j + 2] = 0.0;
-    acc[4 * j + 3] = kTracksS0 ? s0next[j] : 0.0;
-  }
+  const int rows_first = out.rows_first, rows_last = out.rows_last >= 0 ? out.rows_last : nall;
+  if (out.zero_rows)
+    for (int j = rows_first; j < rows_last; j++) {
+      acc[4 * j] = acc[4 * j + 1] = acc[4 * j + 2] = 0.0;
+      acc[4 * j + 3] = kTracksS0 ? s0next[j] : 0.0;
+    }
+  const RowPart part = out.part;
+  const int *const local_first = out.local_first;
   GatherInput gin;
   gin.x = x;
   gin.phi = phi;
@@ -1238,8 +1242,9 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
   bigint nbreak = 0;
 
   for (int i = ifrom; i < ito; i++) {
-    const int n = nbond[i];
-    if (n == 0) continue;
+    const int first = part == GHOST_PARTNERS ? local_first[i] : 0;
+    const int n = part == LOCAL_PARTNERS ? local_first[i] : nbond[i];
+    if (n == first) continue;
     const double xi = x[3 * i], yi = x[3 * i + 1], zi = DIM == 3 ? x[3 * i + 2] : 0.0;
     const double vi = vfrac[i];
     const int itype = type[i];
@@ -1259,7 +1264,7 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
     gin.i = i;
     gin.itype = itype;
 
-    for (int b0 = 0; b0 < n; b0 += K) {
+    for (int b0 = first; b0 < n; b0 += K) {
       const int b1 = MIN(b0 + K, n);
       const int m = uniform
                         ? gather_chunk<DIM, Law, Geometry, 1>(gin, geometry, grow, b0, b1, ch, vj)
@@ -1326,7 +1331,10 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
     }
     // broken bonds leave the row once all of it was seen
     if (ngone) {
-      family->remove_bonds(i, gone_bonds, ngone);
+      if (out.broken_later)
+        for (int k = 0; k < ngone; k++) out.broken_later->emplace_back(i, gone_bonds[k]);
+      else
+        family->remove_bonds(i, gone_bonds, ngone);
       ngone = 0;
     }
     if (kTracksS0) acc[4 * i + 3] = MAX(acc[4 * i + 3], s0next_i);
@@ -1336,12 +1344,13 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
     if (DIM == 3) f[3 * i + 2] += fi[2];
     if (!std::isfinite(fi[0] + fi[1] + fi[2]) && !out.nonfinite) out.nonfinite = atom->tag[i];
   }
-  for (int j = 0; j < nall; j++) {
-    f[3 * j] += acc[4 * j];
-    f[3 * j + 1] += acc[4 * j + 1];
-    if (DIM == 3) f[3 * j + 2] += acc[4 * j + 2];
-    if (kTracksS0) s0next[j] = acc[4 * j + 3];
-  }
+  if (out.fold_rows)
+    for (int j = rows_first; j < rows_last; j++) {
+      f[3 * j] += acc[4 * j];
+      f[3 * j + 1] += acc[4 * j + 1];
+      if (DIM == 3) f[3 * j + 2] += acc[4 * j + 2];
+      if (kTracksS0) s0next[j] = acc[4 * j + 3];
+    }
   out.eng += eng;
   for (int k = 0; k < 6; k++) out.virial[k] += vir[k];
   out.nbreak += nbreak;

@@ -19,6 +19,7 @@ PairStyle(pd/bond,PairPDBond);
 #include "pair.h"
 #include "pd_bond_model.h"
 
+#include <utility>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -136,6 +137,7 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
     double inv_r0, coef, coef_v, s0, alpha, r0, weight;    // coef = c w, coef_v = c w V
     bool nofail;
   };
+  enum RowPart { WHOLE_ROWS, LOCAL_PARTNERS, GHOST_PARTNERS };
   // where one bond loop (a thread's share, or all of it) puts its results
   struct LoopOutput {
     double **f;
@@ -147,6 +149,16 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
     double eng, virial[6];
     bigint nbreak;
     tagint nonfinite;    // ID of a node with a non-finite force (0: none)
+    // a thread's share may be part of each row: the bonds [0, local_first[i]) to local
+    // partners or the rest, to ghosts (rows ordered by FixPDFamily::order_local_partners_first)
+    RowPart part = WHOLE_ROWS;
+    const int *local_first = nullptr;
+    // the partner rows this share writes: [rows_first, rows_last), -1: all local and ghost
+    // nodes; zeroed first and folded into f at the end unless the share comes in two calls
+    int rows_first = 0, rows_last = -1;
+    bool zero_rows = true, fold_rows = true;
+    // bonds that broke (node, bond), removed later, when rows are shared by threads
+    std::vector<std::pair<int, int>> *broken_later = nullptr;
   };
   // a contact candidate pair found at reneighbouring: nodes and contact distance
   struct ContactPair {

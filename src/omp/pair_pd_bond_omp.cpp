@@ -9,9 +9,14 @@
 #include "memory.h"
 #include "neighbor.h"
 #include "fix_pd_family.h"
+#include "force.h"
 #include "suffix.h"
+#include "update.h"
+#include "utils.h"
 
+#include <algorithm>
 #include <cfloat>
+#include <cstring>
 
 #include "omp_compat.h"
 
@@ -19,7 +24,8 @@ using namespace LAMMPS_NS;
 
 PairPDBondOMP::PairPDBondOMP(LAMMPS *lmp) :
     PairPDBond(lmp), ThrOMP(lmp, THR_PAIR), thread_sums(nullptr), nthread_sums(0),
-    bonds_changed(true)
+    bonds_changed(true), ghosts_on_first(false), ghost_share(0.0), whole_rows(0),
+    ordered_version(-1), local_contact_pairs(0)
 {
   suffix_flag |= Suffix::OMP;
   respa_enable = 0;
@@ -66,8 +72,13 @@ void PairPDBondOMP::compute(int eflag, int vflag)
   bigint nbreak = 0;
   tagint nonfinite = 0;
   if (bonds_changed || neighbor->ago == 0 || (int) thread_first.size() != nthreads + 1 ||
-      thread_first[nthreads] != nlocal)
-    split_nodes_by_bonds(nlocal, nthreads);
+      thread_first[nthreads] != nlocal || family->partner_version() != ordered_version)
+    share_bonds(nlocal, nthreads);
+  if (ghosts_on_first) order_contact_pairs_local_first();
+  // the threads' forces summed here, over local nodes only, when no other style adds to
+  // the thread arrays; else by LAMMPS's OPENMP package (reduce_thr)
+  const bool sum_here = ghosts_on_first && can_sum_forces_here();
+  if ((int) broken_by_thread.size() < nthreads) broken_by_thread.resize(nthreads);
 
 #if defined(_OPENMP)
 #pragma omp parallel
@@ -111,7 +122,29 @@ void PairPDBondOMP::compute(int eflag, int vflag)
       count_state += mine;
     }
 
-    bond_loop(ifrom, ito, out);
+    if (!ghosts_on_first)
+      bond_loop(ifrom, ito, out);
+    else {
+      broken_by_thread[tid].clear();
+      out.broken_later = &broken_by_thread[tid];
+      out.local_first = local_first.data();
+      if (tid == 0) {
+        // whole rows, then the bonds to ghosts of the others' rows: partner rows zeroed
+        // before the first part, folded after the second
+        out.fold_rows = false;
+        bond_loop(0, whole_rows, out);
+        out.part = GHOST_PARTNERS;
+        out.zero_rows = false;
+        out.fold_rows = true;
+        bond_loop(whole_rows, nlocal, out);
+      } else {
+        out.part = LOCAL_PARTNERS;
+        out.rows_first = lowest_written[tid];
+        out.rows_last = nlocal;
+        bond_loop(ifrom, ito, out);
+      }
+      out.part = WHOLE_ROWS;
+    }
 
     if (scan) {
       // every thread has counted long before its bonds are done: no barrier unless a
@@ -128,12 +161,30 @@ void PairPDBondOMP::compute(int eflag, int vflag)
 #pragma omp barrier
 #pragma omp single
 #endif
-        refresh_contact_pairs();
+        if (ghosts_on_first) {
+          refresh_contact_pairs();
+          order_contact_pairs_local_first();
+        } else
+          refresh_contact_pairs();
       }
     }
-    int kfrom, kto, ktid;
-    loop_setup_thr(kfrom, kto, ktid, (int) contact_pairs.size(), nthreads);
-    contact_loop(kfrom, kto, out);
+    if (!ghosts_on_first) {
+      int kfrom, kto, ktid;
+      loop_setup_thr(kfrom, kto, ktid, (int) contact_pairs.size(), nthreads);
+      contact_loop(kfrom, kto, out);
+    } else {
+      // pairs of two local nodes shared, those with a ghost on the first thread
+      int kfrom, kto, ktid;
+      loop_setup_thr(kfrom, kto, ktid, local_contact_pairs, nthreads);
+      contact_loop(kfrom, kto, out);
+      if (tid == 0) contact_loop(local_contact_pairs, (int) contact_pairs.size(), out);
+      if (tid > 0 && sum_here) {
+        int lowest = lowest_written[tid];
+        for (int k = kfrom; k < kto; k++)
+          lowest = MIN(lowest, MIN(contact_pairs[k].i, contact_pairs[k].j));
+        lowest_written[tid] = lowest;
+      }
+    }
 
 #if defined(_OPENMP)
 #pragma omp critical
@@ -160,17 +211,38 @@ void PairPDBondOMP::compute(int eflag, int vflag)
         }
     }
     thr->timer(Timer::PAIR);
-    reduce_thr(this, eflag, vflag, thr);
+    if (sum_here) {
+      // the other threads wrote local nodes from their lowest index on, no ghost: the
+      // nodes from the lowest of them shared out evenly
+#if defined(_OPENMP)
+#pragma omp barrier
+#endif
+      int lowest = nlocal;
+      for (int u = 1; u < nthreads; u++) lowest = MIN(lowest, lowest_written[u]);
+      const int n = nlocal - lowest;
+      const int from = lowest + (int) ((bigint) n * tid / nthreads);
+      const int to = lowest + (int) ((bigint) n * (tid + 1) / nthreads);
+      double *const fsum = atom->f[0];
+      for (int u = 1; u < nthreads; u++) {
+        const double *const fu = fix->get_thr(u)->get_f()[0];
+        for (int k = 3 * MAX(from, lowest_written[u]); k < 3 * to; k++) fsum[k] += fu[k];
+      }
+      thr->timer(Timer::COMM);
+    } else
+      reduce_thr(this, eflag, vflag, thr);
   }
 
+  if (ghosts_on_first) remove_broken_bonds();
   total.nbreak = nbreak;
   total.nonfinite = nonfinite;
   bonds_changed = nbreak > 0;
   end_step(total);
 }
 
-// a node costs about as much as this many bonds besides its bonds (its chunks, its sums)
+// a node costs about as much as this many bonds besides its bonds (its chunks, its sums);
+// a ghost node's partner row (zeroed, folded) and contact scan a fraction of a bond
 static constexpr double kNodeCostInBonds = 4.0;
+static constexpr double kGhostRowCostInBonds = 0.5, kGhostScanCostInBonds = 0.4;
 
 void PairPDBondOMP::split_nodes_by_bonds(int nlocal, int nthreads)
 {
@@ -186,6 +258,131 @@ void PairPDBondOMP::split_nodes_by_bonds(int nlocal, int nthreads)
     while (t < nthreads && sum >= total * t / nthreads) thread_first[t++] = i;
     sum += nbond[i] + kNodeCostInBonds;
   }
+  ghosts_on_first = false;
+  ghost_share = 0.0;
+  whole_rows = nlocal;
+}
+
+/* ----------------------------------------------------------------------
+   the bonds to ghost nodes on the first thread when that keeps the threads' shares
+   within a few percent of even: thread 0 takes rows [0, whole_rows) whole and the bonds
+   to ghosts of all later rows, the others the bonds to local nodes of the later rows
+------------------------------------------------------------------------- */
+
+void PairPDBondOMP::share_bonds(int nlocal, int nthreads)
+{
+  split_nodes_by_bonds(nlocal, nthreads);
+  if (nthreads < 2 || atom->nghost == 0) return;
+  if ((int) local_first.size() < nlocal) local_first.resize(nlocal);
+  if (family->partner_version() != ordered_version || neighbor->ago == 0) {
+    family->order_local_partners_first(local_first.data());
+    ordered_version = family->partner_version();
+  }
+  const int *nbond = family->nbond;
+  auto visit = [](int bonds) { return bonds > 0 ? bonds + kNodeCostInBonds : 0.0; };
+  double whole_total = 0.0, ghost_total = 0.0;
+  for (int i = 0; i < nlocal; i++) {
+    whole_total += visit(nbond[i]);
+    ghost_total += visit(nbond[i] - local_first[i]);
+  }
+  if (ghost_total == 0.0) return;
+  // from the last row down: whole rows before a, local parts of the rows from a on shared by
+  // the others, bonds to ghosts from a on on the first thread; the most even a
+  // the first thread also zeroes and folds the ghosts' partner rows, and counts them in the
+  // contact scan
+  const double ghost_rows =
+      atom->nghost *
+      (kGhostRowCostInBonds + (contact != CONTACT_NONE ? kGhostScanCostInBonds : 0.0));
+  double prefix = whole_total + ghost_rows, local_suffix = 0.0, ghost_suffix = 0.0;
+  double best = DBL_MAX;
+  int best_a = nlocal;
+  for (int a = nlocal; a >= 0; a--) {
+    const double first = prefix + ghost_suffix, others = local_suffix / (nthreads - 1);
+    if (MAX(first, others) < best) {
+      best = MAX(first, others);
+      best_a = a;
+    }
+    if (a == 0) break;
+    prefix -= visit(nbond[a - 1]);
+    local_suffix += visit(local_first[a - 1]);
+    ghost_suffix += visit(nbond[a - 1] - local_first[a - 1]);
+  }
+  const double even = whole_total / nthreads;
+  if (best > 1.10 * even) return;
+
+  ghosts_on_first = true;
+  whole_rows = best_a;
+  ghost_share = 0.0;
+  for (int i = whole_rows; i < nlocal; i++) ghost_share += visit(nbond[i] - local_first[i]);
+  ghost_share /= best;
+  double local_total = 0.0;
+  for (int i = whole_rows; i < nlocal; i++) local_total += visit(local_first[i]);
+  thread_first.assign(nthreads + 1, nlocal);
+  thread_first[0] = 0;
+  thread_first[1] = whole_rows;
+  double sum = 0.0;
+  int t = 2;
+  for (int i = whole_rows; i < nlocal && t < nthreads; i++) {
+    while (t < nthreads && sum >= local_total * (t - 1) / (nthreads - 1)) thread_first[t++] = i;
+    sum += visit(local_first[i]);
+  }
+  // what each thread writes: its rows and their local partners (bonds only shrink until the
+  // next share)
+  lowest_written.assign(nthreads, 0);
+  for (int u = 1; u < nthreads; u++) {
+    int lowest = thread_first[u];
+    for (int i = thread_first[u]; i < thread_first[u + 1]; i++)
+      for (int b = 0; b < local_first[i]; b++) lowest = MIN(lowest, (int) family->partner[i][b]);
+    lowest_written[u] = lowest;
+  }
+}
+
+// contact pairs of two local nodes first, then those with a ghost (the first thread's)
+void PairPDBondOMP::order_contact_pairs_local_first()
+{
+  const int nlocal = atom->nlocal;
+  contact_scratch.clear();
+  size_t kept = 0;
+  for (const auto &p : contact_pairs)
+    if (p.i < nlocal && p.j < nlocal)
+      contact_pairs[kept++] = p;
+    else
+      contact_scratch.push_back(p);
+  local_contact_pairs = (int) kept;
+  std::copy(contact_scratch.begin(), contact_scratch.end(), contact_pairs.begin() + kept);
+}
+
+// only this pair style writes the thread arrays, and nothing per atom: the forces can be
+// summed without the ghosts (rRESPA sums the thread arrays itself)
+bool PairPDBondOMP::can_sum_forces_here() const
+{
+  return force->pair == this && !force->bond && !force->angle && !force->dihedral &&
+         !force->improper && !force->kspace && !eflag_atom && !vflag_atom &&
+         !utils::strmatch(update->integrate_style, "^respa");
+}
+
+// the bonds broken in shared rows, removed once all threads are done with the rows
+void PairPDBondOMP::remove_broken_bonds()
+{
+  std::vector<std::pair<int, int>> all;
+  for (const auto &mine : broken_by_thread) all.insert(all.end(), mine.begin(), mine.end());
+  if (all.empty()) return;
+  std::sort(all.begin(), all.end());
+  std::vector<int> bonds;
+  for (size_t k = 0; k < all.size();) {
+    const int i = all[k].first;
+    bonds.clear();
+    for (; k < all.size() && all[k].first == i; k++) bonds.push_back(all[k].second);
+    family->remove_bonds(i, bonds.data(), (int) bonds.size(), &local_first[i]);
+  }
+}
+
+void *PairPDBondOMP::extract(const char *str, int &dim)
+{
+  dim = 0;
+  // how the threads share the bonds (tests, benchmarks)
+  if (strcmp(str, "ghost_share") == 0) return (void *) &ghost_share;
+  return PairPDBond::extract(str, dim);
 }
 
 double PairPDBondOMP::memory_usage()
@@ -193,5 +390,7 @@ double PairPDBondOMP::memory_usage()
   double bytes = memory_usage_thr();
   bytes += PairPDBond::memory_usage();
   bytes += (double) nthread_sums * sizeof(double);
+  bytes += (double) local_first.capacity() * sizeof(int);
+  bytes += (double) contact_scratch.capacity() * sizeof(ContactPair);
   return bytes;
 }

@@ -1,7 +1,10 @@
 /* -*- c++ -*- ----------------------------------------------------------
    PDFRAC: pair_style pd/bond/omp, pd/bond with OpenMP threads (LAMMPS OPENMP conventions:
    -sf omp or package omp N). The threads share the local nodes; each writes its forces
-   into its own array, which LAMMPS's OPENMP package sums.
+   into its own array, which LAMMPS's OPENMP package sums. With ghost nodes, the bonds to
+   them go to the first thread, which writes the ghosts in LAMMPS's communication: no other
+   thread reads or writes a ghost (a cache line moved between cores costs as much as
+   hundreds of bonds on some machines).
 ------------------------------------------------------------------------- */
 
 #ifdef PAIR_CLASS
@@ -25,6 +28,7 @@ class PairPDBondOMP : public PairPDBond, public ThrOMP {
   PairPDBondOMP(class LAMMPS *);
   ~PairPDBondOMP() override;
   void compute(int, int) override;
+  void *extract(const char *, int &) override;
   double memory_usage() override;
 
  private:
@@ -37,6 +41,24 @@ class PairPDBondOMP : public PairPDBond, public ThrOMP {
   std::vector<int> thread_first;
   bool bonds_changed;
   void split_nodes_by_bonds(int nlocal, int nthreads);
+
+  // ghosts on the first thread: rows [0, whole_rows) whole on it, and of the rows after
+  // them the bonds to ghosts; the others share the bonds to local nodes of those rows
+  // (thread_first then splits [whole_rows, nlocal)). Rows ordered local partners first.
+  bool ghosts_on_first;
+  double ghost_share;    // of the first thread's work, the bonds to ghosts (0: not used)
+  int whole_rows;
+  std::vector<int> local_first;    // per row: its bonds to local nodes, ahead of the others
+  int ordered_version;             // FixPDFamily::partner_version() the order is for
+  // the lowest local index each thread writes (its forces for the sum after the loops)
+  std::vector<int> lowest_written;
+  std::vector<std::vector<std::pair<int, int>>> broken_by_thread;
+  std::vector<ContactPair> contact_scratch;
+  int local_contact_pairs;
+  void share_bonds(int nlocal, int nthreads);
+  void order_contact_pairs_local_first();
+  bool can_sum_forces_here() const;
+  void remove_broken_bonds();
 };
 
 }    // namespace LAMMPS_NS

@@ -65,15 +65,17 @@ timestep 5.0e-8
 }
 
 // a periodic sc block, deformed so that bonds break (compat pmb, peri/pmb's numbers)
-std::string breaking_block(const std::string &pair_lines)
+std::string breaking_block(const std::string &pair_lines, int cells = 9)
 {
+  const std::string n = std::to_string(cells);
   return R"(
 units si
 boundary p p p
 atom_style peri
 atom_modify map array
 lattice sc 0.0005
-region box block 0 9 0 9 0 9
+region box block 0 )" +
+         n + " 0 " + n + " 0 " + n + R"(
 create_box 1 box
 create_atoms 1 box
 set group all volume 1.25e-10
@@ -191,6 +193,38 @@ TEST(Threads, ContactTwoThreadsMatchOneThread)
       << "contact must be engaged in this run";
   pdtest::close_lammps(none);
   expect_same_state(t.one, t.two, 0.0005);
+}
+
+// a periodic block on one rank: the bonds to ghosts on the first thread, the others only
+// reading and writing local nodes, rows ordered local partners first and kept so while bonds
+// break and the atoms are reneighboured and sorted; forces summed by the style (and by
+// LAMMPS's OPENMP package when a per-atom compute asks for energies)
+TEST(Threads, BondsToGhostsOnTheFirstThreadFollowOneThread)
+{
+  for (const bool per_atom : {false, true}) {
+    ThreadPair t;
+    t.both(breaking_block("pair_style pd/bond compat pmb\n"
+                          "pair_coeff * * raw 1.6863e22 0.0015001 0.007",
+                          14) +
+           "variable vx atom 0.3*sin(2*PI*z/lz)\nvariable vy atom 0.3*cos(2*PI*x/lx)\n"
+           "velocity all set v_vx v_vy 0\n"
+           "neighbor 0.00003 bin\nneigh_modify every 10 delay 0 check no\n"
+           "atom_modify sort 20 0.0011\n" +
+           (per_atom ? "compute pea all pe/atom\ncompute pesum all reduce sum c_pea\n"
+                       "thermo_style custom step pe press c_pesum\nthermo 10\n"
+                     : "") +
+           "run 120");
+    int dim = -1;
+    const auto *share = (const double *) t.two->force->pair->extract("ghost_share", dim);
+    ASSERT_NE(share, nullptr);
+    report(std::string(per_atom ? "with pe/atom: " : "forces summed by the style: ") +
+           format("first thread's share in bonds to ghosts %.2f, %.0f reneighbourings", *share,
+                  (double) t.two->neighbor->ncalls));
+    EXPECT_GT(*share, 0.1) << "the bonds to ghosts must be on the first thread";
+    EXPECT_GT(t.two->neighbor->ncalls, 5);
+    EXPECT_GT(evaluate(t.one, "f_PD_FAMILY[2]"), 1000.0) << "the test needs broken bonds";
+    expect_same_state(t.one, t.two, 0.0005);
+  }
 }
 
 TEST(Threads, DamageLawTwoThreadsMatchOneThread)
