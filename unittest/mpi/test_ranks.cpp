@@ -5,10 +5,13 @@
 
 #include "lmp_fixture.h"
 
+#include "force.h"
 #include "lammps.h"
+#include "pair.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <mpi.h>
@@ -61,13 +64,21 @@ struct Result {
   std::vector<double> tips;    // compute pd/cracktip's vector at the end
   std::map<NodeKey, double> damage;
   std::map<NodeKey, std::vector<double>> x;
+  double ghost_share = 0.0;    // threads: the largest over the ranks (pd/bond/omp)
 };
 
-Result run_on(MPI_Comm comm)
+Result run_with(MPI_Comm comm, bool threads)
 {
   Result r;
   LAMMPS *lmp = pdtest::open_lammps(comm);
+  if (threads) pdtest::run(lmp, "package omp 2\nsuffix omp");
   pdtest::run(lmp, kPlate);
+  if (threads) {
+    int dim = -1;
+    const auto *share = (const double *) lmp->force->pair->extract("ghost_share", dim);
+    double mine = share ? *share : -1.0;
+    MPI_Allreduce(&mine, &r.ghost_share, 1, MPI_DOUBLE, MPI_MAX, comm);
+  }
   r.broken = pdtest::compute_vector(lmp, "bonds", 2);
   r.pe = pdtest::evaluate(lmp, "pe");
   for (int k = 1; k <= 10; k++)
@@ -82,6 +93,25 @@ Result run_on(MPI_Comm comm)
   }
   pdtest::close_lammps(lmp);
   return r;
+}
+
+Result run_on(MPI_Comm comm)
+{
+  return run_with(comm, false);
+}
+
+// the largest difference of the nodes' positions and damage of two runs
+void compare_nodes(const Result &one, const Result &two, double &worst_x, double &worst_damage,
+                   double &max_damage)
+{
+  worst_damage = worst_x = max_damage = 0.0;
+  ASSERT_EQ(one.damage.size(), two.damage.size());
+  for (const auto &kv : one.damage) {
+    worst_damage = std::max(worst_damage, std::fabs(kv.second - two.damage.at(kv.first)));
+    max_damage = std::max(max_damage, kv.second);
+    for (int d = 0; d < 2; d++)
+      worst_x = std::max(worst_x, std::fabs(one.x.at(kv.first)[d] - two.x.at(kv.first)[d]));
+  }
 }
 }    // namespace
 
@@ -104,18 +134,43 @@ TEST(Ranks, CrackGrowthOnOneAndTwoRanksAgree)
               "m/s on 1 rank; the same on 2\n",
               two.tips[0], two.tips[1], two.tips[2], two.tips[3], two.tips[4]);
   EXPECT_NEAR(one.pe, two.pe, 1e-10 * std::fabs(one.pe));
-  ASSERT_EQ(one.damage.size(), two.damage.size());
   double worst_damage = 0.0, worst_x = 0.0, max_damage = 0.0;
-  for (const auto &kv : one.damage) {
-    worst_damage = std::max(worst_damage, std::fabs(kv.second - two.damage.at(kv.first)));
-    max_damage = std::max(max_damage, kv.second);
-    for (int d = 0; d < 2; d++)
-      worst_x = std::max(worst_x, std::fabs(one.x.at(kv.first)[d] - two.x.at(kv.first)[d]));
-  }
+  compare_nodes(one, two, worst_x, worst_damage, max_damage);
   std::printf("broken bonds %.0f (1 rank) %.0f (2 ranks); max |damage diff| %.3g; "
               "max |x diff| %.3g m\n",
               one.broken, two.broken, worst_damage, worst_x);
   EXPECT_GT(max_damage, 0.3);
   EXPECT_LT(worst_damage, 1e-12);
   EXPECT_LT(worst_x, 1e-13);    // metres, spacing 5e-4
+}
+
+// two ranks with two threads each (4 threads on the 2 cores here): the bonds to the other
+// rank's ghosts are on the first thread (of the rank that stores them: a bond is stored on
+// the node it points away from); the same crack as one rank, one thread
+TEST(Ranks, TwoRanksWithTwoThreadsEachFollowOneRank)
+{
+  int size, rank;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  ASSERT_EQ(size, 2) << "run through mpirun -np 2";
+  Result one, two;
+  MPI_Comm solo = pdtest::rank0_alone();
+  if (rank == 0) {
+    one = run_with(solo, false);
+    MPI_Comm_free(&solo);
+  }
+  two = run_with(MPI_COMM_WORLD, true);
+  if (rank != 0) return;
+  std::printf("2 ranks x 2 threads: broken bonds %.0f (1 rank %.0f); first thread's share in "
+              "bonds to ghosts %.2f\n",
+              two.broken, one.broken, two.ghost_share);
+  EXPECT_GT(two.ghost_share, 0.0) << "the bonds to ghosts must be on the first thread";
+  EXPECT_GT(two.broken, 1000.0);
+  EXPECT_EQ(one.broken, two.broken);
+  EXPECT_NEAR(one.pe, two.pe, 1e-10 * std::fabs(one.pe));
+  double worst_damage = 0.0, worst_x = 0.0, max_damage = 0.0;
+  compare_nodes(one, two, worst_x, worst_damage, max_damage);
+  EXPECT_GT(max_damage, 0.3);
+  EXPECT_LT(worst_damage, 1e-12);
+  EXPECT_LT(worst_x, 1e-13);
 }
