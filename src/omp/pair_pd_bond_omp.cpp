@@ -24,8 +24,8 @@ using namespace LAMMPS_NS;
 
 PairPDBondOMP::PairPDBondOMP(LAMMPS *lmp) :
     PairPDBond(lmp), ThrOMP(lmp, THR_PAIR), thread_sums(nullptr), nthread_sums(0),
-    bonds_changed(true), ghosts_on_first(false), ghost_share(0.0), whole_rows(0),
-    ordered_version(-1), local_contact_pairs(0)
+    bonds_changed(true), ghosts_on_first(false), ghost_share(0.0), split_first(0), split_last(0),
+    shared_nlocal(-1), ordered_version(-1), local_contact_pairs(0)
 {
   suffix_flag |= Suffix::OMP;
   respa_enable = 0;
@@ -72,7 +72,7 @@ void PairPDBondOMP::compute(int eflag, int vflag)
   bigint nbreak = 0;
   tagint nonfinite = 0;
   if (bonds_changed || neighbor->ago == 0 || (int) thread_first.size() != nthreads + 1 ||
-      thread_first[nthreads] != nlocal || family->partner_version() != ordered_version)
+      shared_nlocal != nlocal || family->partner_version() != ordered_version)
     share_bonds(nlocal, nthreads);
   if (ghosts_on_first) order_contact_pairs_local_first();
   // the threads' forces summed here, over local nodes only, when no other style adds to
@@ -129,18 +129,19 @@ void PairPDBondOMP::compute(int eflag, int vflag)
       out.broken_later = &broken_by_thread[tid];
       out.local_first = local_first.data();
       if (tid == 0) {
-        // whole rows, then the bonds to ghosts of the others' rows: partner rows zeroed
-        // before the first part, folded after the second
+        // whole rows before and after the shared ones, then the bonds to ghosts of those:
+        // partner rows zeroed before the first part, folded after the last
         out.fold_rows = false;
-        bond_loop(0, whole_rows, out);
-        out.part = GHOST_PARTNERS;
+        bond_loop(0, split_first, out);
         out.zero_rows = false;
+        bond_loop(split_last, nlocal, out);
+        out.part = GHOST_PARTNERS;
         out.fold_rows = true;
-        bond_loop(whole_rows, nlocal, out);
+        bond_loop(split_first, split_last, out);
       } else {
         out.part = LOCAL_PARTNERS;
         out.rows_first = lowest_written[tid];
-        out.rows_last = nlocal;
+        out.rows_last = highest_written[tid];
         bond_loop(ifrom, ito, out);
       }
       out.part = WHOLE_ROWS;
@@ -179,10 +180,13 @@ void PairPDBondOMP::compute(int eflag, int vflag)
       contact_loop(kfrom, kto, out);
       if (tid == 0) contact_loop(local_contact_pairs, (int) contact_pairs.size(), out);
       if (tid > 0 && sum_here) {
-        int lowest = lowest_written[tid];
-        for (int k = kfrom; k < kto; k++)
+        int lowest = lowest_written[tid], highest = highest_written[tid];
+        for (int k = kfrom; k < kto; k++) {
           lowest = MIN(lowest, MIN(contact_pairs[k].i, contact_pairs[k].j));
+          highest = MAX(highest, MAX(contact_pairs[k].i, contact_pairs[k].j) + 1);
+        }
         lowest_written[tid] = lowest;
+        highest_written[tid] = highest;
       }
     }
 
@@ -217,15 +221,19 @@ void PairPDBondOMP::compute(int eflag, int vflag)
 #if defined(_OPENMP)
 #pragma omp barrier
 #endif
-      int lowest = nlocal;
-      for (int u = 1; u < nthreads; u++) lowest = MIN(lowest, lowest_written[u]);
-      const int n = nlocal - lowest;
+      int lowest = nlocal, highest = 0;
+      for (int u = 1; u < nthreads; u++) {
+        lowest = MIN(lowest, lowest_written[u]);
+        highest = MAX(highest, highest_written[u]);
+      }
+      const int n = MAX(highest - lowest, 0);
       const int from = lowest + (int) ((bigint) n * tid / nthreads);
       const int to = lowest + (int) ((bigint) n * (tid + 1) / nthreads);
       double *const fsum = atom->f[0];
       for (int u = 1; u < nthreads; u++) {
         const double *const fu = fix->get_thr(u)->get_f()[0];
-        for (int k = 3 * MAX(from, lowest_written[u]); k < 3 * to; k++) fsum[k] += fu[k];
+        const int kto = 3 * MIN(to, highest_written[u]);
+        for (int k = 3 * MAX(from, lowest_written[u]); k < kto; k++) fsum[k] += fu[k];
       }
       thr->timer(Timer::COMM);
     } else
@@ -260,18 +268,22 @@ void PairPDBondOMP::split_nodes_by_bonds(int nlocal, int nthreads)
   }
   ghosts_on_first = false;
   ghost_share = 0.0;
-  whole_rows = nlocal;
+  split_first = split_last = nlocal;
 }
 
 /* ----------------------------------------------------------------------
    the bonds to ghost nodes on the first thread when that keeps the threads' shares
-   within a few percent of even: thread 0 takes rows [0, whole_rows) whole and the bonds
-   to ghosts of all later rows, the others the bonds to local nodes of the later rows
+   within 10 % of even: the others share the bonds to local nodes of the rows
+   [split_first, split_last), thread 0 takes the rows before and after whole and the bonds
+   to ghosts of the shared rows. The window is the one with the most even shares, counting
+   each visit of a row (a shared row is visited twice): rows with few bonds to ghosts
+   are shared, rows with many kept whole.
 ------------------------------------------------------------------------- */
 
 void PairPDBondOMP::share_bonds(int nlocal, int nthreads)
 {
   split_nodes_by_bonds(nlocal, nthreads);
+  shared_nlocal = nlocal;
   if (nthreads < 2 || atom->nghost == 0) return;
   if ((int) local_first.size() < nlocal) local_first.resize(nlocal);
   if (family->partner_version() != ordered_version || neighbor->ago == 0) {
@@ -280,60 +292,66 @@ void PairPDBondOMP::share_bonds(int nlocal, int nthreads)
   }
   const int *nbond = family->nbond;
   auto visit = [](int bonds) { return bonds > 0 ? bonds + kNodeCostInBonds : 0.0; };
-  double whole_total = 0.0, ghost_total = 0.0;
+  // sums over rows [0, i): whole rows, their local and their ghost parts
+  std::vector<double> whole(nlocal + 1, 0.0), local(nlocal + 1, 0.0), ghost(nlocal + 1, 0.0);
   for (int i = 0; i < nlocal; i++) {
-    whole_total += visit(nbond[i]);
-    ghost_total += visit(nbond[i] - local_first[i]);
+    whole[i + 1] = whole[i] + visit(nbond[i]);
+    local[i + 1] = local[i] + visit(local_first[i]);
+    ghost[i + 1] = ghost[i] + visit(nbond[i] - local_first[i]);
   }
-  if (ghost_total == 0.0) return;
-  // from the last row down: whole rows before a, local parts of the rows from a on shared by
-  // the others, bonds to ghosts from a on on the first thread; the most even a
+  if (ghost[nlocal] == 0.0) return;
   // the first thread also zeroes and folds the ghosts' partner rows, and counts them in the
   // contact scan
   const double ghost_rows =
       atom->nghost *
       (kGhostRowCostInBonds + (contact != CONTACT_NONE ? kGhostScanCostInBonds : 0.0));
-  double prefix = whole_total + ghost_rows, local_suffix = 0.0, ghost_suffix = 0.0;
+  auto first_share = [&](int a1, int a2) {
+    return whole[a1] + whole[nlocal] - whole[a2] + ghost[a2] - ghost[a1] + ghost_rows;
+  };
+  auto other_share = [&](int a1, int a2) { return (local[a2] - local[a1]) / (nthreads - 1); };
+  // for each start the end where the shares cross (it moves forward with the start)
   double best = DBL_MAX;
-  int best_a = nlocal;
-  for (int a = nlocal; a >= 0; a--) {
-    const double first = prefix + ghost_suffix, others = local_suffix / (nthreads - 1);
-    if (MAX(first, others) < best) {
-      best = MAX(first, others);
-      best_a = a;
+  int best_first = 0, best_last = nlocal;
+  int a2 = 0;
+  for (int a1 = 0; a1 <= nlocal; a1++) {
+    a2 = MAX(a2, a1);
+    while (a2 < nlocal && other_share(a1, a2) < first_share(a1, a2)) a2++;
+    for (int end = MAX(a1, a2 - 1); end <= a2; end++) {
+      const double worst = MAX(first_share(a1, end), other_share(a1, end));
+      if (worst < best) {
+        best = worst;
+        best_first = a1;
+        best_last = end;
+      }
     }
-    if (a == 0) break;
-    prefix -= visit(nbond[a - 1]);
-    local_suffix += visit(local_first[a - 1]);
-    ghost_suffix += visit(nbond[a - 1] - local_first[a - 1]);
   }
-  const double even = whole_total / nthreads;
-  if (best > 1.10 * even) return;
+  if (best > 1.10 * whole[nlocal] / nthreads) return;
 
   ghosts_on_first = true;
-  whole_rows = best_a;
-  ghost_share = 0.0;
-  for (int i = whole_rows; i < nlocal; i++) ghost_share += visit(nbond[i] - local_first[i]);
-  ghost_share /= best;
-  double local_total = 0.0;
-  for (int i = whole_rows; i < nlocal; i++) local_total += visit(local_first[i]);
-  thread_first.assign(nthreads + 1, nlocal);
+  split_first = best_first;
+  split_last = best_last;
+  ghost_share = (ghost[split_last] - ghost[split_first]) / best;
+  const double local_total = local[split_last] - local[split_first];
+  thread_first.assign(nthreads + 1, split_last);
   thread_first[0] = 0;
-  thread_first[1] = whole_rows;
-  double sum = 0.0;
+  thread_first[1] = split_first;
   int t = 2;
-  for (int i = whole_rows; i < nlocal && t < nthreads; i++) {
-    while (t < nthreads && sum >= local_total * (t - 1) / (nthreads - 1)) thread_first[t++] = i;
-    sum += visit(local_first[i]);
-  }
-  // what each thread writes: its rows and their local partners (bonds only shrink until the
-  // next share)
+  for (int i = split_first; i < split_last && t < nthreads; i++)
+    while (t < nthreads && local[i] - local[split_first] >= local_total * (t - 1) / (nthreads - 1))
+      thread_first[t++] = i;
+  // what each of the others writes: its rows and their local partners (bonds only break
+  // until the next share)
   lowest_written.assign(nthreads, 0);
+  highest_written.assign(nthreads, 0);
   for (int u = 1; u < nthreads; u++) {
-    int lowest = thread_first[u];
+    int lowest = thread_first[u], highest = thread_first[u + 1];
     for (int i = thread_first[u]; i < thread_first[u + 1]; i++)
-      for (int b = 0; b < local_first[i]; b++) lowest = MIN(lowest, (int) family->partner[i][b]);
+      for (int b = 0; b < local_first[i]; b++) {
+        lowest = MIN(lowest, (int) family->partner[i][b]);
+        highest = MAX(highest, (int) family->partner[i][b] + 1);
+      }
     lowest_written[u] = lowest;
+    highest_written[u] = highest;
   }
 }
 

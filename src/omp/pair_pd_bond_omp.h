@@ -42,16 +42,19 @@ class PairPDBondOMP : public PairPDBond, public ThrOMP {
   bool bonds_changed;
   void split_nodes_by_bonds(int nlocal, int nthreads);
 
-  // ghosts on the first thread: rows [0, whole_rows) whole on it, and of the rows after
-  // them the bonds to ghosts; the others share the bonds to local nodes of those rows
-  // (thread_first then splits [whole_rows, nlocal)). Rows ordered local partners first.
+  // ghosts on the first thread: the rows outside [split_first, split_last) whole on it, and
+  // of the rows inside the bonds to ghosts; the others share the bonds to local nodes of
+  // those rows (thread_first[1...nthreads] splits the window). Rows ordered local partners
+  // first.
   bool ghosts_on_first;
   double ghost_share;    // of the first thread's work, the bonds to ghosts (0: not used)
-  int whole_rows;
+  int split_first, split_last;
+  int shared_nlocal;               // the local nodes when the bonds were shared out
   std::vector<int> local_first;    // per row: its bonds to local nodes, ahead of the others
   int ordered_version;             // FixPDFamily::partner_version() the order is for
-  // the lowest local index each thread writes (its forces for the sum after the loops)
-  std::vector<int> lowest_written;
+  // the local nodes [lowest, highest) each thread writes (its forces for the sum after the
+  // loops)
+  std::vector<int> lowest_written, highest_written;
   std::vector<std::vector<std::pair<int, int>>> broken_by_thread;
   std::vector<ContactPair> contact_scratch;
   int local_contact_pairs;
