@@ -622,6 +622,7 @@ void PairPDBond::begin_step(bool contact_scan)
   contact_found_now = contact != CONTACT_NONE && update_contact_pairs(contact_scan);
   // (a threaded variant grows one set per thread before its parallel region)
   grow_partner_rows(1);
+  if ((int) no_bonds_before.size() < atom->nlocal) no_bonds_before.resize(atom->nmax, 0);
 }
 
 void PairPDBond::end_step(const LoopOutput &total)
@@ -1207,8 +1208,10 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
       acc[4 * j] = acc[4 * j + 1] = acc[4 * j + 2] = 0.0;
       acc[4 * j + 3] = kTracksS0 ? s0next[j] : 0.0;
     }
-  const RowPart part = out.part;
-  const int *const local_first = out.local_first;
+  // each row's bonds [first_of[i], end_of[i]): all of them, or one of the two parts
+  const int *__restrict const first_of =
+      out.part == GHOST_PARTNERS ? out.local_first : no_bonds_before.data();
+  const int *__restrict const end_of = out.part == LOCAL_PARTNERS ? out.local_first : nbond;
   GatherInput gin;
   gin.x = x;
   gin.phi = phi;
@@ -1242,8 +1245,7 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
   bigint nbreak = 0;
 
   for (int i = ifrom; i < ito; i++) {
-    const int first = part == GHOST_PARTNERS ? local_first[i] : 0;
-    const int n = part == LOCAL_PARTNERS ? local_first[i] : nbond[i];
+    const int first = first_of[i], n = end_of[i];
     if (n == first) continue;
     const double xi = x[3 * i], yi = x[3 * i + 1], zi = DIM == 3 ? x[3 * i + 2] : 0.0;
     const double vi = vfrac[i];

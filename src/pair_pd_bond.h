@@ -209,6 +209,7 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   void grow_partner_rows(int nslots);
   double *partner_rows(int slot);
   std::vector<std::vector<double>> partner_store;
+  std::vector<int> no_bonds_before;    // zeros: where whole rows start
   void bond_loop(int ifrom, int ito, LoopOutput &out);
   void contact_loop(int kfrom, int kto, LoopOutput &out);
   bool update_contact_pairs(bool scan);
