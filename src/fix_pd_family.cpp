@@ -455,9 +455,13 @@ void FixPDFamily::build_families()
 
 /* ----------------------------------------------------------------------
    every pair of nodes of the full list that makes a bond, seen from its owner: the node
-   from which the reference bond vector points into the upper half space (lexicographic
-   sign of x_j - x_i). Exactly one node of each pair owns the bond, and on a grid each
-   node owns about half of its family, whatever the atom IDs.
+   from which the reference bond vector points into the lower half space, z first (the
+   lexicographic sign of (z, y, x) of x_j - x_i is negative). Exactly one node of each pair
+   owns the bond, and on a grid each node owns about half of its family, whatever the atom
+   IDs. LAMMPS orders atoms with z slowest (create_atoms, atom sorting): the bonds across a
+   periodic z boundary then sit on the first rows, which pd/bond/omp's first thread (the
+   one writing the ghosts) keeps whole, and partners come before their owner in memory
+   (measured 1.5 % faster on a periodic block than the other way round).
 ------------------------------------------------------------------------- */
 
 template <class Visit> void FixPDFamily::scan_candidate_bonds(PDBondModel *model, Visit visit)
@@ -473,7 +477,7 @@ template <class Visit> void FixPDFamily::scan_candidate_bonds(PDBondModel *model
       const int j = jlist[jj] & NEIGHMASK;
       const double xi[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
       const bool owner =
-          xi[0] > 0.0 || (xi[0] == 0.0 && (xi[1] > 0.0 || (xi[1] == 0.0 && xi[2] > 0.0)));
+          xi[2] < 0.0 || (xi[2] == 0.0 && (xi[1] < 0.0 || (xi[1] == 0.0 && xi[0] < 0.0)));
       if (!owner) continue;
       const double r = sqrt(xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
       if (model->make_bond(type[i], type[j], xi, r, vfrac[i], vfrac[j], w))

@@ -1,7 +1,7 @@
 /* -*- c++ -*- ----------------------------------------------------------
    PDFRAC: bond families of peridynamic nodes (internal fix, created by the pair style).
    Each bond is stored once, on the node from which its reference vector points into the
-   upper half space, as its partner and its geometry (types, reference length, weight,
+   lower half space (z first), as its partner and its geometry (types, reference length, weight,
    no-fail flag). On grids a family holds few distinct geometries: they are kept in one
    global table and a bond stores a 2-byte index into it; node sets with more distinct
    geometries store them per bond. A broken bond is removed from its row (the node keeps
