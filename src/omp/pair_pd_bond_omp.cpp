@@ -25,7 +25,7 @@ using namespace LAMMPS_NS;
 PairPDBondOMP::PairPDBondOMP(LAMMPS *lmp) :
     PairPDBond(lmp), ThrOMP(lmp, THR_PAIR), thread_sums(nullptr), nthread_sums(0),
     bonds_changed(true), ghosts_on_first(false), ghost_share(0.0), split_first(0), split_last(0),
-    shared_nlocal(-1), ordered_version(-1), local_contact_pairs(0)
+    shared_nlocal(-1), ordered_version(-1), rows_ordered(false), local_contact_pairs(0)
 {
   suffix_flag |= Suffix::OMP;
   respa_enable = 0;
@@ -37,10 +37,10 @@ PairPDBondOMP::~PairPDBondOMP()
 }
 
 /* ----------------------------------------------------------------------
-   the serial step with the two loops shared out: bonds by storing node, contact pairs by
-   index. Per-node sums that the loops scatter besides forces (the next critical stretch
-   of compat pmb, the intact volume of the damage law) go to per-thread arrays that are
-   combined before end_step communicates them.
+   the serial step with the two loops shared out: bonds by storing node (with ghosts, by
+   partner too: see share_bonds), contact pairs by index. Per-node sums that the loops scatter
+besides forces (the next critical stretch of compat pmb, the intact volume of the damage law) go to
+per-thread arrays that are combined before end_step communicates them.
 ------------------------------------------------------------------------- */
 
 void PairPDBondOMP::compute(int eflag, int vflag)
@@ -241,6 +241,8 @@ void PairPDBondOMP::compute(int eflag, int vflag)
   }
 
   if (ghosts_on_first) remove_broken_bonds();
+  // removed in the loop without keeping the rows' order
+  if (!ghosts_on_first && nbreak > 0) rows_ordered = false;
   total.nbreak = nbreak;
   total.nonfinite = nonfinite;
   bonds_changed = nbreak > 0;
@@ -286,9 +288,10 @@ void PairPDBondOMP::share_bonds(int nlocal, int nthreads)
   shared_nlocal = nlocal;
   if (nthreads < 2 || atom->nghost == 0) return;
   if ((int) local_first.size() < nlocal) local_first.resize(nlocal);
-  if (family->partner_version() != ordered_version || neighbor->ago == 0) {
+  if (!rows_ordered || family->partner_version() != ordered_version || neighbor->ago == 0) {
     family->order_local_partners_first(local_first.data());
     ordered_version = family->partner_version();
+    rows_ordered = true;
   }
   const int *nbond = family->nbond;
   auto visit = [](int bonds) { return bonds > 0 ? bonds + kNodeCostInBonds : 0.0; };
