@@ -144,12 +144,9 @@ void FixPDFamily::copy_bond(int i, int from, int to)
 
 void FixPDFamily::remove_bonds(int i, const int *b, int n)
 {
-  // from the back, each replaced by the row's last bond
-  for (int k = n - 1; k >= 0; k--) {
-    copy_bond(i, nbond[i] - 1, b[k]);
-    nbond[i]--;
-    nbroken[i]++;
-  }
+  // one part only: each replaced by the row's last bond
+  int split = 0;
+  remove_bonds(i, b, n, &split);
 }
 
 void FixPDFamily::remove_bonds(int i, const int *b, int n, int *split)
@@ -180,10 +177,9 @@ void permute_row(T *row, int n, const std::vector<int> &order, std::vector<T> &s
 }
 }    // namespace
 
-bigint FixPDFamily::order_local_partners_first(int *local_first)
+void FixPDFamily::order_local_partners_first(int *local_first)
 {
   const int nlocal = atom->nlocal;
-  bigint to_ghosts = 0;
   std::vector<int> order;
   std::vector<tagint> partners;
   std::vector<std::uint16_t> indices;
@@ -199,14 +195,12 @@ bigint FixPDFamily::order_local_partners_first(int *local_first)
     if (b == n) {
       // in order already
       local_first[i] = k;
-      to_ghosts += n - k;
       continue;
     }
     order.clear();
     for (b = 0; b < n; b++)
       if (p[b] < nlocal) order.push_back(b);
     local_first[i] = (int) order.size();
-    to_ghosts += n - local_first[i];
     for (b = 0; b < n; b++)
       if (p[b] >= nlocal) order.push_back(b);
     permute_row(partner[i], n, order, partners);
@@ -218,7 +212,6 @@ bigint FixPDFamily::order_local_partners_first(int *local_first)
       permute_row(nofail_direct[i], n, order, flags);
     }
   }
-  return to_ghosts;
 }
 
 void FixPDFamily::set_nofail(int i, int b, bool on)

@@ -1,8 +1,8 @@
 /* -*- c++ -*- ----------------------------------------------------------
    PDFRAC: bond families of peridynamic nodes (internal fix, created by the pair style).
    Each bond is stored once, on the node from which its reference vector points into the
-   lower half space (z first), as its partner and its geometry (types, reference length, weight,
-   no-fail flag). On grids a family holds few distinct geometries: they are kept in one
+   lower half space (z first), as its partner and its geometry (types, reference length,
+   weight, no-fail flag). On grids a family holds few distinct geometries: they are kept in one
    global table and a bond stores a 2-byte index into it; node sets with more distinct
    geometries store them per bond. A broken bond is removed from its row (the node keeps
    the count). A bond's partner is its local index from each reneighbouring until atoms
@@ -133,8 +133,8 @@ class FixPDFamily : public Fix {
   void remove_bonds(int i, const int *b, int n, int *split);
 
   // each row's bonds to local partners ahead of those to ghosts, in their order; the number
-  // of each row's bonds to local partners in local_first[i]; returns the bonds to ghosts
-  bigint order_local_partners_first(int *local_first);
+  // of each row's bonds to local partners in local_first[i]
+  void order_local_partners_first(int *local_first);
   // changes whenever the partners' indices or the order of the bonds in the rows may have
   // changed other than by remove_bonds (reneighbouring, build, pre-cracks)
   int partner_version() const { return partner_version_; }

@@ -38,9 +38,10 @@ PairPDBondOMP::~PairPDBondOMP()
 
 /* ----------------------------------------------------------------------
    the serial step with the two loops shared out: bonds by storing node (with ghosts, by
-   partner too: see share_bonds), contact pairs by index. Per-node sums that the loops scatter
-besides forces (the next critical stretch of compat pmb, the intact volume of the damage law) go to
-per-thread arrays that are combined before end_step communicates them.
+   partner too: see share_bonds), contact pairs by index. Per-node sums that the loops
+   scatter besides forces (the next critical stretch of compat pmb, the intact volume of
+   the damage law) go to per-thread arrays that are combined before end_step communicates
+   them.
 ------------------------------------------------------------------------- */
 
 void PairPDBondOMP::compute(int eflag, int vflag)
@@ -292,6 +293,19 @@ void PairPDBondOMP::share_bonds(int nlocal, int nthreads)
     family->order_local_partners_first(local_first.data());
     ordered_version = family->partner_version();
     rows_ordered = true;
+    // each row's local partners span, once per order (bonds only break until the next):
+    // the shares after bonds broke need no pass over the bonds
+    row_lowest.resize(nlocal);
+    row_highest.resize(nlocal);
+    for (int i = 0; i < nlocal; i++) {
+      int lowest = i, highest = i + 1;
+      for (int b = 0; b < local_first[i]; b++) {
+        lowest = MIN(lowest, (int) family->partner[i][b]);
+        highest = MAX(highest, (int) family->partner[i][b] + 1);
+      }
+      row_lowest[i] = lowest;
+      row_highest[i] = highest;
+    }
   }
   const int *nbond = family->nbond;
   auto visit = [](int bonds) { return bonds > 0 ? bonds + kNodeCostInBonds : 0.0; };
@@ -348,11 +362,10 @@ void PairPDBondOMP::share_bonds(int nlocal, int nthreads)
   highest_written.assign(nthreads, 0);
   for (int u = 1; u < nthreads; u++) {
     int lowest = thread_first[u], highest = thread_first[u + 1];
-    for (int i = thread_first[u]; i < thread_first[u + 1]; i++)
-      for (int b = 0; b < local_first[i]; b++) {
-        lowest = MIN(lowest, (int) family->partner[i][b]);
-        highest = MAX(highest, (int) family->partner[i][b] + 1);
-      }
+    for (int i = thread_first[u]; i < thread_first[u + 1]; i++) {
+      lowest = MIN(lowest, row_lowest[i]);
+      highest = MAX(highest, row_highest[i]);
+    }
     lowest_written[u] = lowest;
     highest_written[u] = highest;
   }
@@ -411,7 +424,8 @@ double PairPDBondOMP::memory_usage()
   double bytes = memory_usage_thr();
   bytes += PairPDBond::memory_usage();
   bytes += (double) nthread_sums * sizeof(double);
-  bytes += (double) local_first.capacity() * sizeof(int);
+  bytes += (double) (local_first.capacity() + row_lowest.capacity() + row_highest.capacity()) *
+           sizeof(int);
   bytes += (double) contact_scratch.capacity() * sizeof(ContactPair);
   return bytes;
 }

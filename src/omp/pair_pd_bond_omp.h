@@ -51,8 +51,9 @@ class PairPDBondOMP : public PairPDBond, public ThrOMP {
   int split_first, split_last;
   int shared_nlocal;               // the local nodes when the bonds were shared out
   std::vector<int> local_first;    // per row: its bonds to local nodes, ahead of the others
-  int ordered_version;             // FixPDFamily::partner_version() the order is for
-  bool rows_ordered;               // false once bonds were removed without keeping it
+  std::vector<int> row_lowest, row_highest;    // per row: [lowest, highest) it writes
+  int ordered_version;                         // FixPDFamily::partner_version() the order is for
+  bool rows_ordered;                           // false once bonds were removed without keeping it
   // the local nodes [lowest, highest) each thread writes (its forces for the sum after the
   // loops)
   std::vector<int> lowest_written, highest_written;
