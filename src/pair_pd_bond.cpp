@@ -1209,9 +1209,8 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
       acc[4 * j + 3] = kTracksS0 ? s0next[j] : 0.0;
     }
   // each row's bonds [first_of[i], end_of[i]): all of them, or one of the two parts
-  const int *__restrict const first_of =
-      out.part == GHOST_PARTNERS ? out.local_first : no_bonds_before.data();
-  const int *__restrict const end_of = out.part == LOCAL_PARTNERS ? out.local_first : nbond;
+  const int *__restrict const first_of = out.first_of ? out.first_of : no_bonds_before.data();
+  const int *__restrict const end_of = out.end_of ? out.end_of : nbond;
   GatherInput gin;
   gin.x = x;
   gin.phi = phi;

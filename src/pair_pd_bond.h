@@ -137,7 +137,6 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
     double inv_r0, coef, coef_v, s0, alpha, r0, weight;    // coef = c w, coef_v = c w V
     bool nofail;
   };
-  enum RowPart { WHOLE_ROWS, LOCAL_PARTNERS, GHOST_PARTNERS };
   // where one bond loop (a thread's share, or all of it) puts its results
   struct LoopOutput {
     double **f;
@@ -149,10 +148,9 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
     double eng, virial[6];
     bigint nbreak;
     tagint nonfinite;    // ID of a node with a non-finite force (0: none)
-    // a thread's share may be part of each row: the bonds [0, local_first[i]) to local
-    // partners or the rest, to ghosts (rows ordered by FixPDFamily::order_local_partners_first)
-    RowPart part = WHOLE_ROWS;
-    const int *local_first = nullptr;
+    // a thread's share may be part of each row: its bonds [first_of[i], end_of[i])
+    // (nullptr: from 0, to nbond[i])
+    const int *first_of = nullptr, *end_of = nullptr;
     // the partner rows this share writes: [rows_first, rows_last), -1: all local and ghost
     // nodes; zeroed first and folded into f at the end unless the share comes in two calls
     int rows_first = 0, rows_last = -1;

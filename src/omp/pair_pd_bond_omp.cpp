@@ -24,8 +24,8 @@ using namespace LAMMPS_NS;
 
 PairPDBondOMP::PairPDBondOMP(LAMMPS *lmp) :
     PairPDBond(lmp), ThrOMP(lmp, THR_PAIR), thread_sums(nullptr), nthread_sums(0),
-    bonds_changed(true), ghosts_on_first(false), ghost_share(0.0), split_first(0), split_last(0),
-    shared_nlocal(-1), ordered_version(-1), rows_ordered(false), local_contact_pairs(0)
+    bonds_changed(true), ghosts_on_first(false), ghost_share(0.0), shared_nlocal(-1),
+    shared_version(-1), ordered_version(-1), rows_ordered(false), local_contact_pairs(0)
 {
   suffix_flag |= Suffix::OMP;
   respa_enable = 0;
@@ -73,7 +73,7 @@ void PairPDBondOMP::compute(int eflag, int vflag)
   bigint nbreak = 0;
   tagint nonfinite = 0;
   if (bonds_changed || neighbor->ago == 0 || (int) thread_first.size() != nthreads + 1 ||
-      shared_nlocal != nlocal || family->partner_version() != ordered_version)
+      shared_nlocal != nlocal || family->partner_version() != shared_version)
     share_bonds(nlocal, nthreads);
   if (ghosts_on_first) order_contact_pairs_local_first();
   // the threads' forces summed here, over local nodes only, when no other style adds to
@@ -128,24 +128,17 @@ void PairPDBondOMP::compute(int eflag, int vflag)
     else {
       broken_by_thread[tid].clear();
       out.broken_later = &broken_by_thread[tid];
-      out.local_first = local_first.data();
       if (tid == 0) {
-        // whole rows before and after the shared ones, then the bonds to ghosts of those:
-        // partner rows zeroed before the first part, folded after the last
-        out.fold_rows = false;
-        bond_loop(0, split_first, out);
-        out.zero_rows = false;
-        bond_loop(split_last, nlocal, out);
-        out.part = GHOST_PARTNERS;
-        out.fold_rows = true;
-        bond_loop(split_first, split_last, out);
+        // the rows kept, and the bonds past the others' share of the rows handed over
+        out.first_of = shared_end.data();
+        bond_loop(0, nlocal, out);
       } else {
-        out.part = LOCAL_PARTNERS;
+        out.end_of = shared_end.data();
         out.rows_first = lowest_written[tid];
         out.rows_last = highest_written[tid];
         bond_loop(ifrom, ito, out);
       }
-      out.part = WHOLE_ROWS;
+      out.first_of = out.end_of = nullptr;
     }
 
     if (scan) {
@@ -271,22 +264,23 @@ void PairPDBondOMP::split_nodes_by_bonds(int nlocal, int nthreads)
   }
   ghosts_on_first = false;
   ghost_share = 0.0;
-  split_first = split_last = nlocal;
 }
 
 /* ----------------------------------------------------------------------
    the bonds to ghost nodes on the first thread when that keeps the threads' shares
-   within 10 % of even: the others share the bonds to local nodes of the rows
-   [split_first, split_last), thread 0 takes the rows before and after whole and the bonds
-   to ghosts of the shared rows. The window is the one with the most even shares, counting
-   each visit of a row (a shared row is visited twice): rows with few bonds to ghosts
-   are shared, rows with many kept whole.
+   within 10 % of even. A row without bonds to ghosts may go whole to the other threads;
+   a row with some stays whole on the first thread or is shared: its bonds to local nodes
+   to the others, the rest to the first thread. Sharing costs a second visit of the row,
+   so rows are handed over in order of fewer bonds to ghosts (none first) until the shares
+   cross. shared_end[i]: the others take the bonds [0, shared_end[i]) of row i (0: none),
+   split between them in index order (thread_first[1...nthreads]).
 ------------------------------------------------------------------------- */
 
 void PairPDBondOMP::share_bonds(int nlocal, int nthreads)
 {
   split_nodes_by_bonds(nlocal, nthreads);
   shared_nlocal = nlocal;
+  shared_version = family->partner_version();
   if (nthreads < 2 || atom->nghost == 0) return;
   if ((int) local_first.size() < nlocal) local_first.resize(nlocal);
   if (!rows_ordered || family->partner_version() != ordered_version || neighbor->ago == 0) {
@@ -309,66 +303,69 @@ void PairPDBondOMP::share_bonds(int nlocal, int nthreads)
   }
   const int *nbond = family->nbond;
   auto visit = [](int bonds) { return bonds > 0 ? bonds + kNodeCostInBonds : 0.0; };
-  // sums over rows [0, i): whole rows, their local and their ghost parts
-  std::vector<double> whole(nlocal + 1, 0.0), local(nlocal + 1, 0.0), ghost(nlocal + 1, 0.0);
-  for (int i = 0; i < nlocal; i++) {
-    whole[i + 1] = whole[i] + visit(nbond[i]);
-    local[i + 1] = local[i] + visit(local_first[i]);
-    ghost[i + 1] = ghost[i] + visit(nbond[i] - local_first[i]);
-  }
-  if (ghost[nlocal] == 0.0) return;
   // the first thread also zeroes and folds the ghosts' partner rows, and counts them in the
   // contact scan
-  const double ghost_rows =
-      atom->nghost *
-      (kGhostRowCostInBonds + (contact != CONTACT_NONE ? kGhostScanCostInBonds : 0.0));
-  auto first_share = [&](int a1, int a2) {
-    return whole[a1] + whole[nlocal] - whole[a2] + ghost[a2] - ghost[a1] + ghost_rows;
-  };
-  auto other_share = [&](int a1, int a2) { return (local[a2] - local[a1]) / (nthreads - 1); };
-  // for each start the end where the shares cross (it moves forward with the start)
-  double best = DBL_MAX;
-  int best_first = 0, best_last = nlocal;
-  int a2 = 0;
-  for (int a1 = 0; a1 <= nlocal; a1++) {
-    a2 = MAX(a2, a1);
-    while (a2 < nlocal && other_share(a1, a2) < first_share(a1, a2)) a2++;
-    for (int end = MAX(a1, a2 - 1); end <= a2; end++) {
-      const double worst = MAX(first_share(a1, end), other_share(a1, end));
-      if (worst < best) {
-        best = worst;
-        best_first = a1;
-        best_last = end;
-      }
-    }
+  double first = atom->nghost *
+                 (kGhostRowCostInBonds + (contact != CONTACT_NONE ? kGhostScanCostInBonds : 0.0));
+  double whole = 0.0;
+  bigint to_ghosts = 0;
+  int most_to_ghosts = 0;
+  for (int i = 0; i < nlocal; i++) {
+    whole += visit(nbond[i]);
+    to_ghosts += nbond[i] - local_first[i];
+    most_to_ghosts = MAX(most_to_ghosts, nbond[i] - local_first[i]);
   }
-  if (best > 1.10 * whole[nlocal] / nthreads) return;
+  first += whole;
+  if (to_ghosts == 0) return;
+  // the rows with bonds to local nodes by their number of bonds to ghosts (counting sort)
+  std::vector<int> start(most_to_ghosts + 2, 0), order;
+  for (int i = 0; i < nlocal; i++)
+    if (local_first[i] > 0) start[nbond[i] - local_first[i] + 1]++;
+  for (int g = 1; g <= most_to_ghosts + 1; g++) start[g] += start[g - 1];
+  order.resize(start[most_to_ghosts + 1]);
+  for (int i = nlocal - 1; i >= 0; i--)
+    if (local_first[i] > 0) order[start[nbond[i] - local_first[i]]++] = i;
+  shared_end.assign(nlocal, 0);
+  double others = 0.0;
+  for (const int i : order) {
+    const int local = local_first[i];
+    const double first_after = first - visit(nbond[i]) + visit(nbond[i] - local);
+    const double others_after = others + visit(local) / (nthreads - 1);
+    if (MAX(first_after, others_after) >= MAX(first, others)) break;
+    first = first_after;
+    others = others_after;
+    shared_end[i] = local;
+  }
+  if (MAX(first, others) > 1.10 * whole / nthreads) return;
 
   ghosts_on_first = true;
-  split_first = best_first;
-  split_last = best_last;
-  ghost_share = (ghost[split_last] - ghost[split_first]) / best;
-  const double local_total = local[split_last] - local[split_first];
-  thread_first.assign(nthreads + 1, split_last);
+  ghost_share = to_ghosts / first;
+  int lowest_row = nlocal, end_row = 0;
+  for (int i = 0; i < nlocal; i++)
+    if (shared_end[i] > 0) {
+      lowest_row = MIN(lowest_row, i);
+      end_row = i + 1;
+    }
+  thread_first.assign(nthreads + 1, end_row);
   thread_first[0] = 0;
-  thread_first[1] = split_first;
+  thread_first[1] = MIN(lowest_row, end_row);
+  const double others_total = others * (nthreads - 1);
+  double sum = 0.0;
   int t = 2;
-  for (int i = split_first; i < split_last && t < nthreads; i++)
-    while (t < nthreads && local[i] - local[split_first] >= local_total * (t - 1) / (nthreads - 1))
-      thread_first[t++] = i;
+  for (int i = lowest_row; i < end_row && t < nthreads; i++) {
+    while (t < nthreads && sum >= others_total * (t - 1) / (nthreads - 1)) thread_first[t++] = i;
+    sum += visit(shared_end[i]);
+  }
   // what each of the others writes: its rows and their local partners (bonds only break
   // until the next share)
-  lowest_written.assign(nthreads, 0);
+  lowest_written.assign(nthreads, nlocal);
   highest_written.assign(nthreads, 0);
-  for (int u = 1; u < nthreads; u++) {
-    int lowest = thread_first[u], highest = thread_first[u + 1];
-    for (int i = thread_first[u]; i < thread_first[u + 1]; i++) {
-      lowest = MIN(lowest, row_lowest[i]);
-      highest = MAX(highest, row_highest[i]);
-    }
-    lowest_written[u] = lowest;
-    highest_written[u] = highest;
-  }
+  for (int u = 1; u < nthreads; u++)
+    for (int i = thread_first[u]; i < thread_first[u + 1]; i++)
+      if (shared_end[i] > 0) {
+        lowest_written[u] = MIN(lowest_written[u], row_lowest[i]);
+        highest_written[u] = MAX(highest_written[u], row_highest[i]);
+      }
 }
 
 // contact pairs of two local nodes first, then those with a ghost (the first thread's)
@@ -408,6 +405,7 @@ void PairPDBondOMP::remove_broken_bonds()
     bonds.clear();
     for (; k < all.size() && all[k].first == i; k++) bonds.push_back(all[k].second);
     family->remove_bonds(i, bonds.data(), (int) bonds.size(), &local_first[i]);
+    if (shared_end[i] > 0) shared_end[i] = local_first[i];
   }
 }
 
@@ -424,7 +422,8 @@ double PairPDBondOMP::memory_usage()
   double bytes = memory_usage_thr();
   bytes += PairPDBond::memory_usage();
   bytes += (double) nthread_sums * sizeof(double);
-  bytes += (double) (local_first.capacity() + row_lowest.capacity() + row_highest.capacity()) *
+  bytes += (double) (local_first.capacity() + shared_end.capacity() + row_lowest.capacity() +
+                     row_highest.capacity()) *
            sizeof(int);
   bytes += (double) contact_scratch.capacity() * sizeof(ContactPair);
   return bytes;

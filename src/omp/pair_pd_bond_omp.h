@@ -42,14 +42,14 @@ class PairPDBondOMP : public PairPDBond, public ThrOMP {
   bool bonds_changed;
   void split_nodes_by_bonds(int nlocal, int nthreads);
 
-  // ghosts on the first thread: the rows outside [split_first, split_last) whole on it, and
-  // of the rows inside the bonds to ghosts; the others share the bonds to local nodes of
-  // those rows (thread_first[1...nthreads] splits the window). Rows ordered local partners
-  // first.
+  // ghosts on the first thread: it takes every bond to a ghost node, the others the bonds
+  // [0, shared_end[i]) of the rows handed over to them (thread_first[1...nthreads] splits
+  // those); rows ordered local partners first
   bool ghosts_on_first;
   double ghost_share;    // of the first thread's work, the bonds to ghosts (0: not used)
-  int split_first, split_last;
+  std::vector<int> shared_end;
   int shared_nlocal;               // the local nodes when the bonds were shared out
+  int shared_version;              // FixPDFamily::partner_version() of that share
   std::vector<int> local_first;    // per row: its bonds to local nodes, ahead of the others
   std::vector<int> row_lowest, row_highest;    // per row: [lowest, highest) it writes
   int ordered_version;                         // FixPDFamily::partner_version() the order is for
