@@ -405,7 +405,6 @@ void PairPDBondOMP::remove_broken_bonds()
     bonds.clear();
     for (; k < all.size() && all[k].first == i; k++) bonds.push_back(all[k].second);
     family->remove_bonds(i, bonds.data(), (int) bonds.size(), &local_first[i]);
-    if (shared_end[i] > 0) shared_end[i] = local_first[i];
   }
 }
 
