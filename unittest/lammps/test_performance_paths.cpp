@@ -96,11 +96,11 @@ timestep 1.0e-8
 // the same commands with one thread and with two (package omp 2, suffix omp)
 struct ThreadPair {
   LAMMPS *one = nullptr, *two = nullptr;
-  ThreadPair()
+  explicit ThreadPair(int nthreads = 2)
   {
     one = pdtest::open_lammps();
     two = pdtest::open_lammps();
-    run(two, "package omp 2\nsuffix omp");
+    run(two, "package omp " + std::to_string(nthreads) + "\nsuffix omp");
   }
   ~ThreadPair()
   {
@@ -198,33 +198,37 @@ TEST(Threads, ContactTwoThreadsMatchOneThread)
 // a periodic block on one rank: the bonds to ghosts on the first thread, the others only
 // reading and writing local nodes, rows ordered local partners first and kept so while bonds
 // break and the atoms are reneighboured and sorted; forces summed by the style (and by
-// LAMMPS's OPENMP package when a per-atom compute asks for energies)
+// LAMMPS's OPENMP package when a per-atom compute asks for energies); with 3 threads the
+// rows handed over are split between two others
 TEST(Threads, BondsToGhostsOnTheFirstThreadFollowOneThread)
 {
-  for (const bool per_atom : {false, true}) {
-    ThreadPair t;
-    t.both(breaking_block("pair_style pd/bond compat pmb\n"
-                          "pair_coeff * * raw 1.6863e22 0.0015001 0.007",
-                          14) +
-           "variable vx atom 0.3*sin(2*PI*z/lz)\nvariable vy atom 0.3*cos(2*PI*x/lx)\n"
-           "velocity all set v_vx v_vy 0\n"
-           "neighbor 0.00003 bin\nneigh_modify every 10 delay 0 check no\n"
-           "atom_modify sort 20 0.0011\n" +
-           (per_atom ? "compute pea all pe/atom\ncompute pesum all reduce sum c_pea\n"
-                       "thermo_style custom step pe press c_pesum\nthermo 10\n"
-                     : "") +
-           "run 120");
-    int dim = -1;
-    const auto *share = (const double *) t.two->force->pair->extract("ghost_share", dim);
-    ASSERT_NE(share, nullptr);
-    report(std::string(per_atom ? "with pe/atom: " : "forces summed by the style: ") +
-           format("first thread's share in bonds to ghosts %.2f, %.0f reneighbourings", *share,
-                  (double) t.two->neighbor->ncalls));
-    EXPECT_GT(*share, 0.1) << "the bonds to ghosts must be on the first thread";
-    EXPECT_GT(t.two->neighbor->ncalls, 5);
-    EXPECT_GT(evaluate(t.one, "f_PD_FAMILY[2]"), 1000.0) << "the test needs broken bonds";
-    expect_same_state(t.one, t.two, 0.0005);
-  }
+  for (const int nthreads : {2, 3})
+    for (const bool per_atom : {false, true}) {
+      if (nthreads == 3 && per_atom) continue;
+      ThreadPair t(nthreads);
+      t.both(breaking_block("pair_style pd/bond compat pmb\n"
+                            "pair_coeff * * raw 1.6863e22 0.0015001 0.007",
+                            14) +
+             "variable vx atom 0.3*sin(2*PI*z/lz)\nvariable vy atom 0.3*cos(2*PI*x/lx)\n"
+             "velocity all set v_vx v_vy 0\n"
+             "neighbor 0.00003 bin\nneigh_modify every 10 delay 0 check no\n"
+             "atom_modify sort 20 0.0011\n" +
+             (per_atom ? "compute pea all pe/atom\ncompute pesum all reduce sum c_pea\n"
+                         "thermo_style custom step pe press c_pesum\nthermo 10\n"
+                       : "") +
+             "run 120");
+      int dim = -1;
+      const auto *share = (const double *) t.two->force->pair->extract("ghost_share", dim);
+      ASSERT_NE(share, nullptr);
+      report(std::to_string(nthreads) + " threads, " +
+             std::string(per_atom ? "with pe/atom: " : "forces summed by the style: ") +
+             format("first thread's share in bonds to ghosts %.2f, %.0f reneighbourings", *share,
+                    (double) t.two->neighbor->ncalls));
+      EXPECT_GT(*share, 0.1) << "the bonds to ghosts must be on the first thread";
+      EXPECT_GT(t.two->neighbor->ncalls, 5);
+      EXPECT_GT(evaluate(t.one, "f_PD_FAMILY[2]"), 1000.0) << "the test needs broken bonds";
+      expect_same_state(t.one, t.two, 0.0005);
+    }
 }
 
 TEST(Threads, DamageLawTwoThreadsMatchOneThread)
