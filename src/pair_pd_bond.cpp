@@ -1276,7 +1276,7 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
       const int m8 = ch.padded(m);
       // (peri/pmb order: the bonds that may break)
       const int nb = Law::breaks_before_force ? pdfrac::chunk_critical_stretch(m8, ch)
-                                              : pdfrac::chunk_pmb_stretch(m8, m, ch, s0row);
+                                              : pdfrac::chunk_pmb_stretch(m8, ch, s0row);
 
       constexpr int kTrack = kTracksS0 ? (Law::tracks_min_stretch ? 2 : 1) : 0;
       if (uniform)

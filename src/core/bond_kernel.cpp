@@ -49,7 +49,7 @@ namespace {
     return (int) nbreak;
   }
 
-  PDFRAC_VECTOR_CLONES int pmb_kernel(int n, int nbonds, BondChunk *__restrict c, double s0)
+  PDFRAC_VECTOR_CLONES int pmb_kernel(int n, BondChunk *__restrict c, double s0)
   {
     const double *dx = c->dx, *dy = c->dy, *dz = c->dz, *inv_r0 = c->inv_r0, *coef = c->coef;
     double *fx = c->fx, *fy = c->fy, *fz = c->fz, *stretch = c->stretch;
@@ -61,7 +61,7 @@ namespace {
       s = std::fabs(s) < kPmbNearZero * inv_r0[q] ? 0.0 : s;
       const double z = r > 0.0 ? 0.0 : 1.0;
       const double inv_r = 1.0 / (r + z);
-      nbreak += (long) (s > s0 && q < nbonds ? 1.0 : 0.0);
+      nbreak += (long) (s > s0 ? 1.0 : 0.0);
       const double fb = coef[q] * s * inv_r * (1.0 - z);
       fx[q] = dx[q] * fb;
       fy[q] = dy[q] * fb;
@@ -97,9 +97,9 @@ int chunk_critical_stretch(int n, BondChunk &c)
   return critical_kernel(n, &c);
 }
 
-int chunk_pmb_stretch(int n, int nbonds, BondChunk &c, double s0)
+int chunk_pmb_stretch(int n, BondChunk &c, double s0)
 {
-  return pmb_kernel(n, nbonds, &c, s0);
+  return pmb_kernel(n, &c, s0);
 }
 
 const char *chunk_kernel_isa()

@@ -27,11 +27,16 @@ struct BondChunk {
   alignas(64) double stretch[kPad];                   // out: s = |x_j - x_i| / |xi| - 1
   alignas(64) double s00[kPad], alpha[kPad];          // peri/pmb: next s0 = s00 - alpha s
   void clear();
-  // n rounded up to whole vectors, the tail made harmless
+  // n rounded up to whole vectors, the tail made harmless: a bond of zero stretch that
+  // never breaks
   int padded(int n)
   {
     const int n8 = (n + kLanes - 1) / kLanes * kLanes;
-    for (int q = n; q < n8; q++) s0[q] = kNever;
+    for (int q = n; q < n8; q++) {
+      dx[q] = inv_r0[q] = 1.0;
+      dy[q] = dz[q] = 0.0;
+      s0[q] = kNever;
+    }
     return n8;
   }
 };
@@ -42,8 +47,9 @@ int chunk_critical_stretch(int n, BondChunk &c);
 
 // peri/pmb's order: the bond carries this step's force (whatever its stretch), breaking is
 // decided afterwards; a stretch with |r - r0| below 2.2204e-16 counts as 0, as in peri/pmb.
-// Returns the number of the first nbonds entries with s > s0, one threshold for all.
-int chunk_pmb_stretch(int n, int nbonds, BondChunk &c, double s0);
+// Returns the number of entries with s > s0, one threshold for all (the tail that padded()
+// made has s = 0: counted only if s0 < 0, when the row's bonds all break).
+int chunk_pmb_stretch(int n, BondChunk &c, double s0);
 
 // the instruction set the kernels run with on this machine, for the log
 const char *chunk_kernel_isa();
