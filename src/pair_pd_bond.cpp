@@ -1203,12 +1203,11 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
   const int nall = atom->nlocal + atom->nghost;
   double *__restrict const acc = out.partner;
   const int rows_first = out.rows_first, rows_last = out.rows_last >= 0 ? out.rows_last : nall;
-  if (out.zero_rows)
-    for (int j = rows_first; j < rows_last; j++) {
-      acc[4 * j] = acc[4 * j + 1] = acc[4 * j + 2] = 0.0;
-      acc[4 * j + 3] = kTracksS0 ? s0next[j] : 0.0;
-    }
-  // each row's bonds [first_of[i], end_of[i]): all of them, or one of the two parts
+  for (int j = rows_first; j < rows_last; j++) {
+    acc[4 * j] = acc[4 * j + 1] = acc[4 * j + 2] = 0.0;
+    acc[4 * j + 3] = kTracksS0 ? s0next[j] : 0.0;
+  }
+  // each row's bonds [first_of[i], end_of[i]): all of them, or a thread's part
   const int *__restrict const first_of = out.first_of ? out.first_of : no_bonds_before.data();
   const int *__restrict const end_of = out.end_of ? out.end_of : nbond;
   GatherInput gin;
@@ -1345,13 +1344,12 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
     if (DIM == 3) f[3 * i + 2] += fi[2];
     if (!std::isfinite(fi[0] + fi[1] + fi[2]) && !out.nonfinite) out.nonfinite = atom->tag[i];
   }
-  if (out.fold_rows)
-    for (int j = rows_first; j < rows_last; j++) {
-      f[3 * j] += acc[4 * j];
-      f[3 * j + 1] += acc[4 * j + 1];
-      if (DIM == 3) f[3 * j + 2] += acc[4 * j + 2];
-      if (kTracksS0) s0next[j] = acc[4 * j + 3];
-    }
+  for (int j = rows_first; j < rows_last; j++) {
+    f[3 * j] += acc[4 * j];
+    f[3 * j + 1] += acc[4 * j + 1];
+    if (DIM == 3) f[3 * j + 2] += acc[4 * j + 2];
+    if (kTracksS0) s0next[j] = acc[4 * j + 3];
+  }
   out.eng += eng;
   for (int k = 0; k < 6; k++) out.virial[k] += vir[k];
   out.nbreak += nbreak;

@@ -152,9 +152,8 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
     // (nullptr: from 0, to nbond[i])
     const int *first_of = nullptr, *end_of = nullptr;
     // the partner rows this share writes: [rows_first, rows_last), -1: all local and ghost
-    // nodes; zeroed first and folded into f at the end unless the share comes in two calls
+    // nodes; zeroed first and folded into f at the end
     int rows_first = 0, rows_last = -1;
-    bool zero_rows = true, fold_rows = true;
     // bonds that broke (node, bond), removed later, when rows are shared by threads
     std::vector<std::pair<int, int>> *broken_later = nullptr;
   };
