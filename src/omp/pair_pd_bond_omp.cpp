@@ -72,10 +72,14 @@ void PairPDBondOMP::compute(int eflag, int vflag)
   LoopOutput total = serial_output();
   bigint nbreak = 0;
   tagint nonfinite = 0;
+  const bool ghosts_on_first_before = ghosts_on_first;
   if (bonds_changed || neighbor->ago == 0 || (int) thread_first.size() != nthreads + 1 ||
       shared_nlocal != nlocal || family->partner_version() != shared_version)
     share_bonds(nlocal, nthreads);
-  if (ghosts_on_first) order_contact_pairs_local_first();
+  // the contact pairs change only when they are found (begin_step) or refreshed (below, which
+  // orders them again): ordered when found, or when the ghosts just came to the first thread
+  if (ghosts_on_first && (contact_found_now || !ghosts_on_first_before))
+    order_contact_pairs_local_first();
   // the threads' forces summed here, over local nodes only, when no other style adds to
   // the thread arrays; else by LAMMPS's OPENMP package (reduce_thr)
   const bool sum_here = ghosts_on_first && can_sum_forces_here();

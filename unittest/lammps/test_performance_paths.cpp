@@ -195,6 +195,30 @@ TEST(Threads, ContactTwoThreadsMatchOneThread)
   expect_same_state(t.one, t.two, 0.0005);
 }
 
+// contact across a periodic boundary with the bonds to ghosts on the first thread: the two
+// ends of the squeezed block meet through the periodic x boundary, so contact pairs with a
+// ghost (the first thread's) come and go with the reneighbourings
+TEST(Threads, ContactWithGhostsTwoThreadsMatchOneThread)
+{
+  ThreadPair t;
+  t.both(pdtest::squeezed_block_nodes("p s s") +
+         "pair_style pd/bond compat pmb\npair_coeff * * raw 1.6863e22 0.0015001 0.5" +
+         pdtest::squeezed_block_run() + "thermo_style custom step pe press\nrun 0 post no");
+  LAMMPS *none = pdtest::open_lammps();
+  run(none, pdtest::squeezed_block_nodes("p s s") +
+                "pair_style pd/bond compat pmb contact none\npair_coeff * * raw 1.6863e22 "
+                "0.0015001 0.5" +
+                pdtest::squeezed_block_run());
+  EXPECT_GT(pdtest::max_difference(pdtest::positions(t.one), pdtest::positions(none)), 1e-9)
+      << "contact must be engaged in this run";
+  pdtest::close_lammps(none);
+  int dim = -1;
+  const auto *share = (const double *) t.two->force->pair->extract("ghost_share", dim);
+  ASSERT_NE(share, nullptr);
+  EXPECT_GT(*share, 0.0) << "the bonds to ghosts must be on the first thread";
+  expect_same_state(t.one, t.two, 0.0005);
+}
+
 // a periodic block on one rank: the bonds to ghosts on the first thread, the others only
 // reading and writing local nodes, rows ordered local partners first and kept so while bonds
 // break and the atoms are reneighboured and sorted; forces summed by the style (and by
