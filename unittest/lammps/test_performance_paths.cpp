@@ -128,6 +128,23 @@ void expect_same_state(LAMMPS *a, LAMMPS *b, double spacing)
   const double press = evaluate(a, "press");
   EXPECT_NEAR(evaluate(b, "press"), press, 1e-10 * std::fabs(press));
 }
+
+// the squeezed block with the given boundaries on 1 and 2 threads (in t), after checking
+// that contact changes the run
+void squeeze_on_threads(ThreadPair &t, const std::string &boundary)
+{
+  const std::string coeff = "pair_coeff * * raw 1.6863e22 0.0015001 0.5";
+  t.both(pdtest::squeezed_block_nodes(boundary) + "pair_style pd/bond compat pmb\n" + coeff +
+         pdtest::squeezed_block_run() + "thermo_style custom step pe press\nrun 0 post no");
+  LAMMPS *none = pdtest::open_lammps();
+  run(none, pdtest::squeezed_block_nodes(boundary) +
+                "pair_style pd/bond compat pmb contact none\n" + coeff +
+                pdtest::squeezed_block_run());
+  EXPECT_GT(pdtest::max_difference(pdtest::positions(t.one), pdtest::positions(none)), 1e-9)
+      << "contact must be engaged in this run";
+  pdtest::close_lammps(none);
+}
+
 }    // namespace
 
 /* ----------------------------------------------------------------------
@@ -181,17 +198,7 @@ TEST(Threads, CompatPmbWithAlphaTwoThreadsMatchOneThread)
 TEST(Threads, ContactTwoThreadsMatchOneThread)
 {
   ThreadPair t;
-  t.both(pdtest::squeezed_block_nodes("s s s") +
-         "pair_style pd/bond compat pmb\npair_coeff * * raw 1.6863e22 0.0015001 0.5" +
-         pdtest::squeezed_block_run() + "thermo_style custom step pe press\nrun 0 post no");
-  LAMMPS *none = pdtest::open_lammps();
-  run(none, pdtest::squeezed_block_nodes("s s s") +
-                "pair_style pd/bond compat pmb contact none\npair_coeff * * raw 1.6863e22 "
-                "0.0015001 0.5" +
-                pdtest::squeezed_block_run());
-  EXPECT_GT(pdtest::max_difference(pdtest::positions(t.one), pdtest::positions(none)), 1e-9)
-      << "contact must be engaged in this run";
-  pdtest::close_lammps(none);
+  squeeze_on_threads(t, "s s s");
   expect_same_state(t.one, t.two, 0.0005);
 }
 
@@ -201,17 +208,7 @@ TEST(Threads, ContactTwoThreadsMatchOneThread)
 TEST(Threads, ContactWithGhostsTwoThreadsMatchOneThread)
 {
   ThreadPair t;
-  t.both(pdtest::squeezed_block_nodes("p s s") +
-         "pair_style pd/bond compat pmb\npair_coeff * * raw 1.6863e22 0.0015001 0.5" +
-         pdtest::squeezed_block_run() + "thermo_style custom step pe press\nrun 0 post no");
-  LAMMPS *none = pdtest::open_lammps();
-  run(none, pdtest::squeezed_block_nodes("p s s") +
-                "pair_style pd/bond compat pmb contact none\npair_coeff * * raw 1.6863e22 "
-                "0.0015001 0.5" +
-                pdtest::squeezed_block_run());
-  EXPECT_GT(pdtest::max_difference(pdtest::positions(t.one), pdtest::positions(none)), 1e-9)
-      << "contact must be engaged in this run";
-  pdtest::close_lammps(none);
+  squeeze_on_threads(t, "p s s");
   int dim = -1;
   const auto *share = (const double *) t.two->force->pair->extract("ghost_share", dim);
   ASSERT_NE(share, nullptr);
