@@ -160,11 +160,10 @@ void PairPDBondOMP::compute(int eflag, int vflag)
 #pragma omp barrier
 #pragma omp single
 #endif
-        if (ghosts_on_first) {
+        {
           refresh_contact_pairs();
-          order_contact_pairs_local_first();
-        } else
-          refresh_contact_pairs();
+          if (ghosts_on_first) order_contact_pairs_local_first();
+        }
       }
     }
     if (!ghosts_on_first) {
