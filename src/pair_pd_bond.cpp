@@ -1242,7 +1242,9 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
   double vir[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   bigint nbreak = 0;
 
-  for (int i = ifrom; i < ito; i++) {
+  const int *const rows = out.rows;
+  for (int k = ifrom; k < ito; k++) {
+    const int i = rows ? rows[k] : k;
     const int first = first_of[i], n = end_of[i];
     if (n == first) continue;
     const double xi = x[3 * i], yi = x[3 * i + 1], zi = DIM == 3 ? x[3 * i + 2] : 0.0;

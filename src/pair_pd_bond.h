@@ -154,6 +154,8 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
     // the partner rows this share writes: [rows_first, rows_last), -1: all local and ghost
     // nodes; zeroed first and folded into f at the end
     int rows_first = 0, rows_last = -1;
+    // the rows visited: [ifrom, ito) of this list (nullptr: the nodes ifrom...ito - 1)
+    const int *rows = nullptr;
     // bonds that broke (node, bond), removed later, when rows are shared by threads
     std::vector<std::pair<int, int>> *broken_later = nullptr;
   };

@@ -132,17 +132,19 @@ void PairPDBondOMP::compute(int eflag, int vflag)
     else {
       broken_by_thread[tid].clear();
       out.broken_later = &broken_by_thread[tid];
+      out.rows = row_list.data();
       if (tid == 0) {
         // the rows kept, and the bonds past the others' share of the rows handed over
         out.first_of = shared_end.data();
-        bond_loop(0, nlocal, out);
+        bond_loop(row_start[0], row_start[1], out);
       } else {
         out.end_of = shared_end.data();
         out.rows_first = lowest_written[tid];
         out.rows_last = highest_written[tid];
-        bond_loop(ifrom, ito, out);
+        bond_loop(row_start[tid], row_start[tid + 1], out);
       }
       out.first_of = out.end_of = nullptr;
+      out.rows = nullptr;
     }
 
     if (scan) {
@@ -359,6 +361,17 @@ void PairPDBondOMP::share_bonds(int nlocal, int nthreads)
     while (t < nthreads && sum >= others_total * (t - 1) / (nthreads - 1)) thread_first[t++] = i;
     sum += visit(shared_end[i]);
   }
+  // the rows each thread visits, without the others' between them
+  row_list.clear();
+  row_start.assign(nthreads + 1, 0);
+  for (int i = 0; i < nlocal; i++)
+    if (nbond[i] > shared_end[i]) row_list.push_back(i);
+  for (int u = 1; u < nthreads; u++) {
+    row_start[u] = (int) row_list.size();
+    for (int i = thread_first[u]; i < thread_first[u + 1]; i++)
+      if (shared_end[i] > 0) row_list.push_back(i);
+  }
+  row_start[nthreads] = (int) row_list.size();
   // what each of the others writes: its rows and their local partners (bonds only break
   // until the next share)
   lowest_written.assign(nthreads, nlocal);

@@ -57,6 +57,8 @@ class PairPDBondOMP : public PairPDBond, public ThrOMP {
   // the local nodes [lowest, highest) each thread writes (its forces for the sum after the
   // loops)
   std::vector<int> lowest_written, highest_written;
+  // the rows each thread visits, in order: thread t's are [row_start[t], row_start[t + 1])
+  std::vector<int> row_list, row_start;
   std::vector<std::vector<std::pair<int, int>>> broken_by_thread;
   std::vector<ContactPair> contact_scratch;
   int local_contact_pairs;
