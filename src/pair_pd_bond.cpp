@@ -897,8 +897,7 @@ void PairPDBond::setup()
       if (s00[i][j] != s00[1][1]) uniform_s00 = false;
     }
   // fiber bonds have their own s0 and no alpha
-  uniform_pmb_alpha =
-      uniform_s00 && uniform_alpha && alpha[1][1] > 0.0 && !any_lamina && !getenv("PDX_OFF");
+  uniform_pmb_alpha = uniform_s00 && uniform_alpha && alpha[1][1] > 0.0 && !any_lamina;
   // the node s0 of a restart or of the previous run are used until a step recomputes them
   s0_track_next = true;
   s0_from_bonds = false;
