@@ -79,12 +79,12 @@ const unsigned char BROKEN = 1, NOFAIL = 2;
 struct Problem {
   int n = 0, nlocal = 0, nghost = 0, nall = 0, maxbond = 0;
   double L = 0.0, V = 0.0;
-  std::vector<double> x0, v0;          // 3 per local node: deformed positions, velocities
-  std::vector<int> gsrc;               // owner of each ghost
-  std::vector<double> gshift;          // 3 per ghost: image shift
-  std::vector<int> start;              // CSR offsets, nlocal + 1
-  std::vector<int> partner;            // local or ghost index
-  std::vector<double> r0, w;           // reference length, partial-volume weight
+  std::vector<double> x0, v0;    // 3 per local node: deformed positions, velocities
+  std::vector<int> gsrc;         // owner of each ghost
+  std::vector<double> gshift;    // 3 per ghost: image shift
+  std::vector<int> start;        // CSR offsets, nlocal + 1
+  std::vector<int> partner;      // local or ghost index
+  std::vector<double> r0, w;     // reference length, partial-volume weight
   long nbonds() const { return (long) partner.size(); }
 };
 
@@ -173,7 +173,8 @@ Problem build(int n)
       else
         for (int c = 0; c < 3; c++)
           xj[c] = xr[3 * p.gsrc[jj - p.nlocal] + c] + p.gshift[3 * (jj - p.nlocal) + c];
-      const double e0 = xj[0] - xr[3 * id], e1 = xj[1] - xr[3 * id + 1], e2 = xj[2] - xr[3 * id + 2];
+      const double e0 = xj[0] - xr[3 * id], e1 = xj[1] - xr[3 * id + 1],
+                   e2 = xj[2] - xr[3 * id + 2];
       const double r = std::sqrt(e0 * e0 + e1 * e1 + e2 * e2);
       p.partner.push_back(jj);
       p.r0.push_back(r);
@@ -190,8 +191,8 @@ Problem build(int n)
   for (int id = 0; id < p.nlocal; id++) {
     double x = xr[3 * id], y = xr[3 * id + 1], z = xr[3 * id + 2];
     x += DISP_AMP * (std::sin(2 * PI * y / L) + 0.5 * std::cos(2 * PI * (x + z) / L));
-    y += DISP_AMP * (std::sin(2 * PI * z / L) * std::cos(2 * PI * x / L) +
-                     0.3 * std::sin(4 * PI * y / L));
+    y += DISP_AMP *
+         (std::sin(2 * PI * z / L) * std::cos(2 * PI * x / L) + 0.3 * std::sin(4 * PI * y / L));
     z += DISP_AMP * (std::sin(2 * PI * x / L) + 0.4 * std::cos(2 * PI * (y - z) / L));
     p.x0[3 * id] = x;
     p.x0[3 * id + 1] = y;
@@ -204,7 +205,10 @@ Problem build(int n)
 }
 
 enum Law { DEF, PMB, PMB_A0 };
-const char *law_name(Law l) { return l == DEF ? "def" : (l == PMB ? "pmb" : "pmb-a0"); }
+const char *law_name(Law l)
+{
+  return l == DEF ? "def" : (l == PMB ? "pmb" : "pmb-a0");
+}
 
 using Clock = std::chrono::steady_clock;
 double secs(Clock::time_point a, Clock::time_point b)
@@ -223,10 +227,10 @@ inline void add_time(double &tf, Clock::time_point t0)
 
 struct Result {
   std::string name;
-  double t_step = 0.0, t_force = 0.0;    // totals over the timed steps
-  double t_force_min = 0.0;              // fastest single step's bond loop (robust to a
-                                         // shared machine: most steps are not preempted)
-  std::vector<double> f_first, f_last;   // 3 per local node, force densities
+  double t_step = 0.0, t_force = 0.0;     // totals over the timed steps
+  double t_force_min = 0.0;               // fastest single step's bond loop (robust to a
+                                          // shared machine: most steps are not preempted)
+  std::vector<double> f_first, f_last;    // 3 per local node, force densities
   long broken = 0;
 };
 
@@ -470,20 +474,20 @@ template <class T> T *aligned(size_t n)
 struct IdealData {
   int nlocal, nall;
   long nb;
-  double *x;                 // 4 per node (x, y, z, pad)
-  double *f;                 // 4 per node, forces (not densities) during the loop
-  double *xs[3];             // SoA variant
+  double *x;        // 4 per node (x, y, z, pad)
+  double *f;        // 4 per node, forces (not densities) during the loop
+  double *xs[3];    // SoA variant
   double *fs[3];
-  double *v;                 // 4 per local node
-  double *s0;                // pmb: node critical stretch of the previous step
+  double *v;     // 4 per local node
+  double *s0;    // pmb: node critical stretch of the previous step
   double *s0_new;
-  unsigned char *has_intact; // pmb-a0
+  unsigned char *has_intact;    // pmb-a0
   int *start;
   int *partner;
   double *inv_r0;
-  double *kb;                // c w V_i V_j
+  double *kb;    // c w V_i V_j
   unsigned char *state;
-  double inv_v;              // 1 / V_i (uniform here; an array in general)
+  double inv_v;    // 1 / V_i (uniform here; an array in general)
   // for the ablations mix-*: the package's arithmetic in the ideal layout
   double *r0, *w, *vfrac;
   int *type;
@@ -839,7 +843,8 @@ __attribute__((noinline)) void ideal_eval_avx512(IdealData &d)
       const __m512d xj = _mm512_mask_i32gather_pd(xi, k, j4, x, 8);
       const __m512d yj = _mm512_mask_i32gather_pd(yi, k, j4, x + 1, 8);
       const __m512d zj = _mm512_mask_i32gather_pd(zi, k, j4, x + 2, 8);
-      const __m512d dx = _mm512_sub_pd(xi, xj), dy = _mm512_sub_pd(yi, yj), dz = _mm512_sub_pd(zi, zj);
+      const __m512d dx = _mm512_sub_pd(xi, xj), dy = _mm512_sub_pd(yi, yj),
+                    dz = _mm512_sub_pd(zi, zj);
       const __m512d rsq = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx)));
       const __m512d r = _mm512_sqrt_pd(rsq);
       const __m512d s = _mm512_fmsub_pd(r, _mm512_maskz_loadu_pd(k, ir0 + b), one);
@@ -848,7 +853,8 @@ __attribute__((noinline)) void ideal_eval_avx512(IdealData &d)
       const __mmask8 mayb = _mm256_mask_testn_epi32_mask(k, sb, bad);    // intact, may fail
       const __mmask8 brk = _mm512_mask_cmp_pd_mask(mayb, s, s00, _CMP_GT_OQ);
       const __mmask8 alive = k & ~broken & ~brk;
-      const __m512d fb = _mm512_maskz_div_pd(alive, _mm512_mul_pd(_mm512_maskz_loadu_pd(k, kb + b), s), r);
+      const __m512d fb =
+          _mm512_maskz_div_pd(alive, _mm512_mul_pd(_mm512_maskz_loadu_pd(k, kb + b), s), r);
       // fb = +k s / r here: f_i -= del fb, f_j += del fb
       fxi = _mm512_fnmadd_pd(dx, fb, fxi);
       fyi = _mm512_fnmadd_pd(dy, fb, fyi);
@@ -939,7 +945,20 @@ template <Layout LAY> void copy_forces(const IdealData &d, std::vector<double> &
 template <Layout LAY, Law LAW> Result run_ideal(const Problem &p, int steps)
 {
   Result res;
-  res.name = std::string(LAY == AOS ? "ideal-" : (LAY == SOA ? "soa-" : (LAY == VEC ? "vec-" : (LAY == AVX512 ? "avx512-" : LAY == RSQ ? "rsqrt-" : (LAY == MIX1 ? "mix-div-" : (LAY == MIX2 ? "mix-coef-" : "mix-both-")))))) + law_name(LAW);
+  res.name =
+      std::string(
+          LAY == AOS
+              ? "ideal-"
+              : (LAY == SOA
+                     ? "soa-"
+                     : (LAY == VEC
+                            ? "vec-"
+                            : (LAY == AVX512 ? "avx512-"
+                               : LAY == RSQ
+                                   ? "rsqrt-"
+                                   : (LAY == MIX1 ? "mix-div-"
+                                                  : (LAY == MIX2 ? "mix-coef-" : "mix-both-")))))) +
+      law_name(LAW);
   IdealData d = ideal_setup(p);
   double tf = 0.0;
   ideal_force<LAY, LAW>(d, tf);
@@ -1090,12 +1109,12 @@ const double BIG = 1.0e300;
 // of them are 4096 bytes apart (4K aliasing of loads with earlier stores)
 const int CHPAD = CHMAX + 8;
 struct alignas(64) SplitChunk {
-  double dx[CHPAD], dy[CHPAD], dz[CHPAD];             // A -> B, C: del = x_j - x_i
-  double ir0[CHPAD], coef[CHPAD], thr[CHPAD];         // A -> B: table entry, threshold
-  double s00[CHPAD];                                  // A -> B (pmb)
-  double fx[CHPAD], fy[CHPAD], fz[CHPAD];             // B -> C: del fscale
-  double s[CHPAD], cand[CHPAD];                       // B -> C: stretch, next-step s0 (pmb)
-  long o[CHPAD];                                      // A -> C: 4 j, offset of x_j / f_j
+  double dx[CHPAD], dy[CHPAD], dz[CHPAD];        // A -> B, C: del = x_j - x_i
+  double ir0[CHPAD], coef[CHPAD], thr[CHPAD];    // A -> B: table entry, threshold
+  double s00[CHPAD];                             // A -> B (pmb)
+  double fx[CHPAD], fy[CHPAD], fz[CHPAD];        // B -> C: del fscale
+  double s[CHPAD], cand[CHPAD];                  // B -> C: stretch, next-step s0 (pmb)
+  long o[CHPAD];                                 // A -> C: 4 j, offset of x_j / f_j
 };
 
 // phase B bodies: m is a multiple of 8 (entries past the chunk's bonds have thr = BIG).
@@ -1107,82 +1126,100 @@ struct alignas(64) SplitChunk {
 // gives 0, a broken bond 0). The break count is summed as (long) of a 0/1 double (an
 // integer sum of a bool compare does not vectorise with SSE2).
 // def: s = r/r0 - 1; broken if s > thr; fscale = broken ? 0 : coef s / r
-#define SPLIT_B_DEF_BODY                                                          \
-  long nbrk = 0;                                                                  \
-  for (int n = 0; n < m; n++) {                                                   \
-    const double r = std::sqrt(dx[n] * dx[n] + dy[n] * dy[n] + dz[n] * dz[n]);    \
-    const double s = r * ir0[n] - 1.0;                                            \
-    const double z = r > 0.0 ? 0.0 : 1.0;                                         \
-    const double inv_r = 1.0 / (r + z);                                           \
-    const double brk = s > thr[n] ? 1.0 : 0.0;                                    \
-    nbrk += (long) brk;                                                           \
-    const double fb = coef[n] * s * inv_r * ((1.0 - z) * (1.0 - brk));            \
-    fx[n] = dx[n] * fb;                                                           \
-    fy[n] = dy[n] * fb;                                                           \
-    fz[n] = dz[n] * fb;                                                           \
-    so[n] = s;                                                                    \
-  }                                                                               \
+#define SPLIT_B_DEF_BODY                                                                           \
+  long nbrk = 0;                                                                                   \
+  for (int n = 0; n < m; n++) {                                                                    \
+    const double r = std::sqrt(dx[n] * dx[n] + dy[n] * dy[n] + dz[n] * dz[n]);                     \
+    const double s = r * ir0[n] - 1.0;                                                             \
+    const double z = r > 0.0 ? 0.0 : 1.0;                                                          \
+    const double inv_r = 1.0 / (r + z);                                                            \
+    const double brk = s > thr[n] ? 1.0 : 0.0;                                                     \
+    nbrk += (long) brk;                                                                            \
+    const double fb = coef[n] * s * inv_r * ((1.0 - z) * (1.0 - brk));                             \
+    fx[n] = dx[n] * fb;                                                                            \
+    fy[n] = dy[n] * fb;                                                                            \
+    fz[n] = dz[n] * fb;                                                                            \
+    so[n] = s;                                                                                     \
+  }                                                                                                \
   return nbrk;
 // pmb (peri/pmb's law): |r - r0| < 2.2204e-16 -> s = 0, i.e. |s| < 2.2204e-16 / r0;
 // force first, then broken if s > min(s0_i, s0_j) (thr); next-step s0 candidate
 // cand = s00 - alpha s for both ends (the max over them is taken in C: gcc does not
 // vectorise a double max reduction without -ffinite-math-only -fno-signed-zeros)
-#define SPLIT_B_PMB_BODY                                                          \
-  long nbrk = 0;                                                                  \
-  for (int n = 0; n < m; n++) {                                                   \
-    const double r = std::sqrt(dx[n] * dx[n] + dy[n] * dy[n] + dz[n] * dz[n]);    \
-    double s = r * ir0[n] - 1.0;                                                  \
-    s = std::fabs(s) < 2.2204e-016 * ir0[n] ? 0.0 : s;                            \
-    const double z = r > 0.0 ? 0.0 : 1.0;                                         \
-    const double inv_r = 1.0 / (r + z);                                           \
-    const double brk = s > thr[n] ? 1.0 : 0.0;                                    \
-    nbrk += (long) brk;                                                           \
-    const double fb = coef[n] * s * inv_r * (1.0 - z);                            \
-    fx[n] = dx[n] * fb;                                                           \
-    fy[n] = dy[n] * fb;                                                           \
-    fz[n] = dz[n] * fb;                                                           \
-    cand[n] = s00[n] - alpha * s;                                                 \
-    so[n] = s;                                                                    \
-  }                                                                               \
+#define SPLIT_B_PMB_BODY                                                                           \
+  long nbrk = 0;                                                                                   \
+  for (int n = 0; n < m; n++) {                                                                    \
+    const double r = std::sqrt(dx[n] * dx[n] + dy[n] * dy[n] + dz[n] * dz[n]);                     \
+    double s = r * ir0[n] - 1.0;                                                                   \
+    s = std::fabs(s) < 2.2204e-016 * ir0[n] ? 0.0 : s;                                             \
+    const double z = r > 0.0 ? 0.0 : 1.0;                                                          \
+    const double inv_r = 1.0 / (r + z);                                                            \
+    const double brk = s > thr[n] ? 1.0 : 0.0;                                                     \
+    nbrk += (long) brk;                                                                            \
+    const double fb = coef[n] * s * inv_r * (1.0 - z);                                             \
+    fx[n] = dx[n] * fb;                                                                            \
+    fy[n] = dy[n] * fb;                                                                            \
+    fz[n] = dz[n] * fb;                                                                            \
+    cand[n] = s00[n] - alpha * s;                                                                  \
+    so[n] = s;                                                                                     \
+  }                                                                                                \
   return nbrk;
 
 // one pointer to the chunk (fewer argument registers and spills per call than one pointer
 // per array); the arrays are members of one object, so gcc knows they do not overlap
 #define SPLIT_B_DEF_ARGS int m, SplitChunk *__restrict c
 #define SPLIT_B_PMB_ARGS int m, SplitChunk *__restrict c, double alpha
-#define SPLIT_B_DEF_PTRS                                                                     \
-  const double *dx = c->dx, *dy = c->dy, *dz = c->dz, *ir0 = c->ir0, *coef = c->coef,      \
-               *thr = c->thr;                                                                \
+#define SPLIT_B_DEF_PTRS                                                                           \
+  const double *dx = c->dx, *dy = c->dy, *dz = c->dz, *ir0 = c->ir0, *coef = c->coef,              \
+               *thr = c->thr;                                                                      \
   double *so = c->s, *fx = c->fx, *fy = c->fy, *fz = c->fz;
-#define SPLIT_B_PMB_PTRS                                                                     \
-  SPLIT_B_DEF_PTRS                                                                           \
-  const double *s00 = c->s00;                                                                \
+#define SPLIT_B_PMB_PTRS                                                                           \
+  SPLIT_B_DEF_PTRS                                                                                 \
+  const double *s00 = c->s00;                                                                      \
   double *cand = c->cand;
 
 // build flags (the "default" of the file)
-__attribute__((noinline)) long splitB_def_plain(SPLIT_B_DEF_ARGS) { SPLIT_B_DEF_PTRS SPLIT_B_DEF_BODY }
-__attribute__((noinline)) long splitB_pmb_plain(SPLIT_B_PMB_ARGS) { SPLIT_B_PMB_PTRS SPLIT_B_PMB_BODY }
+__attribute__((noinline)) long splitB_def_plain(SPLIT_B_DEF_ARGS)
+{
+  SPLIT_B_DEF_PTRS SPLIT_B_DEF_BODY
+}
+__attribute__((noinline)) long splitB_pmb_plain(SPLIT_B_PMB_ARGS){SPLIT_B_PMB_PTRS SPLIT_B_PMB_BODY}
 // function multiversioning: one clone per ISA level, picked at load time (ifunc)
-#define SPLIT_CLONES __attribute__((noinline, target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
-SPLIT_CLONES long splitB_def_fmv(SPLIT_B_DEF_ARGS) { SPLIT_B_DEF_PTRS SPLIT_B_DEF_BODY }
-SPLIT_CLONES long splitB_pmb_fmv(SPLIT_B_PMB_ARGS) { SPLIT_B_PMB_PTRS SPLIT_B_PMB_BODY }
+#define SPLIT_CLONES                                                                               \
+  __attribute__((noinline, target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
+SPLIT_CLONES long splitB_def_fmv(SPLIT_B_DEF_ARGS){SPLIT_B_DEF_PTRS SPLIT_B_DEF_BODY} SPLIT_CLONES
+    long splitB_pmb_fmv(SPLIT_B_PMB_ARGS)
+{
+  SPLIT_B_PMB_PTRS SPLIT_B_PMB_BODY
+}
 // each clone forced, to time them one by one
-__attribute__((noinline, target("arch=x86-64-v3"))) long splitB_def_v3(SPLIT_B_DEF_ARGS) { SPLIT_B_DEF_PTRS SPLIT_B_DEF_BODY }
-__attribute__((noinline, target("arch=x86-64-v4"))) long splitB_def_v4(SPLIT_B_DEF_ARGS) { SPLIT_B_DEF_PTRS SPLIT_B_DEF_BODY }
-__attribute__((noinline, target("arch=x86-64-v3"))) long splitB_pmb_v3(SPLIT_B_PMB_ARGS) { SPLIT_B_PMB_PTRS SPLIT_B_PMB_BODY }
-__attribute__((noinline, target("arch=x86-64-v4"))) long splitB_pmb_v4(SPLIT_B_PMB_ARGS) { SPLIT_B_PMB_PTRS SPLIT_B_PMB_BODY }
+__attribute__((noinline, target("arch=x86-64-v3"))) long splitB_def_v3(SPLIT_B_DEF_ARGS)
+{
+  SPLIT_B_DEF_PTRS SPLIT_B_DEF_BODY
+}
+__attribute__((noinline, target("arch=x86-64-v4"))) long splitB_def_v4(SPLIT_B_DEF_ARGS)
+{
+  SPLIT_B_DEF_PTRS SPLIT_B_DEF_BODY
+}
+__attribute__((noinline, target("arch=x86-64-v3"))) long splitB_pmb_v3(SPLIT_B_PMB_ARGS)
+{
+  SPLIT_B_PMB_PTRS SPLIT_B_PMB_BODY
+}
+__attribute__((noinline, target("arch=x86-64-v4"))) long splitB_pmb_v4(SPLIT_B_PMB_ARGS){
+    SPLIT_B_PMB_PTRS SPLIT_B_PMB_BODY}
 // trivial phase B (timing of A + C only): linearised force 2 s = r^2/r0^2 - 1, no sqrt or
 // division, same loads and stores; multiversioned like -fmv so that it costs as little as
 // possible
-#define SPLIT_B_TRIV_BODY                                                         \
-  for (int n = 0; n < m; n++) {                                                   \
-    const double s = 0.5 * ((dx[n] * dx[n] + dy[n] * dy[n] + dz[n] * dz[n]) * ir0[n] * ir0[n] - 1.0); \
-    const double fb = coef[n] * s * ir0[n];                                       \
-    fx[n] = dx[n] * fb;                                                           \
-    fy[n] = dy[n] * fb;                                                           \
-    fz[n] = dz[n] * fb;                                                           \
-    so[n] = s;                                                                    \
-  }                                                                               \
+#define SPLIT_B_TRIV_BODY                                                                          \
+  for (int n = 0; n < m; n++) {                                                                    \
+    const double s =                                                                               \
+        0.5 * ((dx[n] * dx[n] + dy[n] * dy[n] + dz[n] * dz[n]) * ir0[n] * ir0[n] - 1.0);           \
+    const double fb = coef[n] * s * ir0[n];                                                        \
+    fx[n] = dx[n] * fb;                                                                            \
+    fy[n] = dy[n] * fb;                                                                            \
+    fz[n] = dz[n] * fb;                                                                            \
+    so[n] = s;                                                                                     \
+  }                                                                                                \
   (void) thr;
 SPLIT_CLONES long splitB_def_triv(SPLIT_B_DEF_ARGS)
 {
@@ -1190,8 +1227,7 @@ SPLIT_CLONES long splitB_def_triv(SPLIT_B_DEF_ARGS)
 }
 SPLIT_CLONES long splitB_pmb_triv(SPLIT_B_PMB_ARGS)
 {
-  SPLIT_B_PMB_PTRS SPLIT_B_TRIV_BODY
-  for (int n = 0; n < m; n++) cand[n] = s00[n];
+  SPLIT_B_PMB_PTRS SPLIT_B_TRIV_BODY for (int n = 0; n < m; n++) cand[n] = s00[n];
   (void) alpha;
   return 0;
 }
@@ -1465,13 +1501,19 @@ int main(int argc, char **argv)
   std::string only;
   for (int a = 1; a < argc; a++) {
     const std::string s = argv[a];
-    if ((s == "-n" || s == "--steps") && a + 1 < argc) steps = atoi(argv[++a]);
-    else if ((s == "-r" || s == "--repeat") && a + 1 < argc) repeat = atoi(argv[++a]);
-    else if (s == "--f0" && a + 1 < argc) f0path = argv[++a];
-    else if (s == "--f1" && a + 1 < argc) f1path = argv[++a];
-    else if (s == "--only" && a + 1 < argc) only = std::string(",") + argv[++a] + ",";
+    if ((s == "-n" || s == "--steps") && a + 1 < argc)
+      steps = atoi(argv[++a]);
+    else if ((s == "-r" || s == "--repeat") && a + 1 < argc)
+      repeat = atoi(argv[++a]);
+    else if (s == "--f0" && a + 1 < argc)
+      f0path = argv[++a];
+    else if (s == "--f1" && a + 1 < argc)
+      f1path = argv[++a];
+    else if (s == "--only" && a + 1 < argc)
+      only = std::string(",") + argv[++a] + ",";
     else {
-      fprintf(stderr, "usage: %s [-n STEPS] [-r REPEAT] [--f0 DUMP] [--f1 DUMP] [--only A,B]\n", argv[0]);
+      fprintf(stderr, "usage: %s [-n STEPS] [-r REPEAT] [--f0 DUMP] [--f1 DUMP] [--only A,B]\n",
+              argv[0]);
       return 1;
     }
   }
@@ -1495,28 +1537,42 @@ int main(int argc, char **argv)
 #endif
 
   const Variant variants[] = {
-      {"pkg-def", run_pkg<DEF>},           {"pkg-pmb", run_pkg<PMB>},
-      {"ideal-def", run_ideal<AOS, DEF>},  {"ideal-pmb", run_ideal<AOS, PMB>},
-      {"ideal-pmb-a0", run_ideal<AOS, PMB_A0>}, {"soa-def", run_ideal<SOA, DEF>},
+      {"pkg-def", run_pkg<DEF>},
+      {"pkg-pmb", run_pkg<PMB>},
+      {"ideal-def", run_ideal<AOS, DEF>},
+      {"ideal-pmb", run_ideal<AOS, PMB>},
+      {"ideal-pmb-a0", run_ideal<AOS, PMB_A0>},
+      {"soa-def", run_ideal<SOA, DEF>},
       {"vec-def", run_ideal<VEC, DEF>},
-      {"mix-div-def", run_ideal<MIX1, DEF>},   {"mix-coef-def", run_ideal<MIX2, DEF>},
+      {"mix-div-def", run_ideal<MIX1, DEF>},
+      {"mix-coef-def", run_ideal<MIX2, DEF>},
       {"mix-both-def", run_ideal<MIX3, DEF>},
 #ifdef __AVX512F__
-      {"avx512-def", run_ideal<AVX512, DEF>},    {"rsqrt-def", run_ideal<RSQ, DEF>},
+      {"avx512-def", run_ideal<AVX512, DEF>},
+      {"rsqrt-def", run_ideal<RSQ, DEF>},
 #endif
       // split: chunk size SPLIT_CH (64, the fastest here) is the default (split-def,
       // split-pmb); -c16 / -c32 the others; -fmv: phase B multiversioned (target_clones),
       // -v3 / -v4: one clone forced; -AC: phase B trivial (A + C alone), -B: phase B alone
       // on L1-resident chunk arrays
-      {"split-def", run_split<DEF, SPLIT_CH, B_PLAIN>},      {"split-pmb", run_split<PMB, SPLIT_CH, B_PLAIN>},
-      {"split-def-c16", run_split<DEF, 16, B_PLAIN>},        {"split-pmb-c16", run_split<PMB, 16, B_PLAIN>},
-      {"split-def-c32", run_split<DEF, 32, B_PLAIN>},        {"split-pmb-c32", run_split<PMB, 32, B_PLAIN>},
-      {"split-def-fmv", run_split<DEF, SPLIT_CH, B_FMV>},    {"split-pmb-fmv", run_split<PMB, SPLIT_CH, B_FMV>},
-      {"split-def-fmv-c16", run_split<DEF, 16, B_FMV>},      {"split-pmb-fmv-c16", run_split<PMB, 16, B_FMV>},
-      {"split-def-fmv-c32", run_split<DEF, 32, B_FMV>},      {"split-pmb-fmv-c32", run_split<PMB, 32, B_FMV>},
-      {"split-def-v3", run_split<DEF, SPLIT_CH, B_V3>, 3},   {"split-pmb-v3", run_split<PMB, SPLIT_CH, B_V3>, 3},
-      {"split-def-v4", run_split<DEF, SPLIT_CH, B_V4>, 4},   {"split-pmb-v4", run_split<PMB, SPLIT_CH, B_V4>, 4},
-      {"split-def-AC", run_split<DEF, SPLIT_CH, B_TRIV>, 1}, {"split-pmb-AC", run_split<PMB, SPLIT_CH, B_TRIV>, 1},
+      {"split-def", run_split<DEF, SPLIT_CH, B_PLAIN>},
+      {"split-pmb", run_split<PMB, SPLIT_CH, B_PLAIN>},
+      {"split-def-c16", run_split<DEF, 16, B_PLAIN>},
+      {"split-pmb-c16", run_split<PMB, 16, B_PLAIN>},
+      {"split-def-c32", run_split<DEF, 32, B_PLAIN>},
+      {"split-pmb-c32", run_split<PMB, 32, B_PLAIN>},
+      {"split-def-fmv", run_split<DEF, SPLIT_CH, B_FMV>},
+      {"split-pmb-fmv", run_split<PMB, SPLIT_CH, B_FMV>},
+      {"split-def-fmv-c16", run_split<DEF, 16, B_FMV>},
+      {"split-pmb-fmv-c16", run_split<PMB, 16, B_FMV>},
+      {"split-def-fmv-c32", run_split<DEF, 32, B_FMV>},
+      {"split-pmb-fmv-c32", run_split<PMB, 32, B_FMV>},
+      {"split-def-v3", run_split<DEF, SPLIT_CH, B_V3>, 3},
+      {"split-pmb-v3", run_split<PMB, SPLIT_CH, B_V3>, 3},
+      {"split-def-v4", run_split<DEF, SPLIT_CH, B_V4>, 4},
+      {"split-pmb-v4", run_split<PMB, SPLIT_CH, B_V4>, 4},
+      {"split-def-AC", run_split<DEF, SPLIT_CH, B_TRIV>, 1},
+      {"split-pmb-AC", run_split<PMB, SPLIT_CH, B_TRIV>, 1},
       {"split-def-B", run_split_bonly<DEF, SPLIT_CH, B_PLAIN>, 1},
       {"split-pmb-B", run_split_bonly<PMB, SPLIT_CH, B_PLAIN>, 1},
       {"split-def-B-fmv", run_split_bonly<DEF, SPLIT_CH, B_FMV>, 1},
@@ -1524,14 +1580,17 @@ int main(int argc, char **argv)
   };
   const int nv = sizeof(variants) / sizeof(variants[0]);
   __builtin_cpu_init();
-  const bool has_v3 = __builtin_cpu_supports("x86-64-v3"), has_v4 = __builtin_cpu_supports("x86-64-v4");
+  const bool has_v3 = __builtin_cpu_supports("x86-64-v3"),
+             has_v4 = __builtin_cpu_supports("x86-64-v4");
   printf("CPU: x86-64-v3 %s, x86-64-v4 %s; split phase B target_clones(default, arch=x86-64-v3, "
-         "arch=x86-64-v4) dispatches to the %s clone\n", has_v3 ? "yes" : "no", has_v4 ? "yes" : "no",
+         "arch=x86-64-v4) dispatches to the %s clone\n",
+         has_v3 ? "yes" : "no", has_v4 ? "yes" : "no",
          has_v4 ? "arch=x86-64-v4" : (has_v3 ? "arch=x86-64-v3" : "default"));
   std::vector<std::vector<Result>> res(nv);
   for (int k = 0; k < repeat; k++)
     for (int v = 0; v < nv; v++) {
-      if (!only.empty() && only.find(std::string(",") + variants[v].name + ",") == std::string::npos)
+      if (!only.empty() &&
+          only.find(std::string(",") + variants[v].name + ",") == std::string::npos)
         continue;
       if ((variants[v].kind == 3 && !has_v3) || (variants[v].kind == 4 && !has_v4)) continue;
       res[v].push_back(variants[v].run(p, steps));
@@ -1555,8 +1614,8 @@ int main(int argc, char **argv)
     }
     const auto &mine = w == 0 ? res[ref][0].f_first : res[ref][0].f_last;
     const double dl = force_diff(mine, lmp);
-    printf("%s vs LAMMPS pd/bond dump %s: max|f - f_lmp| / max|f_lmp| = %.3e%s\n", variants[ref].name,
-           paths[w], dl, dl <= 1e-9 ? "" : "  FAILED (> 1e-9)");
+    printf("%s vs LAMMPS pd/bond dump %s: max|f - f_lmp| / max|f_lmp| = %.3e%s\n",
+           variants[ref].name, paths[w], dl, dl <= 1e-9 ? "" : "  FAILED (> 1e-9)");
     if (!(dl <= 1e-9)) fail = 1;
   }
   printf("\n%-17s %10s %10s %10s %10s %9s %8s %9s %s\n", "variant", "step Mb/s", "force Mb/s",
@@ -1567,15 +1626,18 @@ int main(int argc, char **argv)
     double worst = 0.0;
     long broken = 0;
     const bool timing_only = variants[v].kind == 1;
-    if (!timing_only) for (auto &r : res[v]) {
-      worst = std::max(worst, force_diff(r.f_first, res[ref][0].f_first));
-      worst = std::max(worst, force_diff(r.f_last, res[ref][0].f_last));
-      broken += r.broken;
-    }
-    auto bs = *std::min_element(res[v].begin(), res[v].end(),
-                                [](const Result &a, const Result &b) { return a.t_step < b.t_step; });
-    auto bf = *std::min_element(res[v].begin(), res[v].end(),
-                                [](const Result &a, const Result &b) { return a.t_force < b.t_force; });
+    if (!timing_only)
+      for (auto &r : res[v]) {
+        worst = std::max(worst, force_diff(r.f_first, res[ref][0].f_first));
+        worst = std::max(worst, force_diff(r.f_last, res[ref][0].f_last));
+        broken += r.broken;
+      }
+    auto bs = *std::min_element(res[v].begin(), res[v].end(), [](const Result &a, const Result &b) {
+      return a.t_step < b.t_step;
+    });
+    auto bf = *std::min_element(res[v].begin(), res[v].end(), [](const Result &a, const Result &b) {
+      return a.t_force < b.t_force;
+    });
     const double nbu = (double) nb * steps;
     double tmin = 1e300;
     for (auto &r : res[v]) tmin = std::min(tmin, r.t_force_min);
@@ -1588,8 +1650,8 @@ int main(int argc, char **argv)
       printf("%-17s %10.1f %10.1f %10.3f %10.3f %9.1e %8ld %9.3f\n", variants[v].name,
              nbu / bs.t_step / 1e6, nbu / bf.t_force / 1e6, bf.t_force / nbu * 1e9,
              bs.t_step / steps * 1e3, worst, broken, nsmin);
-    printf("RESULT %s step_Mbps %.3f force_Mbps %.3f best_step_ns_per_bond %.4f\n", variants[v].name,
-           nbu / bs.t_step / 1e6, nbu / bf.t_force / 1e6, nsmin);
+    printf("RESULT %s step_Mbps %.3f force_Mbps %.3f best_step_ns_per_bond %.4f\n",
+           variants[v].name, nbu / bs.t_step / 1e6, nbu / bf.t_force / 1e6, nsmin);
     if (!(worst <= tol) || broken) {
       printf("  FAILED: forces differ from %s by %.2e (tolerance %.0e) or bonds broke\n",
              variants[ref].name, worst, tol);
