@@ -212,13 +212,20 @@ template <class Value> void FixPDFamily::sum_over_bonds(double *sum, Value value
   const int nall = nlocal + atom->nghost;
   const double *vfrac = atom->vfrac;
   for (int i = 0; i < nall; i++) sum[i] = 0.0;
-  for (int i = 0; i < nlocal; i++)
+  for (int i = 0; i < nlocal; i++) {
+    // the row's own sum in a register: added to sum[i] in memory, each bond would wait for
+    // the previous one's store (sum[j] may be sum[i] as far as the compiler knows)
+    const tagint *const pi = partner[i];
+    const double vi = vfrac[i];
+    double si = 0.0;
     for (int b = 0; b < nbond[i]; b++) {
-      const int j = (int) partner[i][b];
+      const int j = (int) pi[b];
       const double v = value(i, j, b);
-      sum[i] += v * vfrac[j];
-      sum[j] += v * vfrac[i];
+      si += v * vfrac[j];
+      sum[j] += v * vi;
     }
+    sum[i] += si;
+  }
   if (ids) to_tags();
   reverse_sum_array(sum);
 }
