@@ -47,7 +47,23 @@ bool geometry_equal(const FixPDFamily::Geometry &a, const FixPDFamily::Geometry 
   return a.itype == b.itype && a.jtype == b.jtype && a.r0 == b.r0 && a.weight == b.weight &&
          a.kind == b.kind;
 }
+
+// distinct values the build keeps before it stores them per bond: the table's limit, with
+// room for the values that scaling replaces
+constexpr std::size_t kMaxBuildTable = 1 << 18;
 }    // namespace
+
+std::size_t FixPDFamily::GeometryHash::operator()(const Geometry &g) const
+{
+  const std::size_t h = std::hash<double>()(g.r0) * 0x9e3779b97f4a7c15ULL;
+  return h ^ (std::hash<double>()(g.weight) + (std::size_t) g.itype * 0x100000001b3ULL +
+              (std::size_t) g.jtype * 0x1000193ULL + (std::size_t) g.kind);
+}
+
+bool FixPDFamily::GeometryEqual::operator()(const Geometry &a, const Geometry &b) const
+{
+  return geometry_equal(a, b);
+}
 
 /* ---------------------------------------------------------------------- */
 
@@ -56,8 +72,8 @@ FixPDFamily::FixPDFamily(LAMMPS *lmp, int narg, char **arg) :
     vfamily0(nullptr), vfiber0(nullptr), fresh(false), dt_stable(0.0), dt_reference(0.0),
     built_flag(0), grown(0), grown_fiber(0), nrows(0), local_mode(false), list(nullptr),
     nbond_total(0), use_table(false), gindex(nullptr), r0_direct(nullptr), weight_direct(nullptr),
-    nofail_direct(nullptr), version(0), partner_version_(0), fibers(false), comm_array(nullptr),
-    comm_width(1)
+    nofail_direct(nullptr), build_indexed(false), build_index(nullptr), version(0),
+    partner_version_(0), fibers(false), comm_array(nullptr), comm_width(1)
 {
   if (narg != 3) error->all(FLERR, "Illegal fix PD_FAMILY command: takes no arguments");
 
@@ -100,8 +116,10 @@ void FixPDFamily::free_rows()
   memory->destroy(r0_direct);
   memory->destroy(weight_direct);
   memory->destroy(nofail_direct);
+  memory->destroy(build_index);
   partner = nullptr;
   gindex = nullptr;
+  build_index = nullptr;
   r0_direct = weight_direct = nullptr;
   nofail_direct = nullptr;
   nrows = 0;
@@ -124,8 +142,12 @@ void FixPDFamily::ensure_rows(int n)
   if (use_table)
     memory->grow(gindex, nrows, width, "pd_family:geometry_index");
   else {
-    memory->grow(r0_direct, nrows, width, "pd_family:r0");
-    memory->grow(weight_direct, nrows, width, "pd_family:weight");
+    if (build_indexed)
+      memory->grow(build_index, nrows, width, "pd_family:build_index");
+    else {
+      memory->grow(r0_direct, nrows, width, "pd_family:r0");
+      memory->grow(weight_direct, nrows, width, "pd_family:weight");
+    }
     memory->grow(nofail_direct, nrows, width, "pd_family:nofail");
   }
 }
@@ -387,22 +409,35 @@ void FixPDFamily::build_families()
   for (int c : count) mymax = MAX(mymax, c);
   MPI_Allreduce(&mymax, &maxbond, 1, MPI_INT, MPI_MAX, world);
 
-  // per-bond geometry first; compress_geometry() moves it into the table. The list's
-  // partner is the image within the horizon: the rows start with local indices.
+  // each bond's geometry first as an index into the distinct values found (per bond with
+  // storage bond, or once there are too many); compress_geometry() makes the table. The
+  // list's partner is the image within the horizon: the rows start with local indices.
   use_table = false;
   table.clear();
+  build_indexed = model->geometry_storage() != PDBondModel::STORAGE_BOND;
+  build_table.clear();
+  build_lookup.clear();
   const int nlocal = atom->nlocal;
   allocate_rows(nlocal);
   set_exchange_size();
 
   double **x = atom->x;
+  const int *type = atom->type;
   for (int i = 0; i < nlocal; i++) nbond[i] = nbroken[i] = 0;
   scan_candidate_bonds(model, [&](int i, int j, double r, double w, int kind) {
-    const int b = nbond[i]++;
+    const int b = nbond[i];
     partner[i][b] = j;
-    r0_direct[i][b] = r;
-    weight_direct[i][b] = w;
     nofail_direct[i][b] = kind == PDBondModel::BOND_FIBER ? DIRECT_FIBER : 0;
+    std::uint32_t index = 0;
+    if (build_indexed && !intern_build_geometry({type[i], type[j], r, w, kind}, index))
+      expand_build_geometry();
+    if (build_indexed)
+      build_index[i][b] = index;
+    else {
+      r0_direct[i][b] = r;
+      weight_direct[i][b] = w;
+    }
+    nbond[i] = b + 1;
   });
   local_mode = true;
   keep_index_tags();
@@ -494,20 +529,31 @@ void FixPDFamily::compress_geometry()
   if (storage == PDBondModel::STORAGE_BOND) return;
   const int nlocal = atom->nlocal;
   const int *type = atom->type;
-  // distinct values as they come (a grid has few), not one entry per bond
-  std::set<Geometry, bool (*)(const Geometry &, const Geometry &)> distinct(geometry_less);
+  std::vector<Geometry> mine;
   bool overflow = false;
-  for (int i = 0; i < nlocal && !overflow; i++)
-    for (int b = 0; b < nbond[i]; b++) {
-      distinct.insert(
-          {type[i], type[partner[i][b]], r0_direct[i][b], weight_direct[i][b], kind(i, b)});
-      if (distinct.size() > (size_t) kMaxTable) {
-        overflow = true;
-        break;
+  if (build_indexed) {
+    // the values still used (a weight scaled in the build left its old value unused)
+    std::vector<char> used(build_table.size(), 0);
+    for (int i = 0; i < nlocal; i++)
+      for (int b = 0; b < nbond[i]; b++) used[build_index[i][b]] = 1;
+    for (size_t p = 0; p < build_table.size(); p++)
+      if (used[p]) mine.push_back(build_table[p]);
+    std::sort(mine.begin(), mine.end(), geometry_less);
+    overflow = mine.size() > (size_t) kMaxTable;
+  } else {
+    // distinct values as they come (a grid has few), not one entry per bond
+    std::set<Geometry, bool (*)(const Geometry &, const Geometry &)> distinct(geometry_less);
+    for (int i = 0; i < nlocal && !overflow; i++)
+      for (int b = 0; b < nbond[i]; b++) {
+        distinct.insert(
+            {type[i], type[partner[i][b]], r0_direct[i][b], weight_direct[i][b], kind(i, b)});
+        if (distinct.size() > (size_t) kMaxTable) {
+          overflow = true;
+          break;
+        }
       }
-    }
-  std::vector<Geometry> mine(distinct.begin(), distinct.end());
-  distinct.clear();
+    mine.assign(distinct.begin(), distinct.end());
+  }
 
   int too_many = overflow ? 1 : 0, any = 0;
   MPI_Allreduce(&too_many, &any, 1, MPI_INT, MPI_MAX, world);
@@ -516,7 +562,10 @@ void FixPDFamily::compress_geometry()
                "Pair style pd/bond storage table: more than {} distinct bond geometries "
                "(types, length, weight); use storage auto or bond",
                kMaxTable);
-  if (any) return;
+  if (any) {
+    expand_build_geometry();
+    return;
+  }
 
   // every rank gathers every rank's entries (5 doubles each) and merges them the same way
   std::vector<double> send;
@@ -533,17 +582,32 @@ void FixPDFamily::compress_geometry()
                "Pair style pd/bond storage table: {} distinct bond geometries (types, length, "
                "weight), more than {}; use storage auto or bond",
                all.size(), kMaxTable);
-  if (all.size() > (size_t) kMaxTable) return;
+  if (all.size() > (size_t) kMaxTable) {
+    expand_build_geometry();
+    return;
+  }
 
   memory->create(gindex, nrows, MAX(maxbond, 1), "pd_family:geometry_index");
-  for (int i = 0; i < nlocal; i++)
-    for (int b = 0; b < nbond[i]; b++) {
-      const Geometry g{type[i], type[partner[i][b]], r0_direct[i][b], weight_direct[i][b],
-                       kind(i, b)};
-      const auto it = std::lower_bound(all.begin(), all.end(), g, geometry_less);
-      gindex[i][b] = static_cast<std::uint16_t>(
-          2 * (it - all.begin()) + ((nofail_direct[i][b] & DIRECT_NOFAIL) ? NOFAIL_BIT : 0));
-    }
+  auto entry = [&](const Geometry &g) {
+    return 2 * (std::lower_bound(all.begin(), all.end(), g, geometry_less) - all.begin());
+  };
+  if (build_indexed) {
+    // each value found once, not once per bond
+    std::vector<std::uint16_t> to_table(build_table.size(), 0);
+    for (const auto &g : mine) to_table[build_lookup.at(g)] = (std::uint16_t) entry(g);
+    for (int i = 0; i < nlocal; i++)
+      for (int b = 0; b < nbond[i]; b++)
+        gindex[i][b] = static_cast<std::uint16_t>(
+            to_table[build_index[i][b]] + ((nofail_direct[i][b] & DIRECT_NOFAIL) ? NOFAIL_BIT : 0));
+  } else
+    for (int i = 0; i < nlocal; i++)
+      for (int b = 0; b < nbond[i]; b++) {
+        const Geometry g{type[i], type[partner[i][b]], r0_direct[i][b], weight_direct[i][b],
+                         kind(i, b)};
+        gindex[i][b] = static_cast<std::uint16_t>(
+            entry(g) + ((nofail_direct[i][b] & DIRECT_NOFAIL) ? NOFAIL_BIT : 0));
+      }
+  release_build_geometry();
   memory->destroy(r0_direct);
   memory->destroy(weight_direct);
   memory->destroy(nofail_direct);
@@ -552,6 +616,61 @@ void FixPDFamily::compress_geometry()
   table.swap(all);
   use_table = true;
   set_exchange_size();
+}
+
+// the index of g among the distinct values of the build; false if there are too many
+bool FixPDFamily::intern_build_geometry(const Geometry &g, std::uint32_t &index)
+{
+  const auto it = build_lookup.find(g);
+  if (it != build_lookup.end()) {
+    index = it->second;
+    return true;
+  }
+  if (build_table.size() >= kMaxBuildTable) return false;
+  index = (std::uint32_t) build_table.size();
+  build_table.push_back(g);
+  build_lookup.emplace(g, index);
+  return true;
+}
+
+// from indices into the distinct values to per-bond length and weight (too many values)
+void FixPDFamily::expand_build_geometry()
+{
+  if (!build_indexed) return;
+  const int width = MAX(maxbond, 1);
+  memory->create(r0_direct, nrows, width, "pd_family:r0");
+  memory->create(weight_direct, nrows, width, "pd_family:weight");
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int b = 0; b < nbond[i]; b++) {
+      const Geometry &g = build_table[build_index[i][b]];
+      r0_direct[i][b] = g.r0;
+      weight_direct[i][b] = g.weight;
+    }
+  release_build_geometry();
+}
+
+void FixPDFamily::release_build_geometry()
+{
+  memory->destroy(build_index);
+  build_index = nullptr;
+  build_indexed = false;
+  std::vector<Geometry>().swap(build_table);
+  decltype(build_lookup)().swap(build_lookup);
+}
+
+void FixPDFamily::set_build_weight(int i, int b, double w)
+{
+  if (build_indexed) {
+    Geometry g = build_table[build_index[i][b]];
+    g.weight = w;
+    std::uint32_t index = 0;
+    if (intern_build_geometry(g, index)) {
+      build_index[i][b] = index;
+      return;
+    }
+    expand_build_geometry();
+  }
+  weight_direct[i][b] = w;
 }
 
 double FixPDFamily::bytes_per_bond() const
@@ -595,7 +714,7 @@ void FixPDFamily::correct_grid_anisotropy(PDBondModel *model)
       if (this->kind(i, b) != PDBondModel::BOND_MATRIX) return 0.0;
       const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1];
       const double r = sqrt(dx * dx + dy * dy);
-      const double wr = weight_direct[i][b] * r0_direct[i][b];
+      const double wr = weight(i, b) * r0(i, b);
       if (moment == 0 || r == 0.0) return moment == 0 ? wr : 0.0;
       const double g = pdfrac::cubic_moment(dx, dy, r);
       return moment == 1 ? wr * g : wr * g * pdfrac::cos_4theta(dx, dy, r);
@@ -637,7 +756,8 @@ void FixPDFamily::correct_grid_anisotropy(PDBondModel *model)
       const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1];
       const double r = sqrt(dx * dx + dy * dy);
       if (r > 0.0)
-        weight_direct[i][b] *= 1.0 + 0.5 * (beta[i] + beta[j]) * pdfrac::cos_4theta(dx, dy, r);
+        set_build_weight(
+            i, b, weight(i, b) * (1.0 + 0.5 * (beta[i] + beta[j]) * pdfrac::cos_4theta(dx, dy, r)));
     }
 }
 
@@ -653,7 +773,7 @@ void FixPDFamily::scale_bond_stiffness(PDBondModel *model)
     sum_over_bonds(sum.data(), [&](int i, int j, int b) {
       if (this->kind(i, b) != kind) return 0.0;
       const double xi[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
-      return model->bond_stiffness(type[i], type[j], kind) * weight_direct[i][b] * r0_direct[i][b] *
+      return model->bond_stiffness(type[i], type[j], kind) * weight(i, b) * r0(i, b) *
              model->bond_alignment(i, j, kind, xi);
     });
     std::vector<double> mine(nclass, 0.0), fullest(nclass, 0.0);
@@ -669,7 +789,7 @@ void FixPDFamily::scale_bond_stiffness(PDBondModel *model)
     for (int i = 0; i < nlocal; i++)
       for (int b = 0; b < nbond[i]; b++)
         if (this->kind(i, b) == kind)
-          weight_direct[i][b] *= 0.5 * (factor[i] + factor[partner[i][b]]);
+          set_build_weight(i, b, weight(i, b) * (0.5 * (factor[i] + factor[partner[i][b]])));
   }
 }
 

@@ -23,6 +23,7 @@ FixStyle(PD_FAMILY,FixPDFamily);
 #include "fix.h"
 
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 namespace PDFRAC_NS {
@@ -108,11 +109,15 @@ class FixPDFamily : public Fix {
 
   double r0(int i, int b) const
   {
-    return use_table ? table[gindex[i][b] >> 1].r0 : r0_direct[i][b];
+    return use_table       ? table[gindex[i][b] >> 1].r0
+           : build_indexed ? build_table[build_index[i][b]].r0
+                           : r0_direct[i][b];
   }
   double weight(int i, int b) const
   {
-    return use_table ? table[gindex[i][b] >> 1].weight : weight_direct[i][b];
+    return use_table       ? table[gindex[i][b] >> 1].weight
+           : build_indexed ? build_table[build_index[i][b]].weight
+                           : weight_direct[i][b];
   }
   bool nofail(int i, int b) const
   {
@@ -173,6 +178,23 @@ class FixPDFamily : public Fix {
   std::uint16_t **gindex;
   double **r0_direct, **weight_direct;
   unsigned char **nofail_direct;
+  // while the families are built: each bond's geometry an index into the distinct values
+  // found so far (4 bytes per bond instead of 16 for length and weight) until
+  // compress_geometry() makes the table, or the per-bond arrays if there are too many
+  struct GeometryHash {
+    std::size_t operator()(const Geometry &g) const;
+  };
+  struct GeometryEqual {
+    bool operator()(const Geometry &a, const Geometry &b) const;
+  };
+  bool build_indexed;
+  std::uint32_t **build_index;
+  std::vector<Geometry> build_table;
+  std::unordered_map<Geometry, std::uint32_t, GeometryHash, GeometryEqual> build_lookup;
+  bool intern_build_geometry(const Geometry &g, std::uint32_t &index);
+  void expand_build_geometry();
+  void release_build_geometry();
+  void set_build_weight(int i, int b, double w);
   int version;
   int partner_version_;
   bool fibers;

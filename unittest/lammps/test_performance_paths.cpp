@@ -345,22 +345,25 @@ TEST(Storage, GridBlockNeedsAtMost12BytesPerBond)
   pdtest::close_lammps(lmp);
 }
 
-TEST(Storage, IrregularNodesFallBackToPerBondStorageAndMatchPeriPmb)
+// every node moved off the grid at random: (nearly) every bond has its own length. cells:
+// edge of the block; the build finds too many distinct geometries either while it scans the
+// bonds (more than it keeps) or when it makes the table (more than the table holds)
+static void check_irregular_block_falls_back(int cells)
 {
-  // every node moved off the grid at random: (nearly) every bond has its own length
-  const std::string block = R"(
+  const std::string block = format(R"(
 units si
 boundary p p p
 atom_style peri
 atom_modify map array
 lattice sc 0.0005
-region box block 0 22 0 22 0 22
+region box block 0 %.0f 0 %.0f 0 %.0f
 create_box 1 box
 create_atoms 1 box
 set group all volume 1.25e-10
 set group all density 2200
 displace_atoms all random 0.00004 0.00004 0.00004 4711 units box
-)";
+)",
+                                   cells, cells, cells);
   LAMMPS *pmb = pdtest::open_lammps();
   LAMMPS *pd = pdtest::open_lammps();
   const std::string tail = R"(
@@ -378,8 +381,9 @@ run 0
   EXPECT_FALSE(fam->table_storage());
   EXPECT_EQ(fam->bytes_per_bond(), sizeof(LAMMPS_NS::tagint) + 17.0);
   const double df = pdtest::max_relative_difference(pdtest::forces(pmb), pdtest::forces(pd));
-  report(format("irregular block, %.0f bonds stored per bond: forces vs peri/pmb %.3g",
-                evaluate(pd, "f_PD_FAMILY[1]"), df));
+  report(format("irregular block of %.0f^3 nodes, %.0f bonds stored per bond: forces vs peri/pmb "
+                "%.3g",
+                cells, evaluate(pd, "f_PD_FAMILY[1]"), df));
   EXPECT_LT(df, 1e-10);
   // asking for the table is an error that says why
   LAMMPS *strict = pdtest::open_lammps();
@@ -391,6 +395,18 @@ run 0
   pdtest::close_lammps(strict);
   pdtest::close_lammps(pmb);
   pdtest::close_lammps(pd);
+}
+
+// 649,000 bonds: more distinct values than the build keeps while it scans
+TEST(Storage, IrregularNodesFallBackToPerBondStorageAndMatchPeriPmb)
+{
+  check_irregular_block_falls_back(22);
+}
+
+// 167,000 bonds: the build keeps them all, the table cannot
+TEST(Storage, IrregularNodesFallBackWhenTheTableIsMade)
+{
+  check_irregular_block_falls_back(14);
 }
 
 /* ----------------------------------------------------------------------
