@@ -708,11 +708,14 @@ def main():
         est = np.array([float(r["est_mem_mb"]) * 2**20 for r in ok])
         print(f"memory guard estimate / peak RSS: {np.min(est / rss):.2f} .. "
               f"{np.max(est / rss):.2f} (>= 1: the guard is conservative)")
-        if len(set(b)) >= 2 and rb > args.guard_bytes_per_bond:
+        # the guard's estimate grows by its per-bond term plus the build's neighbour list
+        eb = fit_linear_abs(b, est)[1] if len(set(b)) >= 2 else 0.0
+        if len(set(b)) >= 2 and rb > eb:
+            need = args.guard_bytes_per_bond + 1.25 * (rb - eb)
             print(f"WARNING: the peak RSS grows by {rb:.3g} bytes/bond, more than the guard's "
-                  f"{args.guard_bytes_per_bond:g}: large runs may be under-estimated (the "
-                  f"watchdog still kills a run above --mem-limit); consider "
-                  f"--guard-bytes-per-bond {math.ceil(1.25 * rb)}")
+                  f"estimate ({eb:.3g} bytes/bond with its neighbour list): large runs may be "
+                  f"under-estimated (the watchdog still kills a run above --mem-limit); "
+                  f"consider --guard-bytes-per-bond {math.ceil(need)}")
         if flagged:
             print(f"NONLINEAR: {len(flagged)} run(s) with ns/bond more than 30 % from the median "
                   f"{med_ns:.4g}: " + ", ".join(f"N = {r['nodes']} m = {r['m']}" for r in flagged))
