@@ -25,6 +25,7 @@
 #include "math_const.h"
 #include "update.h"
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
@@ -73,7 +74,7 @@ PairPDBond::PairPDBond(LAMMPS *lmp) :
     coef_version(-1), pmb_tracking(false), all_alpha_zero(false), s0_track_next(true),
     uniform_s00(false), s0_from_bonds(false), threshold_is_s00(false), uniform_pmb_alpha(false),
     track_min_stretch(false), uniform_volume(false), uniform_v(1.0), kernel_logged(false),
-    contact_found_now(false)
+    contact_found_now(false), contact_images_follow(false), contact_counted_ghosts_count(0.0)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pdfrac);
   single_enable = 0;
@@ -711,15 +712,27 @@ bool PairPDBond::update_contact_pairs(bool scan)
     find_contact_pairs();
     return true;
   }
-  if (scan && count_contact_moved(0, nall) > 0) refresh_contact_pairs();
+  if (scan && count_contact_moved(0, atom->nlocal) + count_contact_moved_ghosts() > 0)
+    refresh_contact_pairs();
   return false;
 }
 
+// the local nodes [kfrom, kto) out of their slack
 int PairPDBond::count_contact_moved(int kfrom, int kto) const
 {
   if (kto <= kfrom) return 0;
   return pdfrac::count_beyond_slack(kto - kfrom, atom->x[kfrom], &contact_xref[3 * kfrom],
                                     &contact_slack_of[kfrom]);
+}
+
+// the ghosts out of their slack, but for the images of local nodes: each moved as its node
+// did, to round-off (a contact force, 0 at the contact distance, is continuous there)
+int PairPDBond::count_contact_moved_ghosts() const
+{
+  if (!contact_images_follow) return count_contact_moved(atom->nlocal, atom->nlocal + atom->nghost);
+  return pdfrac::count_beyond_slack_listed((int) contact_counted_ghosts.size(),
+                                           contact_counted_ghosts.data(), atom->x[0],
+                                           contact_xref.data(), contact_slack_of.data());
 }
 
 void PairPDBond::refresh_contact_pairs()
@@ -728,18 +741,34 @@ void PairPDBond::refresh_contact_pairs()
   const double *x = atom->x[0];
   double *xref = contact_xref.data();
   contact_moved.clear();
+  contact_is_moved.assign(nall, 0);
   for (int k = 0; k < nall; k++) {
     const double dx = x[3 * k] - xref[3 * k], dy = x[3 * k + 1] - xref[3 * k + 1],
                  dz = x[3 * k + 2] - xref[3 * k + 2];
-    if (dx * dx + dy * dy + dz * dz > contact_slack_of[k] * contact_slack_of[k])
+    if (dx * dx + dy * dy + dz * dz > contact_slack_of[k] * contact_slack_of[k]) {
       contact_moved.push_back(k);
+      contact_is_moved[k] = 1;
+    }
   }
   if (contact_moved.empty()) return;
+  // a node and its periodic images on this rank move together, whichever of them was found
+  // (round-off can put one just inside its slack): the images are not counted every step
+  if (contact_images_follow) {
+    const tagint *tag = atom->tag;
+    const size_t found = contact_moved.size();
+    for (size_t q = 0; q < found; q++)
+      for (int j = atom->map(tag[contact_moved[q]]); j >= 0; j = atom->sametag[j])
+        if (j < nall && !contact_is_moved[j]) {
+          contact_moved.push_back(j);
+          contact_is_moved[j] = 1;
+        }
+    // in index order, as found without the images
+    if (contact_moved.size() > found) std::sort(contact_moved.begin(), contact_moved.end());
+  }
 
   // a moved node's new slack from its speed since its last reference: a fast fragment gets
   // a wide margin and is not searched around again every few steps
   const double smin = contact_slack(), smax = contact_slack_max();
-  contact_is_moved.assign(nall, 0);
   for (int k : contact_moved) {
     const double dx = x[3 * k] - xref[3 * k], dy = x[3 * k + 1] - xref[3 * k + 1],
                  dz = x[3 * k + 2] - xref[3 * k + 2];
@@ -748,7 +777,6 @@ void PairPDBond::refresh_contact_pairs()
     contact_slack_of[k] = MIN(MAX(ahead, smin), smax);
     for (int d = 0; d < 3; d++) xref[3 * k + d] = x[3 * k + d];
     contact_ref_step[k] = update->ntimestep;
-    contact_is_moved[k] = 1;
   }
   size_t kept = 0;
   for (const auto &p : contact_pairs)
@@ -766,6 +794,16 @@ void PairPDBond::find_contact_pairs()
   contact_xref.assign(atom->x[0], atom->x[0] + 3 * nall);
   contact_slack_of.assign(nall, contact_slack());
   contact_ref_step.assign(nall, update->ntimestep);
+  // the ghosts that are no image of a local node; when a fix changes the box, an image
+  // moves differently from its node and is counted too
+  const int nlocal = atom->nlocal;
+  contact_images_follow = !PDFRAC_COMPAT::fix_changes_box(modify);
+  contact_counted_ghosts.clear();
+  if (contact_images_follow)
+    for (int k = nlocal; k < nall; k++) {
+      const int owner = atom->map(atom->tag[k]);
+      if (owner < 0 || owner >= nlocal) contact_counted_ghosts.push_back(k);
+    }
   contact_pairs.clear();
   contact_candidates.clear();
   contact_search.find(atom->nlocal, nall, contact_xref.data(), contact_slack_of.data(), atom->tag,
@@ -1406,6 +1444,13 @@ void PairPDBond::unpack_reverse_comm(int n, int *list, double *buf)
 
 void *PairPDBond::extract(const char *str, int &dim)
 {
+  // the ghosts whose contact slack is counted every step (tests)
+  contact_counted_ghosts_count =
+      contact_images_follow ? (double) contact_counted_ghosts.size() : (double) atom->nghost;
+  if (strcmp(str, "contact_counted_ghosts") == 0) {
+    dim = 0;
+    return (void *) &contact_counted_ghosts_count;
+  }
   dim = 2;
   if (strcmp(str, "c0") == 0) return (void *) c0;
   if (strcmp(str, "s0") == 0) return (void *) s00;
@@ -1434,6 +1479,7 @@ double PairPDBond::memory_usage()
   bytes += (double) contact_ref_step.capacity() * sizeof(bigint);
   bytes += (double) contact_candidates.capacity() * sizeof(pdfrac::CandidatePair);
   bytes += (double) (contact_moved.capacity() * sizeof(int) + contact_is_moved.capacity());
+  bytes += (double) contact_counted_ghosts.capacity() * sizeof(int);
   bytes += contact_search.bytes();
   for (const auto &rows : partner_store) bytes += (double) rows.capacity() * sizeof(double);
   return bytes;

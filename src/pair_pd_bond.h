@@ -188,6 +188,11 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   std::vector<bigint> contact_ref_step;    // and the step it was set
   std::vector<int> contact_moved;          // nodes out of their slack this step
   std::vector<char> contact_is_moved;
+  // the ghosts counted every step: not those that are periodic images of a local node (they
+  // move with it while the box is fixed, and get its slack and reference with it)
+  std::vector<int> contact_counted_ghosts;
+  bool contact_images_follow;
+  double contact_counted_ghosts_count;    // for extract()
 
   void allocate();
   void mix(int i, int j);
@@ -213,6 +218,7 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   void contact_loop(int kfrom, int kto, LoopOutput &out);
   bool update_contact_pairs(bool scan);
   int count_contact_moved(int kfrom, int kto) const;
+  int count_contact_moved_ghosts() const;
   void refresh_contact_pairs();
   void find_contact_pairs();
   void add_contact_pairs();

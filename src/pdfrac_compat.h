@@ -98,6 +98,18 @@ inline std::vector<LAMMPS_NS::Fix *> fixes_by_style(LAMMPS_NS::Modify *modify, c
   return found;
 }
 
+// does a fix change the box's size or shape during a run, and so the shifts of the periodic
+// images? (Domain's own flag is also set by shrink-wrapped boundaries, which leave those
+// shifts alone, and by sub-domains that fix balance moves)
+inline bool fix_changes_box(LAMMPS_NS::Modify *modify)
+{
+  for (int i = 0; i < modify->nfix; ++i)
+    if (modify->fix[i]->box_change &
+        (LAMMPS_NS::Fix::BOX_CHANGE_SIZE | LAMMPS_NS::Fix::BOX_CHANGE_SHAPE))
+      return true;
+  return false;
+}
+
 inline LAMMPS_NS::Fix *fix_by_id(LAMMPS_NS::Modify *modify, const char *id)
 {
 #if LAMMPS_VERSION_NUMBER < 20211214

@@ -27,6 +27,19 @@ PDFRAC_VECTOR_CLONES int count_beyond_slack(int n, const double *__restrict x,
   return count;
 }
 
+int count_beyond_slack_listed(int n, const int *__restrict nodes, const double *__restrict x,
+                              const double *__restrict xref, const double *__restrict slack)
+{
+  int count = 0;
+  for (int q = 0; q < n; q++) {
+    const long k = nodes[q];
+    const double dx = x[3 * k] - xref[3 * k], dy = x[3 * k + 1] - xref[3 * k + 1],
+                 dz = x[3 * k + 2] - xref[3 * k + 2];
+    count += dx * dx + dy * dy + dz * dz > slack[k] * slack[k] ? 1 : 0;
+  }
+  return count;
+}
+
 void ContactSearch::Grid::build(const std::vector<int> &members, const double *x,
                                 const double *slack_of, double h_min)
 {

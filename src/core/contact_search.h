@@ -20,6 +20,9 @@ struct CandidatePair {
 // how many of nodes [0, n) are farther than their slack from their reference positions
 // (x and xref: 3 coordinates per node); vectorised, it runs every step
 int count_beyond_slack(int n, const double *x, const double *xref, const double *slack);
+// the same for the n nodes listed in nodes
+int count_beyond_slack_listed(int n, const int *nodes, const double *x, const double *xref,
+                              const double *slack);
 
 class ContactSearch {
  public:

@@ -119,7 +119,7 @@ void PairPDBondOMP::compute(int eflag, int vflag)
       int kfrom, kto, ktid;
       loop_setup_thr(kfrom, kto, ktid, nlocal, nthreads);
       bigint moved = count_contact_moved(kfrom, kto);
-      if (tid == 0) moved += count_contact_moved(nlocal, nall);
+      if (tid == 0) moved += count_contact_moved_ghosts();
       const int mine = 1 + (moved > 0 ? kMovedFlag : 0);
 #if defined(_OPENMP)
 #pragma omp atomic
@@ -249,9 +249,10 @@ void PairPDBondOMP::compute(int eflag, int vflag)
 }
 
 // a node costs about as much as this many bonds besides its bonds (its chunks, its sums);
-// a ghost node's partner row (zeroed, folded) and contact scan a fraction of a bond
+// a ghost node's partner row (zeroed, folded) about one bond (on Zen 5, where the threads
+// then finish together; 0.5 to 0.9 timed the same on Zen 2), its contact scan less
 static constexpr double kNodeCostInBonds = 4.0;
-static constexpr double kGhostRowCostInBonds = 0.5, kGhostScanCostInBonds = 0.4;
+static constexpr double kGhostRowCostInBonds = 1.0, kGhostScanCostInBonds = 0.4;
 
 void PairPDBondOMP::split_nodes_by_bonds(int nlocal, int nthreads)
 {
@@ -308,10 +309,12 @@ void PairPDBondOMP::share_bonds(int nlocal, int nthreads)
   }
   const int *nbond = family->nbond;
   auto visit = [](int bonds) { return bonds > 0 ? bonds + kNodeCostInBonds : 0.0; };
-  // the first thread also zeroes and folds the ghosts' partner rows, and counts them in the
-  // contact scan
-  double first = atom->nghost *
-                 (kGhostRowCostInBonds + (contact != CONTACT_NONE ? kGhostScanCostInBonds : 0.0));
+  // the first thread also zeroes and folds the ghosts' partner rows, and counts those that
+  // are no image of a local node in the contact scan
+  const double counted_ghosts = contact == CONTACT_NONE ? 0.0
+                                : contact_images_follow ? (double) contact_counted_ghosts.size()
+                                                        : (double) atom->nghost;
+  double first = atom->nghost * kGhostRowCostInBonds + counted_ghosts * kGhostScanCostInBonds;
   double whole = 0.0;
   bigint to_ghosts = 0;
   int most_to_ghosts = 0;

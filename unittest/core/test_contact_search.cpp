@@ -227,6 +227,21 @@ TEST(ContactSearch, CountBeyondSlack)
   EXPECT_LT(expected, n - 10);
   EXPECT_EQ(pdfrac::count_beyond_slack(n, x.data(), xref.data(), slack.data()), expected);
   EXPECT_EQ(pdfrac::count_beyond_slack(n, xref.data(), xref.data(), slack.data()), 0);
+
+  // a list of nodes: every third one, counted against the same test one by one
+  std::vector<int> listed;
+  int expected_listed = 0;
+  for (int k = 0; k < n; k += 3) {
+    listed.push_back(k);
+    expected_listed += pdfrac::count_beyond_slack(1, &x[3 * k], &xref[3 * k], &slack[k]);
+  }
+  EXPECT_GT(expected_listed, 3);
+  EXPECT_LT(expected_listed, expected);
+  EXPECT_EQ(pdfrac::count_beyond_slack_listed((int) listed.size(), listed.data(), x.data(),
+                                              xref.data(), slack.data()),
+            expected_listed);
+  EXPECT_EQ(
+      pdfrac::count_beyond_slack_listed(0, listed.data(), x.data(), xref.data(), slack.data()), 0);
 }
 
 // a node with a non-finite position (a run gone unstable, reported by the pair style) must

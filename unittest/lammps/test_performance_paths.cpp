@@ -413,11 +413,16 @@ TEST(Storage, IrregularNodesFallBackWhenTheTableIsMade)
    contact pairs found at reneighbouring, used until the next one
 ------------------------------------------------------------------------- */
 
-TEST(Contact, CachedPairsFollowPeriPmbThroughACompression)
+// the squeezed block's run (squeezed_block.h) with peri/pmb, pd/bond compat pmb and pd/bond
+// without contact: how far pd/bond ends from peri/pmb, how far it would without contact, and
+// the ghosts pd/bond counted in its contact scan every step (of all its ghosts)
+struct ContactRun {
+  double dx, dnone, counted, nghost;
+};
+
+ContactRun contact_against_peri_pmb(const std::string &boundary, const std::string &tail)
 {
-  // the squeezed block (squeezed_block.h): neighbours come inside the contact distance
-  const std::string block = pdtest::squeezed_block_nodes("s s s");
-  const std::string tail = pdtest::squeezed_block_run();
+  const std::string block = pdtest::squeezed_block_nodes(boundary);
   LAMMPS *pmb = pdtest::open_lammps();
   LAMMPS *pd = pdtest::open_lammps();
   LAMMPS *none = pdtest::open_lammps();
@@ -428,15 +433,63 @@ TEST(Contact, CachedPairsFollowPeriPmbThroughACompression)
                 "pair_style pd/bond compat pmb contact none\n"
                 "pair_coeff * * raw 1.6863e22 0.0015001 0.5" +
                 tail);
-  const auto xp = pdtest::positions(pmb), xd = pdtest::positions(pd);
-  const double dx = pdtest::max_difference(xp, xd);
-  const double dnone = pdtest::max_difference(xp, pdtest::positions(none));
-  report(format("compressed block, 400 steps: |x_pd - x_pmb| = %.3g m, without contact "
-                "%.3g m",
-                dx, dnone));
-  EXPECT_GT(dnone, 1e-9) << "contact must be engaged in this run";
-  EXPECT_LT(dx, 1e-13);
+  int dim = -1;
+  const auto *counted = (const double *) pd->force->pair->extract("contact_counted_ghosts", dim);
+  const auto xp = pdtest::positions(pmb);
+  const ContactRun result = {pdtest::max_difference(xp, pdtest::positions(pd)),
+                             pdtest::max_difference(xp, pdtest::positions(none)),
+                             counted ? *counted : -1.0, (double) pd->atom->nghost};
   pdtest::close_lammps(pmb);
   pdtest::close_lammps(pd);
   pdtest::close_lammps(none);
+  return result;
+}
+
+TEST(Contact, CachedPairsFollowPeriPmbThroughACompression)
+{
+  // neighbours come inside the contact distance
+  const ContactRun r = contact_against_peri_pmb("s s s", pdtest::squeezed_block_run());
+  report(format("compressed block, 400 steps: |x_pd - x_pmb| = %.3g m, without contact "
+                "%.3g m",
+                r.dx, r.dnone));
+  EXPECT_GT(r.dnone, 1e-9) << "contact must be engaged in this run";
+  EXPECT_LT(r.dx, 1e-13);
+}
+
+// contact through a periodic boundary on one rank: every ghost is an image of a local node,
+// which the pair style does not count every step (the image moves with its node). The block
+// is stretched from its middle, so that its two ends collide through the periodic boundary:
+// pd/bond follows peri/pmb, and contact matters in this run
+TEST(Contact, PeriodicImagesFollowTheirNodesAndPeriPmb)
+{
+  std::string tail = pdtest::squeezed_block_run();
+  const size_t at = tail.find("-400.0*");
+  ASSERT_NE(at, std::string::npos);
+  tail.erase(at, 1);
+  const ContactRun r = contact_against_peri_pmb("p s s", tail);
+  report(format("block stretched, ends colliding through the periodic boundary, 400 steps: "
+                "|x_pd - x_pmb| = %.3g m, without contact %.3g m; ghosts counted every step "
+                "%.0f of %.0f",
+                r.dx, r.dnone, r.counted, r.nghost));
+  EXPECT_GT(r.dnone, 1e-9) << "contact must be engaged in this run";
+  EXPECT_LT(r.dx, 1e-13);
+  EXPECT_GT(r.nghost, 0.0);
+  EXPECT_EQ(r.counted, 0.0) << "on one rank every ghost is an image of a local node";
+}
+
+// a fix that changes the box moves the images apart from their nodes: all ghosts counted
+TEST(Contact, PeriodicImagesInAChangingBoxAreCounted)
+{
+  LAMMPS *pd = pdtest::open_lammps();
+  std::string tail = pdtest::squeezed_block_run();
+  tail.insert(tail.find("run 400"), "fix shrink all deform 1 x scale 0.99 remap x\n");
+  tail.replace(tail.find("run 400"), 7, "run 20");
+  run(pd, pdtest::squeezed_block_nodes("p s s") +
+              "pair_style pd/bond compat pmb\npair_coeff * * raw 1.6863e22 0.0015001 0.5" + tail);
+  int dim = -1;
+  const auto *counted = (const double *) pd->force->pair->extract("contact_counted_ghosts", dim);
+  ASSERT_NE(counted, nullptr);
+  EXPECT_GT(pd->atom->nghost, 0);
+  EXPECT_EQ(*counted, (double) pd->atom->nghost);
+  pdtest::close_lammps(pd);
 }
