@@ -1445,9 +1445,9 @@ void PairPDBond::unpack_reverse_comm(int n, int *list, double *buf)
 void *PairPDBond::extract(const char *str, int &dim)
 {
   // the ghosts whose contact slack is counted every step (tests)
-  contact_counted_ghosts_count =
-      contact_images_follow ? (double) contact_counted_ghosts.size() : (double) atom->nghost;
   if (strcmp(str, "contact_counted_ghosts") == 0) {
+    contact_counted_ghosts_count =
+        contact_images_follow ? (double) contact_counted_ghosts.size() : (double) atom->nghost;
     dim = 0;
     return (void *) &contact_counted_ghosts_count;
   }
