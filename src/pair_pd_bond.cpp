@@ -621,6 +621,10 @@ void PairPDBond::begin_step(bool contact_scan)
     for (int i = 0; i < nall; i++) intact_now[i] = 0.0;
   }
   contact_found_now = contact != CONTACT_NONE && update_contact_pairs(contact_scan);
+  // a fix that changes the box changes the minimum image of the reference positions, from
+  // which peri/pmb takes the contact distance at every step
+  if (contact != CONTACT_NONE && !contact_images_follow)
+    for (auto &p : contact_pairs) p.d = contact_distance(p.i, p.j);
   // (a threaded variant grows one set per thread before its parallel region)
   grow_partner_rows(1);
   if ((int) no_bonds_before.size() < atom->nlocal) no_bonds_before.resize(atom->nmax, 0);
@@ -817,20 +821,28 @@ void PairPDBond::find_contact_pairs()
 void PairPDBond::add_contact_pairs()
 {
   const double *xref = contact_xref.data();
-  double **x0 = atom->x0;
   const double *slack = contact_slack_of.data();
-  const bool periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
   for (const auto &c : contact_candidates) {
     const int i = c.a, j = c.b;
     const double dx = xref[3 * i] - xref[3 * j], dy = xref[3 * i + 1] - xref[3 * j + 1],
                  dz = xref[3 * i + 2] - xref[3 * j + 2];
     const double rsq = dx * dx + dy * dy + dz * dz;
-    double dx0 = x0[i][0] - x0[j][0], dy0 = x0[i][1] - x0[j][1], dz0 = x0[i][2] - x0[j][2];
-    if (periodic) PDFRAC_COMPAT::minimum_image(domain, dx0, dy0, dz0);
-    const double d = MIN(0.9 * sqrt(dx0 * dx0 + dy0 * dy0 + dz0 * dz0), contact_cut);
-    const double dmax = d + slack[i] + slack[j];
+    const double d = contact_distance(i, j);
+    // in a box that a fix changes, d follows the box (below): up to the largest contact distance
+    const double dmax = (contact_images_follow ? d : contact_cut) + slack[i] + slack[j];
     if (rsq < dmax * dmax) contact_pairs.push_back({i, j, d});
   }
+}
+
+// peri/pmb's contact distance: 0.9 of the nodes' reference distance (the minimum image in the
+// current box), at most the largest one
+double PairPDBond::contact_distance(int i, int j) const
+{
+  double **x0 = atom->x0;
+  double dx0 = x0[i][0] - x0[j][0], dy0 = x0[i][1] - x0[j][1], dz0 = x0[i][2] - x0[j][2];
+  if (domain->xperiodic || domain->yperiodic || domain->zperiodic)
+    PDFRAC_COMPAT::minimum_image(domain, dx0, dy0, dz0);
+  return MIN(0.9 * sqrt(dx0 * dx0 + dy0 * dy0 + dz0 * dz0), contact_cut);
 }
 
 // the smallest slack is below the gap between the nearest nodes of a grid and their

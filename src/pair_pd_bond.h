@@ -189,7 +189,8 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   std::vector<int> contact_moved;          // nodes out of their slack this step
   std::vector<char> contact_is_moved;
   // the ghosts counted every step: not those that are periodic images of a local node (they
-  // move with it while the box is fixed, and get its slack and reference with it)
+  // move with it while the box is fixed, and get its slack and reference with it);
+  // contact_images_follow is false while a fix changes the box
   std::vector<int> contact_counted_ghosts;
   bool contact_images_follow;
   double contact_counted_ghosts_count;    // for extract()
@@ -222,6 +223,7 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   void refresh_contact_pairs();
   void find_contact_pairs();
   void add_contact_pairs();
+  double contact_distance(int i, int j) const;
   bool contact_found_now;    // all candidates were found this step
   double contact_slack() const;
   double contact_slack_max() const;

@@ -477,19 +477,21 @@ TEST(Contact, PeriodicImagesFollowTheirNodesAndPeriPmb)
   EXPECT_EQ(r.counted, 0.0) << "on one rank every ghost is an image of a local node";
 }
 
-// a fix that changes the box moves the images apart from their nodes: all ghosts counted
-TEST(Contact, PeriodicImagesInAChangingBoxAreCounted)
+// a fix that changes the box moves the images apart from their nodes: all ghosts are
+// counted, and the contact distance follows the minimum image of the reference positions in
+// the current box at every step, as in peri/pmb (the block shrinks 5 % while its ends
+// collide through the periodic boundary)
+TEST(Contact, PeriodicContactInAChangingBoxFollowsPeriPmb)
 {
-  LAMMPS *pd = pdtest::open_lammps();
   std::string tail = pdtest::squeezed_block_run();
-  tail.insert(tail.find("run 400"), "fix shrink all deform 1 x scale 0.99 remap x\n");
-  tail.replace(tail.find("run 400"), 7, "run 20");
-  run(pd, pdtest::squeezed_block_nodes("p s s") +
-              "pair_style pd/bond compat pmb\npair_coeff * * raw 1.6863e22 0.0015001 0.5" + tail);
-  int dim = -1;
-  const auto *counted = (const double *) pd->force->pair->extract("contact_counted_ghosts", dim);
-  ASSERT_NE(counted, nullptr);
-  EXPECT_GT(pd->atom->nghost, 0);
-  EXPECT_EQ(*counted, (double) pd->atom->nghost);
-  pdtest::close_lammps(pd);
+  tail.erase(tail.find("-400.0*"), 1);
+  tail.insert(tail.find("run 400"), "fix shrink all deform 1 x scale 0.95 remap x\n");
+  const ContactRun r = contact_against_peri_pmb("p s s", tail);
+  report(format("ends colliding through a shrinking periodic box, 400 steps: |x_pd - x_pmb| = "
+                "%.3g m, without contact %.3g m; ghosts counted every step %.0f of %.0f",
+                r.dx, r.dnone, r.counted, r.nghost));
+  EXPECT_GT(r.dnone, 1e-9) << "contact must be engaged in this run";
+  EXPECT_LT(r.dx, 1e-13);
+  EXPECT_GT(r.nghost, 0.0);
+  EXPECT_EQ(r.counted, r.nghost) << "a changing box moves the images apart from their nodes";
 }
