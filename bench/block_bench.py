@@ -126,6 +126,7 @@ def parse_log(text):
     res = {k: seg[k] for k in ("loop", "procs", "steps", "atoms", "mpi_tasks", "threads",
                                "cpu_use", "neigh_builds")}
     res["breakdown"] = {k: (v[1], v[3]) for k, v in seg["breakdown"].items()}
+    res["breakdown_max"] = {k: v[2] for k, v in seg["breakdown"].items()}    # slowest rank
     res["mem_mb"] = list(seg["mem"])
     res["mem_mb_all"] = [s["mem"][2] for s in log["segments"] if s["mem"]]
     res["thermo"] = [s["thermo"] for s in log["segments"] if s["thermo"]]
@@ -160,14 +161,18 @@ def variants(threads):
     return v
 
 
-def run_lammps(lmp, style, n, nsteps, workdir, tag, key=None, threads=None):
+def run_lammps(lmp, style, n, nsteps, workdir, tag, key=None, threads=None, ranks=None):
     """One LAMMPS process; threads: with -sf omp -pk omp THREADS (pd/bond/omp, nve/omp) and
-    OMP_NUM_THREADS=THREADS, else OMP_NUM_THREADS=1."""
+    OMP_NUM_THREADS=THREADS, else OMP_NUM_THREADS=1; ranks: on that many MPI ranks (mpirun,
+    env MPIRUN), else one."""
     prefix = os.path.join(workdir, f"{key or style}-{tag}")
     with open(prefix + ".in", "w") as fh:
         fh.write(make_baseline_input(n, nsteps, style) if style in ("zero", "lj") else
                  make_input(style, n, nsteps, prefix))
     cmd = [lmp, "-nocite", "-in", prefix + ".in", "-log", prefix + ".log", "-screen", "none"]
+    if ranks:
+        cmd = [os.environ.get("MPIRUN", "mpirun"), "-np", str(ranks)] + (
+            ["--oversubscribe"] if ranks > (os.cpu_count() or 1) else []) + cmd
     if threads:
         cmd += ["-sf", "omp", "-pk", "omp", str(threads)]
     text, wall = lb.run_lmp(cmd, workdir, prefix + ".log", f"{key or style} run {tag}",
@@ -242,6 +247,8 @@ def main():
         # pd/bond/omp runs: the cost of the cores' exchange changes from minute to minute
         zero_runs = {t: [] for t in ((1, args.threads) if args.threads else ())}
         lj_runs = {t: [] for t in zero_runs}
+        # and LAMMPS's domain decomposition of the same pair style: pd/bond on T MPI ranks
+        rank_runs = []
         for k in range(args.repeat):
             for key, style, threads, _ in var:
                 r = run_lammps(lmp, style, n, args.steps, workdir, str(k), key, threads)
@@ -256,6 +263,9 @@ def main():
                                                f"zero{t}", t))
                 lj_runs[t].append(run_lammps(lmp, "lj", n, args.steps, workdir, f"t{t}-{k}",
                                              f"lj{t}", t))
+            if args.threads:
+                rank_runs.append(run_lammps(lmp, "pd", n, args.steps, workdir, str(k),
+                                            f"ranks{args.threads}", ranks=args.threads))
         base = run_lammps(lmp, "zero", n, 0, workdir, "base")
     except RuntimeError as e:
         say(f"ERROR: {e}")
@@ -416,6 +426,18 @@ def main():
             f"1 thread): {T} threads vs 1: loop {lj_sp:.2f}x, Pair only {lj_sp_pair:.2f}x")
         say(f"  loop speed-up round by round, pd/bond/omp | lj/cut/omp: "
             + ", ".join(f"{a:.2f} | {b:.2f}" for a, b in zip(pd_rounds, lj_rounds)))
+        # the same pair style decomposed by LAMMPS into T MPI ranks of one thread each
+        rk = min(rank_runs, key=lambda r: r["loop"])
+        rk_sp = best["pd"]["loop"] / rk["loop"]
+        rk_sp_pair = best["pd"]["breakdown"]["Pair"][0] / rk["breakdown_max"]["Pair"]
+        rk_rounds = [a["loop"] / b["loop"] for a, b in zip(runs["pd"], rank_runs)]
+        say(f"  LAMMPS's domain decomposition instead (pd/bond on {T} MPI ranks, 1 thread "
+            f"each): loop {rk_sp:.2f}x (median of the run pairs {np.median(rk_rounds):.2f}x), "
+            f"Pair (slowest rank) {rk_sp_pair:.2f}x; Comm "
+            f"{1e3 * best['pd']['breakdown']['Comm'][0] / args.steps:.3f} ms/step on 1 rank, "
+            f"{1e3 * rk['breakdown']['Comm'][0] / args.steps:.3f} on {T} (average of the ranks)")
+        say.data.update(ranks_speedup=rk_sp, ranks_speedup_pair=rk_sp_pair,
+                        ranks_rounds=rk_rounds)
         say.data.update(lj_speedup=lj_sp, lj_speedup_pair=lj_sp_pair, lj_rounds=lj_rounds,
                         pd_rounds=pd_rounds,
                         lj_pair_ms_1=1e3 * lj1["breakdown"]["Pair"][0] / args.steps)

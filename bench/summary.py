@@ -14,6 +14,7 @@ import json
 import os
 import platform
 import re
+import statistics
 import subprocess
 import sys
 
@@ -133,6 +134,10 @@ def block_section(d, txt):
                   f"{d['zero_ms_1']:.3f} / {d['zero_ms_T']:.3f} ms; "
                   f"{d['thread_speedup_bound']:.2f}x" if "zero_ms_1" in d else "not measured",
                   ""],
+                 [f"pd/bond on {T} MPI ranks vs 1 rank (loop; Pair of the slowest rank)",
+                  f"{d['ranks_speedup']:.2f}x (median {statistics.median(d['ranks_rounds']):.2f}x; "
+                  f"Pair {d['ranks_speedup_pair']:.2f}x)" if "ranks_speedup" in d
+                  else "not measured", ""],
                  ["pd/bond/omp 1 thread vs pd/bond (overhead, loop)",
                   f"{100 * d['omp1_overhead']:+.1f} % (median {100 * d['omp1_overhead_median']:+.1f} "
                   f"%; Pair {100 * d['omp1_overhead_pair']:+.1f} %)", ""],
