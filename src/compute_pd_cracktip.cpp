@@ -163,8 +163,9 @@ void ComputePDCrackTip::find_tips()
     nmax = atom->nmax;
     memory->create(damage, nmax, "pd/cracktip:damage");
     memory->create(intact, nmax, "pd/cracktip:intact");
+    since.reset();
   }
-  family->node_damage(damage, intact);
+  family->node_damage(damage, intact, -1, &since);
 
   // every rank gathers the cracked nodes of all ranks
   std::vector<double> mine;

@@ -12,6 +12,7 @@ ComputeStyle(pd/cracktip,ComputePDCrackTip);
 #define LMP_COMPUTE_PD_CRACKTIP_H
 
 #include "compute.h"
+#include "fix_pd_family.h"
 #include "core/crack_tips.h"
 
 #include <utility>
@@ -36,6 +37,7 @@ class ComputePDCrackTip : public Compute {
   class FixPDFamily *family;
   int nmax;
   double *damage, *intact;
+  FixPDFamily::DamageCursor since;    // where the last sum left off
   double *values;
   double **tips;
 

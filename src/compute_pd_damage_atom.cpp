@@ -67,6 +67,7 @@ void ComputePDDamageAtom::compute_peratom()
     memory->create(damage, nmax, "pd/damage/atom:damage");
     memory->create(intact, nmax, "pd/damage/atom:intact");
     vector_atom = damage;
+    since.reset();
   }
 
   // fiber damage of a model without fiber bonds would be zeros that look like data
@@ -75,7 +76,7 @@ void ComputePDDamageAtom::compute_peratom()
                "Compute pd/damage/atom {}: bonds fiber, but the families hold no fiber bonds "
                "(no lamina type, pair_coeff I I lamina ...)",
                id);
-  family->node_damage(damage, intact, bond_kind);
+  family->node_damage(damage, intact, bond_kind, &since);
   const int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++)
     if (!(mask[i] & groupbit)) damage[i] = 0.0;

@@ -13,6 +13,7 @@ ComputeStyle(pd/damage/atom,ComputePDDamageAtom);
 #define LMP_COMPUTE_PD_DAMAGE_ATOM_H
 
 #include "compute.h"
+#include "fix_pd_family.h"
 
 namespace LAMMPS_NS {
 
@@ -29,7 +30,8 @@ class ComputePDDamageAtom : public Compute {
   double *damage;
   double *intact;    // intact family volume, summed over both ends of each bond
   class FixPDFamily *family;
-  int bond_kind;    // -1: all bonds, else PDBondModel::BondKind
+  FixPDFamily::DamageCursor since;    // where the last sum left off
+  int bond_kind;                      // -1: all bonds, else PDBondModel::BondKind
 };
 
 }    // namespace LAMMPS_NS

@@ -51,6 +51,8 @@ bool geometry_equal(const FixPDFamily::Geometry &a, const FixPDFamily::Geometry 
 // distinct values the build keeps before it stores them per bond: the table's limit, with
 // room for the values that scaling replaces
 constexpr std::size_t kMaxBuildTable = 1 << 18;
+// bonds broken between two renumberings that node_damage subtracts one by one (24 MB)
+constexpr std::size_t kMaxBrokenLog = 1 << 20;
 }    // namespace
 
 std::size_t FixPDFamily::GeometryHash::operator()(const Geometry &g) const
@@ -70,10 +72,11 @@ bool FixPDFamily::GeometryEqual::operator()(const Geometry &a, const Geometry &b
 FixPDFamily::FixPDFamily(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), maxbond(0), nbond(nullptr), nbroken(nullptr), partner(nullptr),
     vfamily0(nullptr), vfiber0(nullptr), fresh(false), dt_stable(0.0), dt_reference(0.0),
-    built_flag(0), grown(0), grown_fiber(0), nrows(0), local_mode(false), list(nullptr),
-    nbond_total(0), use_table(false), gindex(nullptr), r0_direct(nullptr), weight_direct(nullptr),
-    nofail_direct(nullptr), build_indexed(false), build_index(nullptr), version(0),
-    partner_version_(0), fibers(false), comm_array(nullptr), comm_width(1)
+    damage_sums_since_last(0), built_flag(0), grown(0), grown_fiber(0), nrows(0), local_mode(false),
+    list(nullptr), nbond_total(0), use_table(false), gindex(nullptr), r0_direct(nullptr),
+    weight_direct(nullptr), nofail_direct(nullptr), build_indexed(false), build_index(nullptr),
+    version(0), partner_version_(0), fibers(false), log_generation(0), comm_array(nullptr),
+    comm_width(1)
 {
   if (narg != 3) error->all(FLERR, "Illegal fix PD_FAMILY command: takes no arguments");
 
@@ -173,6 +176,22 @@ void FixPDFamily::remove_bonds(int i, const int *b, int n)
 
 void FixPDFamily::remove_bonds(int i, const int *b, int n, int *split)
 {
+  // logged for node_damage while the partners are local indices (else the next sum is full);
+  // the threads of pd/bond/omp remove the bonds of their own rows at once
+  if (local_mode) {
+#if defined(_OPENMP)
+#pragma omp critical(pdfrac_broken_log)
+#endif
+    {
+      // a long run without reneighbouring: a full sum costs less than a log this long
+      if (broken_log.size() > kMaxBrokenLog) {
+        broken_log.clear();
+        log_generation++;
+      }
+      for (int k = 0; k < n; k++)
+        broken_log.push_back({i, (int) partner[i][b[k]], kind(i, b[k]), weight(i, b[k])});
+    }
+  }
   // from the back: a bond of the second part is replaced by the row's last bond, one of the
   // first part by the first part's last, whose place the row's last bond takes
   for (int k = n - 1; k >= 0; k--) {
@@ -333,7 +352,7 @@ void FixPDFamily::to_local()
       partner[i][b] = j;
     }
   local_mode = true;
-  partner_version_++;
+  partners_renumbered();
   keep_index_tags();
   bigint lost_all = 0;
   MPI_Allreduce(&lost, &lost_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
@@ -460,7 +479,7 @@ void FixPDFamily::build_families()
   compute_family_volumes();
   dt_reference = 0.0;
   version++;
-  partner_version_++;
+  partners_renumbered();
 
   if (comm->me == 0) {
     utils::logmesg(lmp,
@@ -843,7 +862,7 @@ void FixPDFamily::apply_precracks_and_nofail()
     if (!gone.empty()) remove_bonds(i, gone.data(), (int) gone.size());
     cut += gone.size();
   }
-  if (cut) partner_version_++;
+  if (cut) partners_renumbered();
   if (!cracks.empty()) {
     bigint cut_all = 0;
     MPI_Allreduce(&cut, &cut_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
@@ -854,13 +873,49 @@ void FixPDFamily::apply_precracks_and_nofail()
 
 /* ---------------------------------------------------------------------- */
 
-void FixPDFamily::node_damage(double *damage, double *intact, int kind_only)
+void FixPDFamily::partners_renumbered()
+{
+  partner_version_++;
+  broken_log.clear();
+}
+
+void FixPDFamily::node_damage(double *damage, double *intact, int kind_only, DamageCursor *cursor)
 {
   const int nlocal = atom->nlocal;
-  if (built_flag)
+  const int nall = nlocal + atom->nghost;
+  const bool since_last = cursor && built_flag && local_mode &&
+                          cursor->partner_version == partner_version_ &&
+                          cursor->log_generation == log_generation && cursor->nall == nall &&
+                          cursor->kind == kind_only && cursor->logged <= broken_log.size();
+  if (since_last) {
+    damage_sums_since_last++;
+    // the intact sums of the last call, less the bonds broken since (ghost ends onto owners)
+    const double *vfrac = atom->vfrac;
+    for (int k = nlocal; k < nall; k++) intact[k] = 0.0;
+    // in node order: threads log their rows' bonds as they go
+    std::vector<BrokenBond> since(broken_log.begin() + (long) cursor->logged, broken_log.end());
+    std::sort(since.begin(), since.end(), [](const BrokenBond &a, const BrokenBond &b) {
+      if (a.i != b.i) return a.i < b.i;
+      if (a.j != b.j) return a.j < b.j;
+      return a.kind != b.kind ? a.kind < b.kind : a.weight < b.weight;
+    });
+    for (const BrokenBond &e : since) {
+      if (kind_only >= 0 && e.kind != kind_only) continue;
+      intact[e.i] -= e.weight * vfrac[e.j];
+      intact[e.j] -= e.weight * vfrac[e.i];
+    }
+    reverse_sum_array(intact);
+  } else if (built_flag)
     sum_over_bonds(intact, [&](int i, int, int b) {
       return kind_only < 0 || kind(i, b) == kind_only ? weight(i, b) : 0.0;
     });
+  if (cursor) {
+    cursor->partner_version = partner_version_;
+    cursor->log_generation = log_generation;
+    cursor->nall = nall;
+    cursor->kind = kind_only;
+    cursor->logged = broken_log.size();
+  }
   for (int i = 0; i < nlocal; i++) {
     double v0 = built_flag ? vfamily0[i] : 0.0;
     if (kind_only >= 0 && built_flag) {
@@ -898,6 +953,7 @@ double FixPDFamily::memory_usage()
   double bytes = (double) atom->nmax * (2 * sizeof(int) + (fibers ? 2 : 1) * sizeof(double));
   bytes += (double) nrows * MAX(maxbond, 1) * bytes_per_bond();
   bytes += (double) table.capacity() * sizeof(Geometry);
+  bytes += (double) broken_log.capacity() * sizeof(BrokenBond);
   return bytes;
 }
 
@@ -1036,7 +1092,7 @@ void FixPDFamily::restart(char *buf)
     table.push_back({(int) g[0], (int) g[1], g[2], g[3], per_entry == 5 ? (int) g[4] : 0});
   }
   version++;
-  partner_version_++;
+  partners_renumbered();
   local_mode = false;
   set_exchange_size();
   // rows are re-sized before the per-atom data is unpacked

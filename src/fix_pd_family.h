@@ -156,9 +156,18 @@ class FixPDFamily : public Fix {
   // the other node's volume; ghost parts summed onto their owners
   template <class Value> void sum_over_bonds(double *sum, Value value);
 
+  // where a caller of node_damage left off: with the same intact array passed again, only
+  // the bonds broken since are subtracted (the sum over all bonds after reneighbouring)
+  struct DamageCursor {
+    int partner_version = -1, log_generation = -1, nall = -1, kind = -2;
+    size_t logged = 0;
+    void reset() { partner_version = -1; }
+  };
   // damage of every local node, 1 - intact / initial family volume (0 before the build),
-  // over all bonds (kind -1) or the bonds of one kind; intact: scratch of nall entries
-  void node_damage(double *damage, double *intact, int kind = -1);
+  // over all bonds (kind -1) or the bonds of one kind; intact: nall entries, the caller's
+  // own between calls when it passes a cursor
+  void node_damage(double *damage, double *intact, int kind = -1, DamageCursor *cursor = nullptr);
+  bigint damage_sums_since_last;    // node_damage calls that subtracted only (tests)
 
   // ghost communication of any per-atom array (local + ghost entries)
   void forward_array(double *values, int width);
@@ -198,6 +207,14 @@ class FixPDFamily : public Fix {
   int version;
   int partner_version_;
   bool fibers;
+  // the bonds broken since the partners were last renumbered, for node_damage's cursors
+  struct BrokenBond {
+    int i, j, kind;
+    double weight;
+  };
+  std::vector<BrokenBond> broken_log;
+  int log_generation;    // changes when the log is emptied without a renumbering
+  void partners_renumbered();
 
   double *comm_array;    // what forward/reverse communication moves
   int comm_width;

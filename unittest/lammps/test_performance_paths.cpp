@@ -6,6 +6,7 @@
 #include "squeezed_block.h"
 
 #include "atom.h"
+#include "compute.h"
 #include "fix_pd_family.h"
 #include "force.h"
 #include "lammps.h"
@@ -16,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <string>
 
 using LAMMPS_NS::LAMMPS;
@@ -494,4 +496,59 @@ TEST(Contact, PeriodicContactInAChangingBoxFollowsPeriPmb)
   EXPECT_LT(r.dx, 1e-13);
   EXPECT_GT(r.nghost, 0.0);
   EXPECT_EQ(r.counted, r.nghost) << "a changing box moves the images apart from their nodes";
+}
+
+/* ----------------------------------------------------------------------
+   node damage: a compute called again subtracts the bonds broken since its last sum
+------------------------------------------------------------------------- */
+
+namespace {
+// the per-atom vector of compute id as it stands (not computed again), by atom ID
+std::map<long, double> current_per_atom(LAMMPS *lmp, const std::string &id)
+{
+  auto *c = lmp->modify->compute[lmp->modify->find_compute(id)];
+  std::map<long, double> out;
+  for (int i = 0; i < lmp->atom->nlocal; i++) out[(long) lmp->atom->tag[i]] = c->vector_atom[i];
+  return out;
+}
+
+// the cracked plate grows its crack while pd/damage/atom and pd/cracktip are asked every 10
+// steps; then a new pd/damage/atom sums over all bonds once: the same damage
+void expect_damage_since_last_equals_a_full_sum(const std::string &before)
+{
+  LAMMPS *lmp = pdtest::open_lammps();
+  run(lmp, before + cracked_plate("pair_style pd/bond") +
+               "compute dmg all pd/damage/atom\ncompute dmax all reduce max c_dmg\n"
+               "compute tips all pd/cracktip seed 0.012 0.0065\n"
+               "thermo_style custom step c_bonds[2] c_dmax c_tips[1]\nthermo 10\nrun 400");
+  const double broken = evaluate(lmp, "c_bonds[2]");
+  const auto since_last = current_per_atom(lmp, "dmg");
+  const double sums_since_last = (double) family_of(lmp)->damage_sums_since_last;
+  run(lmp, "compute full all pd/damage/atom\ncompute fmax all reduce max c_full\n"
+           "thermo_style custom step c_bonds[2] c_fmax\nrun 0 post no");
+  const auto full = current_per_atom(lmp, "full");
+  double diff = 0.0, dmax = 0.0;
+  for (const auto &kv : full) {
+    diff = std::max(diff, std::fabs(kv.second - since_last.at(kv.first)));
+    dmax = std::max(dmax, kv.second);
+  }
+  report(format("%.0f bonds broken; %.0f damage sums of the bonds broken since the last; "
+                "largest damage %.3f, max |d - d_full| = %.3g",
+                broken, sums_since_last, dmax, diff));
+  EXPECT_GT(broken, 200.0) << "the crack must grow";
+  EXPECT_GT(sums_since_last, 40.0) << "the computes must subtract between their calls";
+  EXPECT_GT(dmax, 0.3);
+  EXPECT_LT(diff, 1e-12);
+  pdtest::close_lammps(lmp);
+}
+}    // namespace
+
+TEST(Damage, SumOfTheBondsBrokenSinceEqualsAFullSum)
+{
+  expect_damage_since_last_equals_a_full_sum("");
+}
+
+TEST(Damage, SumOfTheBondsBrokenSinceEqualsAFullSumOnTwoThreads)
+{
+  expect_damage_since_last_equals_a_full_sum("package omp 2\nsuffix omp\n");
 }
