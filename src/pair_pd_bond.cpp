@@ -74,7 +74,7 @@ PairPDBond::PairPDBond(LAMMPS *lmp) :
     coef_version(-1), pmb_tracking(false), all_alpha_zero(false), s0_track_next(true),
     uniform_s00(false), s0_from_bonds(false), threshold_is_s00(false), uniform_pmb_alpha(false),
     track_min_stretch(false), uniform_volume(false), uniform_v(1.0), kernel_logged(false),
-    contact_found_now(false), contact_images_follow(false), contact_counted_ghosts_count(0.0)
+    contact_found_now(false), contact_box_fixed(false), contact_counted_ghosts_count(0.0)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pdfrac);
   single_enable = 0;
@@ -623,7 +623,7 @@ void PairPDBond::begin_step(bool contact_scan)
   contact_found_now = contact != CONTACT_NONE && update_contact_pairs(contact_scan);
   // a fix that changes the box changes the minimum image of the reference positions, from
   // which peri/pmb takes the contact distance at every step
-  if (contact != CONTACT_NONE && !contact_images_follow)
+  if (contact != CONTACT_NONE && !contact_box_fixed)
     for (auto &p : contact_pairs) p.d = contact_distance(p.i, p.j);
   // (a threaded variant grows one set per thread before its parallel region)
   grow_partner_rows(1);
@@ -733,7 +733,7 @@ int PairPDBond::count_contact_moved(int kfrom, int kto) const
 // did, to round-off (a contact force, 0 at the contact distance, is continuous there)
 int PairPDBond::count_contact_moved_ghosts() const
 {
-  if (!contact_images_follow) return count_contact_moved(atom->nlocal, atom->nlocal + atom->nghost);
+  if (!contact_box_fixed) return count_contact_moved(atom->nlocal, atom->nlocal + atom->nghost);
   return pdfrac::count_beyond_slack_listed((int) contact_counted_ghosts.size(),
                                            contact_counted_ghosts.data(), atom->x[0],
                                            contact_xref.data(), contact_slack_of.data());
@@ -757,7 +757,7 @@ void PairPDBond::refresh_contact_pairs()
   if (contact_moved.empty()) return;
   // a node and its periodic images on this rank move together, whichever of them was found
   // (round-off can put one just inside its slack): the images are not counted every step
-  if (contact_images_follow) {
+  if (contact_box_fixed) {
     const tagint *tag = atom->tag;
     const size_t found = contact_moved.size();
     for (size_t q = 0; q < found; q++)
@@ -801,9 +801,9 @@ void PairPDBond::find_contact_pairs()
   // the ghosts that are no image of a local node; when a fix changes the box, an image
   // moves differently from its node and is counted too
   const int nlocal = atom->nlocal;
-  contact_images_follow = !PDFRAC_COMPAT::fix_changes_box(modify);
+  contact_box_fixed = !PDFRAC_COMPAT::fix_changes_box(modify);
   contact_counted_ghosts.clear();
-  if (contact_images_follow)
+  if (contact_box_fixed)
     for (int k = nlocal; k < nall; k++) {
       const int owner = atom->map(atom->tag[k]);
       if (owner < 0 || owner >= nlocal) contact_counted_ghosts.push_back(k);
@@ -829,7 +829,7 @@ void PairPDBond::add_contact_pairs()
     const double rsq = dx * dx + dy * dy + dz * dz;
     const double d = contact_distance(i, j);
     // in a box that a fix changes, d follows the box (below): up to the largest contact distance
-    const double dmax = (contact_images_follow ? d : contact_cut) + slack[i] + slack[j];
+    const double dmax = (contact_box_fixed ? d : contact_cut) + slack[i] + slack[j];
     if (rsq < dmax * dmax) contact_pairs.push_back({i, j, d});
   }
 }
@@ -1459,7 +1459,7 @@ void *PairPDBond::extract(const char *str, int &dim)
   // the ghosts whose contact slack is counted every step (tests)
   if (strcmp(str, "contact_counted_ghosts") == 0) {
     contact_counted_ghosts_count =
-        contact_images_follow ? (double) contact_counted_ghosts.size() : (double) atom->nghost;
+        contact_box_fixed ? (double) contact_counted_ghosts.size() : (double) atom->nghost;
     dim = 0;
     return (void *) &contact_counted_ghosts_count;
   }

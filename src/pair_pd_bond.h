@@ -189,10 +189,10 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   std::vector<int> contact_moved;          // nodes out of their slack this step
   std::vector<char> contact_is_moved;
   // the ghosts counted every step: not those that are periodic images of a local node (they
-  // move with it while the box is fixed, and get its slack and reference with it);
-  // contact_images_follow is false while a fix changes the box
+  // move with it while the box is fixed, and get its slack and reference with it)
   std::vector<int> contact_counted_ghosts;
-  bool contact_images_follow;
+  // no fix changes the box: periodic images follow their nodes, contact distances stay
+  bool contact_box_fixed;
   double contact_counted_ghosts_count;    // for extract()
 
   void allocate();

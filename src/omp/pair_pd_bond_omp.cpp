@@ -312,7 +312,7 @@ void PairPDBondOMP::share_bonds(int nlocal, int nthreads)
   // the first thread also zeroes and folds the ghosts' partner rows, and counts those that
   // are no image of a local node in the contact scan
   const double counted_ghosts = contact == CONTACT_NONE ? 0.0
-                                : contact_images_follow ? (double) contact_counted_ghosts.size()
+                                : contact_box_fixed     ? (double) contact_counted_ghosts.size()
                                                         : (double) atom->nghost;
   double first = atom->nghost * kGhostRowCostInBonds + counted_ghosts * kGhostScanCostInBonds;
   double whole = 0.0;
