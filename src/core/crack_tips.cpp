@@ -13,7 +13,7 @@ namespace {
   struct Run {
     int column;
     double vmin, vmax, vc;
-    double ufar, vfar;    // the node of the run furthest along the direction
+    double ufar, vfar;    // the run's front: its furthest node, or the middle of equal ones
     int parent = -1;
     std::vector<int> children;
     double path = 0.0;    // path length from the seed
@@ -24,12 +24,17 @@ namespace {
   {
     return std::sqrt((u1 - u2) * (u1 - u2) + (v1 - v2) * (v1 - v2));
   }
+
+  // distances equal to this fraction of the spacing are ties: mirror images in a symmetric
+  // body differ by round-off only, which would otherwise pick the tip (and its side)
+  constexpr double kTieFraction = 1.0e-7;
 }    // namespace
 
 CrackTipResult find_crack_tips(const std::vector<Point2> &cracked, const CrackTipOptions &opt)
 {
   CrackTipResult res;
   const double h = opt.spacing;
+  const double tie = kTieFraction * h;
   const double seed_u = opt.axis == 0 ? opt.seed_x : opt.seed_y;
   const double seed_v = opt.axis == 0 ? opt.seed_y : opt.seed_x;
 
@@ -38,8 +43,11 @@ CrackTipResult find_crack_tips(const std::vector<Point2> &cracked, const CrackTi
   for (const auto &p : cracked) {
     const double u = opt.sign * ((opt.axis == 0 ? p.x : p.y) - seed_u);
     const double v = (opt.axis == 0 ? p.y : p.x) - seed_v;
-    if (u < -0.5 * h) continue;
-    columns[(int) std::floor(u / h + 0.5)].push_back({v, u});
+    // a node on the border of two columns (a grid whose nodes lie half a spacing from the
+    // seed's) goes to the one ahead, whatever its round-off
+    const int column = (int) std::floor(u / h + 0.5 + kTieFraction);
+    if (column < 0) continue;
+    columns[column].push_back({v, u});
   }
 
   // runs per column
@@ -57,12 +65,16 @@ CrackTipResult find_crack_tips(const std::vector<Point2> &cracked, const CrackTi
         r.vmax = v[k - 1].first;
         r.vc = 0.5 * (r.vmin + r.vmax);
         r.ufar = v[a].second;
-        r.vfar = v[a].first;
+        for (size_t q = a; q < k; q++) r.ufar = std::max(r.ufar, v[q].second);
+        // the nodes as far as the furthest share the front: their middle across
+        double vsum = 0.0;
+        int nfront = 0;
         for (size_t q = a; q < k; q++)
-          if (v[q].second > r.ufar) {
-            r.ufar = v[q].second;
-            r.vfar = v[q].first;
+          if (v[q].second >= r.ufar - tie) {
+            vsum += v[q].first;
+            nfront++;
           }
+        r.vfar = vsum / nfront;
         runs_of[col.first].push_back((int) runs.size());
         runs.push_back(r);
         a = k;
@@ -77,7 +89,7 @@ CrackTipResult find_crack_tips(const std::vector<Point2> &cracked, const CrackTi
     if (col.first > kmax_gap) break;
     for (int r : col.second)
       if (runs[r].vmin - opt.gap <= 0.0 && runs[r].vmax + opt.gap >= 0.0 &&
-          (root < 0 || std::fabs(runs[r].vc) < std::fabs(runs[root].vc)))
+          (root < 0 || std::fabs(runs[r].vc) < std::fabs(runs[root].vc) - tie))
         root = r;
     if (root >= 0) break;
   }
@@ -97,7 +109,7 @@ CrackTipResult find_crack_tips(const std::vector<Point2> &cracked, const CrackTi
         if (p.column >= col.first || col.first - p.column > kmax_gap) continue;
         if (runs[r].vmin - opt.gap > p.vmax || runs[r].vmax + opt.gap < p.vmin) continue;
         const double d = dist(col.first * h, runs[r].vc, p.column * h, p.vc);
-        if (best < 0 || d < best_d) {
+        if (best < 0 || d < best_d - tie) {
           best = t;
           best_d = d;
         }
@@ -122,20 +134,27 @@ CrackTipResult find_crack_tips(const std::vector<Point2> &cracked, const CrackTi
       if (runs[c].alive) n++;
     return n;
   };
-  // prune stubs: a leaf within min_branch of the nearest ancestor that branches
-  for (bool pruned = true; pruned;) {
-    pruned = false;
+  // prune stubs, leaves within min_branch of the nearest ancestor that branches: one at a
+  // time, the shortest first (of two as long, the later across, so that the first across
+  // stays, as it leads of two as far)
+  for (;;) {
+    int stub = -1, fork = -1;
+    double shortest = 0.0;
     for (int r : in_tree) {
       if (!runs[r].alive || !is_leaf(r) || r == root) continue;
       int a = runs[r].parent;
       while (a >= 0 && live_children(a) < 2) a = runs[a].parent;
       if (a < 0) continue;    // no branching above: the main crack
-      if (runs[r].path - runs[a].path < opt.min_branch) {
-        // remove the whole stub up to the branching ancestor
-        for (int s = r; s != a; s = runs[s].parent) runs[s].alive = false;
-        pruned = true;
+      const double length = runs[r].path - runs[a].path;
+      if (length < opt.min_branch && (stub < 0 || length <= shortest + tie)) {
+        shortest = stub < 0 ? length : std::min(shortest, length);
+        stub = r;
+        fork = a;
       }
     }
+    if (stub < 0) break;
+    // remove the whole stub up to the branching ancestor
+    for (int s = stub; s != fork; s = runs[s].parent) runs[s].alive = false;
   }
 
   // tips, length, leading tip
@@ -159,14 +178,12 @@ CrackTipResult find_crack_tips(const std::vector<Point2> &cracked, const CrackTi
   std::sort(res.tips.begin(), res.tips.end(), [&](const CrackTip &a, const CrackTip &b) {
     return opt.axis == 0 ? a.y < b.y : a.x < b.x;
   });
+  // the leading tip: the furthest, the first across of equally far ones (mirror branches)
+  auto along = [&](const CrackTip &t) { return opt.sign * ((opt.axis == 0 ? t.x : t.y) - seed_u); };
   double best_u = -1e300;
-  for (size_t k = 0; k < res.tips.size(); k++) {
-    const double u = opt.sign * ((opt.axis == 0 ? res.tips[k].x : res.tips[k].y) - seed_u);
-    if (u > best_u) {
-      best_u = u;
-      res.leading = (int) k;
-    }
-  }
+  for (const auto &t : res.tips) best_u = std::max(best_u, along(t));
+  for (size_t k = 0; k < res.tips.size() && res.leading < 0; k++)
+    if (along(res.tips[k]) >= best_u - tie) res.leading = (int) k;
 
   // branching point: the first run (in path order from the root) with two live branches.
   // Close to the fork the two branches are one run (they overlap within the gap), so the
@@ -185,7 +202,7 @@ CrackTipResult find_crack_tips(const std::vector<Point2> &cracked, const CrackTi
         int next = -1;
         for (int k : runs[r].children)    // follow the child furthest from the centre line
           if (runs[k].alive && (next < 0 || std::fabs(runs[k].vc - runs[bp].vc) >
-                                                std::fabs(runs[next].vc - runs[bp].vc)))
+                                                std::fabs(runs[next].vc - runs[bp].vc) + tie))
             next = k;
         r = next;
       }

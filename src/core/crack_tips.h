@@ -3,7 +3,8 @@
    direction; in each column they form runs (gaps wider than `gap` split them); runs of
    neighbouring columns that overlap connect into a tree rooted at the seed (the pre-crack
    tip). Its leaves are the tips, after stubs shorter than `min_branch` are pruned; the
-   first node with two long branches is the branching point. */
+   first node with two long branches is the branching point. Distances equal to 1e-7
+   spacings are ties, broken alike whatever the round-off (mirror-image nodes). */
 #ifndef PDFRAC_CORE_CRACK_TIPS_H
 #define PDFRAC_CORE_CRACK_TIPS_H
 

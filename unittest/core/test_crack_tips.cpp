@@ -123,3 +123,98 @@ TEST(CrackTips, NoCrackedNodeNearTheSeedMeansNoCrack)
   EXPECT_TRUE(r.tips.empty());
   EXPECT_EQ(r.length, 0.0);
 }
+
+namespace {
+// every coordinate moved by a few units of round-off, as on another number of ranks
+std::vector<Point2> with_round_off(std::vector<Point2> p, unsigned seed)
+{
+  std::mt19937 gen(seed);
+  std::uniform_int_distribution<int> ulps(-4, 4);
+  for (auto &a : p) {
+    a.x *= 1.0 + 2.2e-16 * ulps(gen);
+    a.y *= 1.0 + 2.2e-16 * ulps(gen);
+  }
+  return p;
+}
+}    // namespace
+
+TEST(CrackTips, RoundOffDoesNotPickTheSideOfAMirrorSymmetricCrack)
+{
+  // the band's nodes are mirror images across y = 0: which of two mirror nodes is further
+  // along is round-off, so the tip lies between them; the leading one of two mirror branches
+  // is the first across
+  std::vector<Point2> straight, branched;
+  band(straight, 0.0, 0.0, 0.03, 0.0);
+  band(branched, 0.0, 0.0, 0.02, 0.0);
+  const double th = 20.0 * kPi / 180.0, L = 0.02;
+  band(branched, 0.02, 0.0, 0.02 + L * std::cos(th), L * std::sin(th));
+  band(branched, 0.02, 0.0, 0.02 + L * std::cos(th), -L * std::sin(th));
+  // the lower branch's band is the upper's mirror image only up to the grid: mirror it
+  std::vector<Point2> mirrored;
+  for (const auto &a : branched)
+    if (a.y > 0.0) {
+      mirrored.push_back(a);
+      mirrored.push_back({a.x, -a.y});
+    }
+  const auto o = options();
+  for (const auto *nodes : {&straight, &mirrored}) {
+    const auto exact = find_crack_tips(*nodes, o);
+    ASSERT_FALSE(exact.tips.empty());
+    EXPECT_EQ(exact.leading, 0);
+    if (nodes == &straight) EXPECT_NEAR(exact.tips[0].y, 0.0, 1e-15);
+    for (unsigned seed = 1; seed <= 20; seed++) {
+      const auto r = find_crack_tips(with_round_off(*nodes, seed), o);
+      ASSERT_EQ(r.tips.size(), exact.tips.size()) << "seed " << seed;
+      EXPECT_EQ(r.leading, exact.leading) << "seed " << seed;
+      for (size_t k = 0; k < r.tips.size(); k++) {
+        EXPECT_NEAR(r.tips[k].x, exact.tips[k].x, 1e-12 * kH) << "seed " << seed;
+        EXPECT_NEAR(r.tips[k].y, exact.tips[k].y, 1e-12 * kH) << "seed " << seed;
+      }
+      EXPECT_NEAR(r.length, exact.length, 1e-12 * kH);
+      EXPECT_EQ(r.branched, exact.branched);
+      EXPECT_NEAR(r.branch_x, exact.branch_x, 1e-9 * kH);
+      EXPECT_NEAR(r.branch_y, exact.branch_y, 1e-9 * kH);
+    }
+  }
+}
+
+TEST(CrackTips, OfTwoMirrorStubsTheOneOnTheLeadingSideStays)
+{
+  // a fork whose two mirror branches are first shorter than min_branch (one is pruned) and
+  // then longer (both are tips): the tip that stays while they are short is on the side of
+  // the leading tip once they are long, so that the leading tip does not jump across
+  const auto o = options();
+  for (const double length : {0.003, 0.012}) {
+    std::vector<Point2> upper;
+    band(upper, 0.0, 0.0, 0.02, 0.0);
+    const double th = 45.0 * kPi / 180.0;
+    band(upper, 0.02, 0.0, 0.02 + length * std::cos(th), length * std::sin(th));
+    std::vector<Point2> nodes;
+    for (const auto &a : upper)
+      if (a.y > 0.0) {
+        nodes.push_back(a);
+        nodes.push_back({a.x, -a.y});
+      }
+    for (unsigned seed = 0; seed <= 10; seed++) {
+      const auto r = find_crack_tips(seed ? with_round_off(nodes, seed) : nodes, o);
+      ASSERT_EQ(r.tips.size(), length < o.min_branch ? 1u : 2u) << "seed " << seed;
+      ASSERT_EQ(r.leading, 0);
+      EXPECT_LT(r.tips[0].y, -0.5 * kH) << "branches " << length << " m, seed " << seed;
+      EXPECT_NEAR(r.tips[0].x, 0.02 + length * std::cos(th), 1.5 * kH);
+    }
+  }
+}
+
+TEST(CrackTips, OfTwoShortBranchesTheLongerStays)
+{
+  // a crack turning by 45 degrees 1 mm before its straight end: both ends are shorter than
+  // min_branch past the fork; the turned one, 3 mm long, is the crack, the 1 mm end the stub
+  std::vector<Point2> p;
+  band(p, 0.0, 0.0, 0.03, 0.0);
+  const double th = 45.0 * kPi / 180.0;
+  band(p, 0.029, 0.0, 0.029 + 0.003 * std::cos(th), 0.003 * std::sin(th));
+  const auto r = find_crack_tips(p, options());
+  ASSERT_EQ(r.tips.size(), 1u);
+  EXPECT_NEAR(r.tips[0].x, 0.029 + 0.003 * std::cos(th), 1.5 * kH);
+  EXPECT_NEAR(r.tips[0].y, 0.003 * std::sin(th), 1.5 * kH);
+}
