@@ -53,3 +53,10 @@ add_test(NAME tools.lamina_scale_table COMMAND ${PYTHON_PROGRAM}
   ${PDFRAC_DIR}/tools/lamina_scale_table.py --m 3,4,5,6,7,8 --phi 0,90)
 set_tests_properties(tools.lamina_scale_table PROPERTIES TIMEOUT 300
   ENVIRONMENT "${PDFRAC_TEST_ENV};LMP=$<TARGET_FILE:lmp>")
+
+# the lmp executable keeps an ERROR in redirected output and in log.lammps, for an error of
+# one rank (an abort) and of all ranks, on 1 and 2 ranks (src/main/lmp_main.cpp)
+add_test(NAME lmp.errors_reach_output COMMAND ${BASH_PROGRAM}
+  ${CMAKE_CURRENT_SOURCE_DIR}/lmp/test_errors_reach_output.sh)
+set_tests_properties(lmp.errors_reach_output PROPERTIES TIMEOUT 120
+  ENVIRONMENT "${PDFRAC_TEST_ENV};LMP=$<TARGET_FILE:lmp>;MPIRUN=${MPIEXEC_PROGRAM}")
