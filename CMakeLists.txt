@@ -51,8 +51,11 @@ set(DOWNLOAD_POTENTIALS OFF CACHE BOOL "" FORCE)
 set(LAMMPS_MACHINE "" CACHE STRING "" FORCE)
 
 add_subdirectory(${LAMMPS_SOURCE_DIR}/cmake lammps)
-# lmp with a main that flushes the screen and the log before an abort (src/main/lmp_main.cpp)
-set_property(TARGET lmp PROPERTY SOURCES ${PDFRAC_DIR}/src/main/lmp_main.cpp)
+# lmp with a main that flushes the screen and the log before an abort (src/main/lmp_main.cpp);
+# LAMMPS's own where a package needs its main (Kokkos, Python and MDI set-up and clean-up)
+if(TARGET lmp AND NOT PKG_KOKKOS AND NOT PKG_PYTHON AND NOT PKG_MDI)
+  set_property(TARGET lmp PROPERTY SOURCES ${PDFRAC_DIR}/src/main/lmp_main.cpp)
+endif()
 
 # the package's LAMMPS styles and its LAMMPS-free physics core
 file(GLOB PDFRAC_STYLE_SOURCES CONFIGURE_DEPENDS ${PDFRAC_DIR}/src/*.cpp)
