@@ -841,14 +841,16 @@ void FixPDFamily::apply_precracks_and_nofail()
   const int nlocal = atom->nlocal;
   int *mask = atom->mask;
   double **x0 = atom->x0;
-  bigint cut = 0;
+  bigint cut = 0, unmarked = 0;
   std::vector<int> gone;
   for (int i = 0; i < nlocal; i++) {
     gone.clear();
     for (int b = 0; b < nbond[i]; b++) {
       const int j = (int) partner[i][b];
       const int jmask = mask[j];
-      set_nofail(i, b, ((mask[i] | jmask) & nofail_bits) != 0);
+      const bool protect = ((mask[i] | jmask) & nofail_bits) != 0;
+      if (nofail(i, b) && !protect) unmarked++;
+      set_nofail(i, b, protect);
       if (cracks.empty()) continue;
       double xi[3] = {x0[j][0] - x0[i][0], x0[j][1] - x0[i][1], x0[j][2] - x0[i][2]};
       PDFRAC_COMPAT::minimum_image(domain, xi[0], xi[1], xi[2]);
@@ -863,6 +865,14 @@ void FixPDFamily::apply_precracks_and_nofail()
     cut += gone.size();
   }
   if (cut) partners_renumbered();
+  // marks from a restart file, or of a fix pd/nofail since removed: said, as they may break now
+  bigint unmarked_all = 0;
+  MPI_Allreduce(&unmarked, &unmarked_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (comm->me == 0 && unmarked_all)
+    error->warning(FLERR,
+                   "PD_FAMILY: {} bonds lose their no-fail mark: no fix pd/nofail covers them now "
+                   "(after read_restart, define fix pd/nofail again)",
+                   unmarked_all);
   if (!cracks.empty()) {
     bigint cut_all = 0;
     MPI_Allreduce(&cut, &cut_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);

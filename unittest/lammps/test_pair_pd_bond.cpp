@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -584,6 +585,44 @@ TEST(Restart, RoundTripKeepsBrokenBondsAndTrajectory)
   pdtest::close_lammps(straight);
   pdtest::close_lammps(second);
   std::remove(file.c_str());
+}
+
+// the no-fail marks are not in the restart file (fix pd/nofail is defined again after
+// read_restart); a run without that fix drops them, and says so
+TEST(Restart, NoFailMarksDroppedAfterARestartAreReported)
+{
+  const std::string file = "pdfrac_test_restart_nofail.bin";
+  LAMMPS *first = pdtest::open_lammps();
+  run(first, std::string(kCrackedPlate) + kLoads + "run 10\nwrite_restart " + file + "\n");
+  pdtest::close_lammps(first);
+  const char *kLoadsWithoutNofail = R"(
+fix pull_top top addforce 0.0 4.0e10 0.0
+fix pull_bottom bottom addforce 0.0 -4.0e10 0.0
+fix nve all nve
+)";
+  auto log_of_rerun = [&](const std::string &loads) {
+    const std::string logfile = "pdfrac_test_restart_nofail.log";
+    LAMMPS *again = pdtest::open_lammps_logged(logfile);
+    run(again, "read_restart " + file + "\ntimestep 5.0e-8\n" + loads + "run 0\n");
+    pdtest::close_lammps(again);
+    std::ifstream in(logfile);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::remove(logfile.c_str());
+    return text;
+  };
+  const std::string without = log_of_rerun(kLoadsWithoutNofail);
+  const std::string with = log_of_rerun(kLoads);
+  std::remove(file.c_str());
+  const auto at = without.find("bonds lose their no-fail mark");
+  ASSERT_NE(at, std::string::npos) << without;
+  // the edge bands of the plate: 3 node rows at the top and bottom, 60 nodes wide
+  size_t begin = at - 1;    // the count before " bonds"
+  while (begin > 0 && std::isdigit((unsigned char) without[begin - 1])) begin--;
+  const double count = std::stod(without.substr(begin, at - 1 - begin));
+  pdtest::report(
+      format("without fix pd/nofail after read_restart: %.0f bonds lose their mark", count));
+  EXPECT_GT(count, 6.0 * 60.0);
+  EXPECT_EQ(with.find("no-fail mark"), std::string::npos) << with;
 }
 
 /* ----------------------------------------------------------------------
