@@ -327,43 +327,113 @@ void FixPDFamily::to_tags()
   local_mode = false;
 }
 
+// with the partners as IDs, index_tags[i] is the ID node i had when they became IDs
+void FixPDFamily::keep_own_tag(int i, tagint t)
+{
+  if ((int) index_tags.size() <= i) index_tags.resize(i + 1, 0);
+  index_tags[i] = t;
+}
+
 void FixPDFamily::keep_index_tags()
 {
   const int nall = atom->nlocal + atom->nghost;
   index_tags.assign(atom->tag, atom->tag + nall);
 }
 
-// the image of each partner closest to its node; an intact bond whose partner is not on
-// this rank is an error
+// the image of each partner closest to its node. A partner that no rank holds was deleted:
+// its bonds are removed and counted as broken, and said; one that is not on this rank is an
+// error
 void FixPDFamily::to_local()
 {
+  check_ids_unchanged();
   const int nlocal = atom->nlocal;
   // only periodic images give one atom ID several local indices
   const bool periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
-  bigint lost = 0;
+  std::vector<std::pair<int, int>> lost;
+  std::vector<tagint> lost_tags;
   for (int i = 0; i < nlocal; i++)
     for (int b = 0; b < nbond[i]; b++) {
       int j = atom->map(partner[i][b]);
       if (j >= 0 && periodic) j = domain->closest_image(i, j);
       if (j < 0) {
-        lost++;
-        j = i;    // harmless until the error below
+        lost.push_back({i, b});
+        lost_tags.push_back(partner[i][b]);
+        j = i;    // harmless until the bond is removed or the error below
       }
       partner[i][b] = j;
     }
   local_mode = true;
   partners_renumbered();
   keep_index_tags();
-  bigint lost_all = 0;
-  MPI_Allreduce(&lost, &lost_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
-  if (lost_all)
+  bigint lost_all = 0, mine = (bigint) lost.size();
+  MPI_Allreduce(&mine, &lost_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (lost_all == 0) return;
+  const bigint deleted = remove_bonds_to_deleted(lost, lost_tags);
+  if (comm->me == 0 && deleted)
+    error->warning(FLERR,
+                   "Fix PD_FAMILY: {} bonds to deleted atoms removed; their nodes count them as "
+                   "broken",
+                   deleted);
+  if (lost_all > deleted)
     error->all(FLERR,
                "Fix PD_FAMILY: {} intact bonds lost their partner node (it moved beyond the "
                "ghost cutoff {:.6g}): increase the neighbor skin or comm_modify cutoff, or, if "
                "the run went unstable, lower the timestep (now {:.3g} of the stable bound "
                "{:.6g})",
-               lost_all, neighbor->cutneighmax, dt_stable > 0.0 ? update->dt / dt_stable : 0.0,
-               dt_stable);
+               lost_all - deleted, neighbor->cutneighmax,
+               dt_stable > 0.0 ? update->dt / dt_stable : 0.0, dt_stable);
+}
+
+// partners are kept by atom ID: new IDs (delete_atoms with compress yes, reset_atom_ids)
+// would bond nodes to strangers
+void FixPDFamily::check_ids_unchanged()
+{
+  if (local_mode) return;
+  bigint changed = 0, changed_all = 0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (nbond[i] && i < (int) index_tags.size() && index_tags[i] != atom->tag[i]) changed++;
+  MPI_Allreduce(&changed, &changed_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (changed_all)
+    error->all(FLERR,
+               "Fix PD_FAMILY: {} nodes have other atom IDs than when their bonds were stored "
+               "(delete_atoms with compress yes, which is its default, or reset_atom_ids): "
+               "bonds are kept by atom ID, so use delete_atoms ... compress no and keep the IDs",
+               changed_all);
+}
+
+// the lost partners that no rank holds (deleted) and the number of bonds to them, which are
+// removed; the others stay lost
+bigint FixPDFamily::remove_bonds_to_deleted(const std::vector<std::pair<int, int>> &lost,
+                                            const std::vector<tagint> &lost_tags)
+{
+  // every rank says which of all the lost IDs it holds
+  std::vector<double> mine;
+  for (const tagint t : lost_tags) mine.push_back(ubuf(t).d);
+  const std::vector<double> all = PDFRAC_NS::gather_on_all(world, mine);
+  std::vector<int> held(all.size(), 0), held_all(all.size(), 0);
+  for (size_t k = 0; k < all.size(); k++) {
+    const int j = atom->map((tagint) ubuf(all[k]).i);
+    held[k] = j >= 0 && j < atom->nlocal;
+  }
+  MPI_Allreduce(held.data(), held_all.data(), (int) all.size(), MPI_INT, MPI_MAX, world);
+  std::unordered_map<tagint, bool> exists;
+  for (size_t k = 0; k < all.size(); k++)
+    exists[(tagint) ubuf(all[k]).i] = exists[(tagint) ubuf(all[k]).i] || held_all[k];
+  // remove per row, the highest bond first so that the others keep their places
+  bigint removed = 0;
+  std::vector<int> gone;
+  for (size_t k = 0; k < lost.size();) {
+    const int i = lost[k].first;
+    gone.clear();
+    for (; k < lost.size() && lost[k].first == i; k++)
+      if (!exists[lost_tags[k]]) gone.push_back(lost[k].second);
+    if (!gone.empty()) remove_bonds(i, gone.data(), (int) gone.size());
+    removed += (bigint) gone.size();
+  }
+  if (removed) partners_renumbered();
+  bigint removed_all = 0;
+  MPI_Allreduce(&removed, &removed_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  return removed_all;
 }
 
 /* ----------------------------------------------------------------------
@@ -995,6 +1065,7 @@ void FixPDFamily::copy_arrays(int i, int j, int)
 {
   // atoms move in memory (sorting, deletion, migration): IDs from now on
   if (local_mode) to_tags();
+  if (i < (int) index_tags.size()) keep_own_tag(j, index_tags[i]);
   nbond[j] = nbond[i];
   nbroken[j] = nbroken[i];
   vfamily0[j] = vfamily0[i];
@@ -1033,6 +1104,8 @@ int FixPDFamily::unpack_exchange(int i, double *buf)
   vfamily0[i] = buf[m++];
   if (fibers) vfiber0[i] = buf[m++];
   if (nbond[i]) ensure_rows(i + 1);
+  // exchange and restart keep the atom IDs
+  keep_own_tag(i, atom->tag[i]);
   for (int b = 0; b < nbond[i]; b++) {
     partner[i][b] = (tagint) ubuf(buf[m++]).i;
     if (use_table)

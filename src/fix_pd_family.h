@@ -228,6 +228,12 @@ class FixPDFamily : public Fix {
 
   void to_local();
   void to_tags();
+  // with the partners as IDs, index_tags keeps each node's own ID of then (moved with the
+  // node): a command that gives atoms new IDs between runs is found by it
+  void keep_own_tag(int i, tagint t);
+  void check_ids_unchanged();
+  bigint remove_bonds_to_deleted(const std::vector<std::pair<int, int>> &lost,
+                                 const std::vector<tagint> &lost_tags);
   void keep_index_tags();
   bool indices_still_valid() const;
   int pack_exchange_ids(int i, double *buf) const;

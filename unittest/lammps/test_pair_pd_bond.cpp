@@ -625,6 +625,48 @@ fix nve all nve
   EXPECT_EQ(with.find("no-fail mark"), std::string::npos) << with;
 }
 
+// atoms deleted between runs (delete_atoms ... compress no) take their bonds along: the bonds
+// of the others to them are removed, counted as broken and said; nothing else changes (the
+// plate at rest stays at rest), and the run goes on
+TEST(FixFamily, DeletedAtomsTakeTheirBondsAlong)
+{
+  const std::string logfile = "pdfrac_test_deleted.log";
+  LAMMPS *lmp = pdtest::open_lammps_logged(logfile);
+  run(lmp, std::string(kCrackedPlate) + "fix nve all nve\ncompute bonds all pd/bonds\n" +
+               "thermo_style custom step pe ke c_bonds[1] c_bonds[2]\nrun 10\n");
+  const double total_before = pdtest::compute_vector(lmp, "bonds", 1);
+  const double broken_before = pdtest::compute_vector(lmp, "bonds", 2);
+  run(lmp, "region hole block 38 42 13 17 INF INF\ndelete_atoms region hole compress no\n"
+           "run 10\n");
+  const double total_after = pdtest::compute_vector(lmp, "bonds", 1);
+  const double broken_after = pdtest::compute_vector(lmp, "bonds", 2);
+  const double pe_at_rest = evaluate(lmp, "pe");
+  run(lmp, "fix pull_top top addforce 0.0 4.0e10 0.0\n"
+           "fix pull_bottom bottom addforce 0.0 -4.0e10 0.0\nrun 100\n");
+  const double pe_loaded = evaluate(lmp, "pe");
+  pdtest::close_lammps(lmp);
+  std::ifstream in(logfile);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::remove(logfile.c_str());
+  const auto at = text.find(" bonds to deleted atoms removed");
+  ASSERT_NE(at, std::string::npos) << text;
+  size_t begin = at;
+  while (begin > 0 && std::isdigit((unsigned char) text[begin - 1])) begin--;
+  const double said = std::stod(text.substr(begin, at - begin));
+  pdtest::report(format("16 atoms deleted: %.0f of their bonds left with them, %.0f bonds of "
+                        "the others to them removed; pe at rest %.3g J, after 100 loaded "
+                        "steps %.4g J",
+                        total_before - total_after, said, pe_at_rest, pe_loaded));
+  // a 4 x 4 hole in a family of radius 3.5 spacings: every deleted node has bonds
+  EXPECT_GT(total_before - total_after, 16.0);
+  EXPECT_GT(said, 16.0);
+  EXPECT_EQ(broken_after - broken_before, said);
+  // a bond to a stranger at rest would be stretched by spacings
+  EXPECT_LT(std::fabs(pe_at_rest), 1e-12);
+  EXPECT_TRUE(std::isfinite(pe_loaded));
+  EXPECT_GT(pe_loaded, 0.0);
+}
+
 /* ----------------------------------------------------------------------
    the stable time step is reported: the log names it at every setup, with a WARNING
    when the time step exceeds it (1.5x here) and none below it (0.9x)
