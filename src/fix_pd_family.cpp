@@ -419,7 +419,7 @@ bigint FixPDFamily::remove_bonds_to_deleted(const std::vector<std::pair<int, int
   std::unordered_map<tagint, bool> exists;
   for (size_t k = 0; k < all.size(); k++)
     exists[(tagint) ubuf(all[k]).i] = exists[(tagint) ubuf(all[k]).i] || held_all[k];
-  // remove per row, the highest bond first so that the others keep their places
+  // per row, in the order the rows were scanned (remove_bonds takes ascending indices)
   bigint removed = 0;
   std::vector<int> gone;
   for (size_t k = 0; k < lost.size();) {
