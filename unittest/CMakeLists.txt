@@ -36,7 +36,9 @@ foreach(src ${MPI_TESTS})
     ${LAMMPS_STYLE_HEADERS_DIR})
   target_compile_definitions(${name} PRIVATE LAMMPS_VERSION_NUMBER=${LAMMPS_VERSION_NUMBER})
   target_link_libraries(${name} PRIVATE lammps GTest::gtest MPI::MPI_CXX)
-  add_test(NAME mpi.${name} COMMAND ${MPIEXEC_PROGRAM} -np 2 --oversubscribe $<TARGET_FILE:${name}>)
+  # an ERROR on one rank ends the job at once (the other would wait for it until the timeout)
+  add_test(NAME mpi.${name} COMMAND ${MPIEXEC_PROGRAM} -np 2 --oversubscribe $<TARGET_FILE:${name}>
+    --gtest_catch_exceptions=0)
   set_tests_properties(mpi.${name} PROPERTIES ENVIRONMENT "${PDFRAC_TEST_ENV}" TIMEOUT 600)
 endforeach()
 
