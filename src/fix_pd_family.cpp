@@ -940,8 +940,8 @@ void FixPDFamily::apply_precracks_and_nofail()
   MPI_Allreduce(&unmarked, &unmarked_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
   if (comm->me == 0 && unmarked_all)
     error->warning(FLERR,
-                   "PD_FAMILY: {} bonds lose their no-fail mark: no fix pd/nofail covers them now "
-                   "(after read_restart, define fix pd/nofail again)",
+                   "Fix PD_FAMILY: {} bonds lose their no-fail mark: no fix pd/nofail covers them "
+                   "now (after read_restart, define fix pd/nofail again)",
                    unmarked_all);
   if (!cracks.empty()) {
     bigint cut_all = 0;
