@@ -28,7 +28,18 @@ endif()
 # LAMMPS_VERSION_NUMBER (yyyymmdd) from the tree's version.h, for src/pdfrac_compat.h
 include(cmake/LammpsVersion.cmake)
 pdfrac_lammps_version("${LAMMPS_SOURCE_DIR}/src/version.h" LAMMPS_VERSION_NUMBER)
-message(STATUS "PDFRAC: LAMMPS tree ${LAMMPS_SOURCE_DIR}, version number ${LAMMPS_VERSION_NUMBER}")
+# peri/pmb's per-bond breaking rule (LAMMPS 4 Jul 2026 on) comes with atom->smin
+file(STRINGS "${LAMMPS_SOURCE_DIR}/src/atom.h" _pdfrac_smin REGEX "\\*smin[;, ]")
+if(_pdfrac_smin)
+  set(PDFRAC_PMB_PER_BOND_S0 1)
+else()
+  set(PDFRAC_PMB_PER_BOND_S0 0)
+endif()
+# what every target compiled against this tree is told about it
+set(PDFRAC_DEFINITIONS LAMMPS_VERSION_NUMBER=${LAMMPS_VERSION_NUMBER}
+  PDFRAC_PMB_PER_BOND_S0=${PDFRAC_PMB_PER_BOND_S0})
+message(STATUS "PDFRAC: LAMMPS tree ${LAMMPS_SOURCE_DIR}, version number ${LAMMPS_VERSION_NUMBER}, "
+  "peri/pmb per-bond critical stretch ${PDFRAC_PMB_PER_BOND_S0}")
 
 # only what the package and its comparisons need
 set(BUILD_MPI ON CACHE BOOL "" FORCE)
@@ -72,7 +83,7 @@ else()
   target_compile_options(lammps PRIVATE ${PDFRAC_CXX_FLAGS})
 endif()
 target_include_directories(lammps PRIVATE ${PDFRAC_DIR}/src)
-target_compile_definitions(lammps PRIVATE LAMMPS_VERSION_NUMBER=${LAMMPS_VERSION_NUMBER})
+target_compile_definitions(lammps PRIVATE ${PDFRAC_DEFINITIONS})
 
 get_directory_property(LAMMPS_STYLE_HEADERS_DIR DIRECTORY ${LAMMPS_SOURCE_DIR}/cmake
   DEFINITION LAMMPS_STYLE_HEADERS_DIR)

@@ -73,8 +73,9 @@ PairPDBond::PairPDBond(LAMMPS *lmp) :
     node_damage(nullptr), intact_now(nullptr), nmax(0), nmax_stiffness(0), nmax_damage(0),
     coef_version(-1), pmb_tracking(false), all_alpha_zero(false), s0_track_next(true),
     uniform_s00(false), s0_from_bonds(false), threshold_is_s00(false), uniform_pmb_alpha(false),
-    track_min_stretch(false), uniform_volume(false), uniform_v(1.0), kernel_logged(false),
-    contact_found_now(false), contact_box_fixed(false), contact_counted_ghosts_count(0.0)
+    pmb_per_bond(false), pmb_s00_min(0.0), pmb_alpha_max(0.0), track_min_stretch(false),
+    uniform_volume(false), uniform_v(1.0), kernel_logged(false), contact_found_now(false),
+    contact_box_fixed(false), contact_counted_ghosts_count(0.0)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pdfrac);
   single_enable = 0;
@@ -604,8 +605,9 @@ void PairPDBond::begin_step(bool contact_scan)
   if (coef_version != family->geometry_version()) update_bond_coefficients();
   const int nall = atom->nlocal + atom->nghost;
   pmb_tracking = compat_pmb && (!all_alpha_zero || s0_track_next || family->fresh);
-  track_min_stretch = pmb_tracking && uniform_pmb_alpha;
-  threshold_is_s00 = uniform_s00 && all_alpha_zero && s0_from_bonds;
+  track_min_stretch = pmb_tracking && (uniform_pmb_alpha || pmb_per_bond);
+  // (the per-bond rule takes s00 from the first step on: peri/pmb's smin starts at -DBL_MAX)
+  threshold_is_s00 = uniform_s00 && all_alpha_zero && (s0_from_bonds || PDFRAC_PMB_PER_BOND_S0);
   if (pmb_tracking) {
     if (atom->nmax > nmax) {
       memory->destroy(s0_new);
@@ -649,7 +651,13 @@ void PairPDBond::end_step(const LoopOutput &total)
     double *s0 = atom->s0;
     // the compute right after the families were built is peri/pmb's setup, when its
     // bonds do not exist yet: s0 stays unset (DBL_MAX), nothing breaks at step 1
-    if (!family->fresh && track_min_stretch) {
+    if (!family->fresh && pmb_per_bond) {
+      // s0_new holds the largest -s of each node's intact bonds
+      double *smin = PDFRAC_COMPAT::pmb_node_min_stretch(atom);
+      for (int i = 0; i < atom->nlocal; i++)
+        smin[i] = s0_new[i] == -DBL_MAX ? -DBL_MAX : -s0_new[i];
+      s0_from_bonds = true;
+    } else if (!family->fresh && track_min_stretch) {
       const double s00_all = s00[1][1], alpha_all = alpha[1][1];
       for (int i = 0; i < atom->nlocal; i++)
         s0[i] = (s0_new[i] == -DBL_MAX)
@@ -948,6 +956,16 @@ void PairPDBond::setup()
     }
   // fiber bonds have their own s0 and no alpha
   uniform_pmb_alpha = uniform_s00 && uniform_alpha && alpha[1][1] > 0.0 && !any_lamina;
+  // the rules of the LAMMPS versions agree except with type-dependent coefficients
+  pmb_per_bond = PDFRAC_PMB_PER_BOND_S0 && compat_pmb && !uniform_pmb_alpha &&
+                 !(uniform_s00 && all_alpha_zero);
+  pmb_s00_min = DBL_MAX;
+  pmb_alpha_max = 0.0;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = 1; j <= atom->ntypes; j++) {
+      pmb_s00_min = MIN(pmb_s00_min, s00[i][j]);
+      pmb_alpha_max = MAX(pmb_alpha_max, alpha[i][j]);
+    }
   // the node s0 of a restart or of the previous run are used until a step recomputes them
   s0_track_next = true;
   s0_from_bonds = false;
@@ -1269,8 +1287,15 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
   // min(s0_i, smallest s0 of any node), below which none of them can break; the few above
   // are tested against min(s0_i, s0_j) (and for no-fail) here
   const bool exact_s0_later = kPmbOrder && may_break_pmb && !s00_threshold;
-  double s0_floor = DBL_MAX;
-  if (exact_s0_later) {
+  // the per-bond rule (LAMMPS 4 Jul 2026 on, type-dependent s00 or alpha): the bonds of i
+  // break only above s00_min - alpha_max max(0, smin_i, largest smin of any node)
+  const bool per_bond = exact_s0_later && pmb_per_bond;
+  const double *__restrict const sminnode =
+      per_bond ? PDFRAC_COMPAT::pmb_node_min_stretch(atom) : nullptr;
+  double s0_floor = DBL_MAX, smin_ceiling = 0.0;
+  if (per_bond) {
+    for (int j = 0; j < nall; j++) smin_ceiling = MAX(smin_ceiling, sminnode[j]);
+  } else if (exact_s0_later) {
     // four running minima: one would wait for each comparison before the next
     double m[4] = {DBL_MAX, DBL_MAX, DBL_MAX, DBL_MAX};
     int j = 0;
@@ -1309,8 +1334,10 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
     gin.xi = xi;
     gin.yi = yi;
     gin.zi = zi;
+    const double smin_i = per_bond ? sminnode[i] : 0.0;
     const double s0row = !may_break_pmb  ? pdfrac::BondChunk::kNever
                          : s00_threshold ? s0_uniform
+                         : per_bond      ? pmb_s00_min - pmb_alpha_max * MAX(smin_i, smin_ceiling)
                                          : MIN(s0i, s0_floor);
     gin.i = i;
     gin.itype = itype;
@@ -1343,7 +1370,10 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
           const PairPDBond::BondCoef &e = geometry.get(grow, b, itype, j);
           const bool over =
               kPmbOrder ? s > s0row && !e.nofail &&
-                              (!exact_s0_later || PmbCriticalStretch::breaks(s, s0i, s0node[j]))
+                              (!exact_s0_later ||
+                               (per_bond ? PmbCriticalStretch::breaks_per_bond(s, e.s0, e.alpha,
+                                                                               smin_i, sminnode[j])
+                                         : PmbCriticalStretch::breaks(s, s0i, s0node[j])))
                         : CriticalStretch::breaks(s, ch.s0[q]);
           nbreak += over ? 1 : 0;
           if (over) gone_bonds[ngone++] = b;

@@ -176,6 +176,12 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   // alpha > 0, one s00 and alpha for all type pairs: the loop tracks each node's smallest
   // stretch (PmbUniformCriticalStretch); track_min_stretch: it does this step
   bool uniform_pmb_alpha, track_min_stretch;
+  // peri/pmb of LAMMPS 4 Jul 2026 on with type-dependent s00 or alpha: each bond's threshold
+  // is s00_ij - alpha_ij max(smin_i, smin_j) (PDFRAC_PMB_PER_BOND_S0); the loop tracks the
+  // smallest stretch of each node into atom->smin. The loop's filter uses the smallest s00
+  // and the largest alpha of all type pairs
+  bool pmb_per_bond;
+  double pmb_s00_min, pmb_alpha_max;
   // all nodes have the same volume: it goes into the coefficients (uniform_v)
   bool uniform_volume;
   double uniform_v;

@@ -6,9 +6,12 @@
 namespace PDFRAC_NS {
 
 class PDBondModel {
- public:
-  virtual ~PDBondModel() = default;
+ protected:
+  // not deleted through this interface: a non-virtual destructor carries no exception
+  // specification to clash with that of LAMMPS's Pointers (noexcept(false) since 2023)
+  ~PDBondModel() = default;
 
+ public:
   // largest reference bond length of any family (for the box-size check)
   virtual double max_bond_length() const = 0;
 

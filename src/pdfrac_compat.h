@@ -3,6 +3,7 @@
 #ifndef PDFRAC_COMPAT_H
 #define PDFRAC_COMPAT_H
 
+#include "atom.h"
 #include "comm.h"
 #include "compute.h"
 #include "fix.h"
@@ -25,11 +26,35 @@
 #error "LAMMPS_VERSION_NUMBER must be defined by the build (see CMakeLists.txt)"
 #endif
 
-#if LAMMPS_VERSION_NUMBER < 20220324
 #include "neigh_request.h"
+
+// peri/pmb's breaking rule. Up to LAMMPS 4 Feb 2025 a bond breaks when s > min(s0_i, s0_j),
+// each node's s0 = max over its bonds of s00 - alpha s from the previous step; from LAMMPS
+// 4 Jul 2026 (PERI fix of per-type-pair critical stretch) when s > s00_ij - alpha_ij
+// max(smin_i, smin_j), with the node's smallest stretch smin stored in atom->smin. The two
+// agree bit for bit when s00 and alpha are the same for all type pairs and alpha > 0. The
+// build sets PDFRAC_PMB_PER_BOND_S0 from the tree (atom.h declares smin); the version
+// decides for a build that does not.
+#ifndef PDFRAC_PMB_PER_BOND_S0
+#if LAMMPS_VERSION_NUMBER >= 20260704
+#define PDFRAC_PMB_PER_BOND_S0 1
+#else
+#define PDFRAC_PMB_PER_BOND_S0 0
+#endif
 #endif
 
 namespace PDFRAC_COMPAT {
+
+// the node's smallest bond stretch of the previous step (per-bond rule), or nullptr
+inline double *pmb_node_min_stretch(LAMMPS_NS::Atom *atom)
+{
+#if PDFRAC_PMB_PER_BOND_S0
+  return atom->smin;
+#else
+  (void) atom;
+  return nullptr;
+#endif
+}
 
 // a fix's occasional full neighbour list (the families are built from it once)
 template <class Style>

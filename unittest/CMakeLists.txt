@@ -18,8 +18,9 @@ foreach(src ${LMP_TESTS})
   add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/lmp_fixture.cpp)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/lammps ${PDFRAC_DIR}/src ${LAMMPS_SOURCE_DIR}/src/PLUGIN
     ${LAMMPS_STYLE_HEADERS_DIR})
-  target_compile_definitions(${name} PRIVATE LAMMPS_VERSION_NUMBER=${LAMMPS_VERSION_NUMBER}
-    PDFRAC_PLUGIN_PATH="$<$<TARGET_EXISTS:pdfracplugin>:$<TARGET_FILE:pdfracplugin>>")
+  target_compile_definitions(${name} PRIVATE ${PDFRAC_DEFINITIONS}
+    PDFRAC_PLUGIN_PATH="$<$<TARGET_EXISTS:pdfracplugin>:$<TARGET_FILE:pdfracplugin>>"
+    PDFRAC_FOREIGN_PLUGIN_PATH="$<$<TARGET_EXISTS:pdfrac_test_foreign_loader>:$<TARGET_FILE:pdfrac_test_foreign_loader>>")
   target_link_libraries(${name} PRIVATE lammps GTest::gtest MPI::MPI_CXX)
   gtest_discover_tests(${name} TEST_PREFIX "lammps." DISCOVERY_TIMEOUT 120
     PROPERTIES ENVIRONMENT "${PDFRAC_TEST_ENV}")
@@ -34,7 +35,7 @@ foreach(src ${MPI_TESTS})
   add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/lammps/lmp_fixture.cpp)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/lammps ${PDFRAC_DIR}/src ${LAMMPS_SOURCE_DIR}/src/PLUGIN
     ${LAMMPS_STYLE_HEADERS_DIR})
-  target_compile_definitions(${name} PRIVATE LAMMPS_VERSION_NUMBER=${LAMMPS_VERSION_NUMBER})
+  target_compile_definitions(${name} PRIVATE ${PDFRAC_DEFINITIONS})
   target_link_libraries(${name} PRIVATE lammps GTest::gtest MPI::MPI_CXX)
   # an ERROR on one rank ends the job at once (the other would wait for it until the timeout)
   add_test(NAME mpi.${name} COMMAND ${MPIEXEC_PROGRAM} -np 2 --oversubscribe $<TARGET_FILE:${name}>
@@ -62,3 +63,18 @@ add_test(NAME lmp.errors_reach_output COMMAND ${BASH_PROGRAM}
   ${CMAKE_CURRENT_SOURCE_DIR}/lmp/test_errors_reach_output.sh)
 set_tests_properties(lmp.errors_reach_output PROPERTIES TIMEOUT 120
   ENVIRONMENT "${PDFRAC_TEST_ENV};LMP=$<TARGET_FILE:lmp>;MPIRUN=${MPIEXEC_PROGRAM}")
+
+# the plugins of this checkout's builds for the other LAMMPS versions (tools/build.sh --lammps
+# ...), each loaded into this lmp: an ERROR naming both versions (skipped when there is none)
+if(PDFRAC_BUILD_PLUGIN)
+  add_test(NAME plugin.other_versions_are_refused COMMAND ${BASH_PROGRAM}
+    ${CMAKE_CURRENT_SOURCE_DIR}/plugin/test_other_versions.sh)
+  set_tests_properties(plugin.other_versions_are_refused PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77
+    ENVIRONMENT "${PDFRAC_TEST_ENV};LMP=$<TARGET_FILE:lmp>;OWN_PLUGIN=$<TARGET_FILE:pdfracplugin>;PDFRAC_DIR=${PDFRAC_DIR}")
+endif()
+
+# LAMMPS's Python module of this build (the tree's python/ folder, this liblammps.so)
+add_test(NAME python.module_drives_pd_bond COMMAND ${PYTHON_PROGRAM}
+  ${CMAKE_CURRENT_SOURCE_DIR}/python/test_python_module.py)
+set_tests_properties(python.module_drives_pd_bond PROPERTIES TIMEOUT 120
+  ENVIRONMENT "${PDFRAC_TEST_ENV};PYTHONPATH=${LAMMPS_SOURCE_DIR}/python;LD_LIBRARY_PATH=$<TARGET_FILE_DIR:lammps>")

@@ -27,6 +27,12 @@ struct PmbCriticalStretch {
   static constexpr bool tracks_node_s0 = true;
   static constexpr bool tracks_min_stretch = false;
   static bool breaks(double s, double s0i, double s0j) { return s > (s0i < s0j ? s0i : s0j); }
+  // peri/pmb from LAMMPS 4 Jul 2026: the same from each node's smallest stretch smin, per
+  // bond, so that type-dependent s00 and alpha act (equal to the above when they are uniform)
+  static bool breaks_per_bond(double s, double s00, double alpha, double smin_i, double smin_j)
+  {
+    return s > s00 - alpha * (smin_i > smin_j ? smin_i : smin_j);
+  }
   static double node_s0_candidate(double s00, double alpha, double s) { return s00 - alpha * s; }
 };
 

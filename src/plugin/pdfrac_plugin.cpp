@@ -1,4 +1,6 @@
-/* PDFRAC as a LAMMPS plugin: registers the package's styles with the host. */
+/* PDFRAC as a LAMMPS plugin, the styles' half (pdfrac_styles.so): registers the package's
+   styles with the host. pdfracplugin.so (pdfrac_plugin_loader.cpp) loads it once it has
+   checked that the host is the LAMMPS version these styles were compiled for. */
 
 #include "lammpsplugin.h"
 #include "version.h"
@@ -52,8 +54,8 @@ void register_style(lammpsplugin_regfunc reg, void *lmp, void *handle, const cha
 }
 }    // namespace
 
-extern "C" __attribute__((visibility("default"))) void lammpsplugin_init(void *lmp, void *handle,
-                                                                         void *regfunc)
+extern "C" __attribute__((visibility("default"))) void
+pdfrac_register_styles(void *lmp, void *handle, void *regfunc)
 {
   auto reg = (lammpsplugin_regfunc) regfunc;
   register_style(reg, lmp, handle, "pair", "pd/bond", "PDFRAC bond-based peridynamics",

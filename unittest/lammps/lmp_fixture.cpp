@@ -84,7 +84,7 @@ std::string error_of(LAMMPS *lmp, const std::string &commands)
   try {
     run(lmp, commands);
   } catch (LAMMPS_NS::LAMMPSException &e) {
-    return e.message;
+    return e.what();
   }
   return "";
 }

@@ -213,10 +213,10 @@ TEST(StableTimestep, NonFiniteForceEndsTheRunWithPairError)
   try {
     run(lmp, "run 1000 post no");
   } catch (LAMMPS_NS::LAMMPSAbortException &e) {
-    message = e.message;
+    message = e.what();
   } catch (LAMMPS_NS::LAMMPSException &e) {
     collective = true;
-    message = e.message;
+    message = e.what();
   }
   const int steps = (int) lmp->update->ntimestep;
   report("2 x bound, no reneighbouring: stopped at step " + std::to_string(steps) + ": " + message);
@@ -625,6 +625,24 @@ timestep 1.0e-8
 run 60
 )";
 }
+// largest position and force differences of two runs of the same nodes
+struct TrajectoryDifference {
+  size_t nodes;
+  double dx, df, fscale;
+};
+TrajectoryDifference trajectory_difference(LAMMPS *a, LAMMPS *b)
+{
+  const auto xa = pdtest::positions(a), xb = pdtest::positions(b);
+  const auto fa = pdtest::forces(a), fb = pdtest::forces(b);
+  TrajectoryDifference out{xa.size(), 0.0, 0.0, 0.0};
+  for (const auto &kv : xa)
+    for (int d = 0; d < 3; d++) {
+      out.dx = std::max(out.dx, std::fabs(kv.second[d] - xb.at(kv.first)[d]));
+      out.df = std::max(out.df, std::fabs(fa.at(kv.first)[d] - fb.at(kv.first)[d]));
+      out.fscale = std::max(out.fscale, std::fabs(fa.at(kv.first)[d]));
+    }
+  return out;
+}
 }    // namespace
 
 // alpha = 0.25 makes each node's critical stretch depend on its most compressed bond of the
@@ -642,16 +660,9 @@ TEST(CompatPMB, AlphaTrajectoryWithBreakingMatchesPeriPmb)
   report(format("compat pmb alpha 0.25: %g of %g bonds broken", broken,
                 evaluate(pd, "f_PD_FAMILY[1]")));
   EXPECT_GT(broken, 0.0) << "the test needs broken bonds";
-  const auto xa = pdtest::positions(pmb), xb = pdtest::positions(pd);
-  const auto fa = pdtest::forces(pmb), fb = pdtest::forces(pd);
-  ASSERT_EQ(xa.size(), 1000u);
-  double dx = 0.0, df = 0.0, fscale = 0.0;
-  for (const auto &kv : xa)
-    for (int d = 0; d < 3; d++) {
-      dx = std::max(dx, std::fabs(kv.second[d] - xb.at(kv.first)[d]));
-      df = std::max(df, std::fabs(fa.at(kv.first)[d] - fb.at(kv.first)[d]));
-      fscale = std::max(fscale, std::fabs(fa.at(kv.first)[d]));
-    }
+  const TrajectoryDifference diff = trajectory_difference(pmb, pd);
+  ASSERT_EQ(diff.nodes, 1000u);
+  const double dx = diff.dx, df = diff.df, fscale = diff.fscale;
   report(format("compat pmb alpha 0.25 vs peri/pmb: max |dx| %.3g m, max |df|/max|f| %.3g", dx,
                 df / fscale));
   EXPECT_LT(dx, 1e-12);
@@ -665,6 +676,50 @@ TEST(CompatPMB, AlphaTrajectoryWithBreakingMatchesPeriPmb)
   pdtest::close_lammps(zero);
   pdtest::close_lammps(pmb);
   pdtest::close_lammps(pd);
+}
+
+// two types with a weak interface (the 1-2 bonds have half the s00 of the bulk): peri/pmb's
+// rule changed in LAMMPS 4 Jul 2026 from min(s0_i, s0_j) of per-node values to a per-bond
+// s00_ij - alpha_ij max(smin_i, smin_j), under which the weak bonds break first; compat pmb
+// follows the peri/pmb of the LAMMPS it is built in (src/pdfrac_compat.h)
+TEST(CompatPMB, TypeDependentCriticalStretchMatchesPeriPmb)
+{
+  const auto scene = [](const std::string &style, const std::string &raw, double s00_12) {
+    std::string in = stretched_block(style + "\n");
+    const std::string one_type = "create_box 1 box\ncreate_atoms 1 box\n";
+    in.replace(in.find(one_type), one_type.size(),
+               "create_box 2 box\ncreate_atoms 1 box\nregion slab block INF INF INF INF 4 5.5\n"
+               "set region slab type 2\n");
+    const std::string lines = "pair_coeff 1 1 " + raw + "1.6863e22 0.0015001 0.0004 0.25\n" +
+                              "pair_coeff 2 2 " + raw + "1.6863e22 0.0015001 0.0004 0.25\n" +
+                              "pair_coeff 1 2 " + raw + "1.6863e22 0.0015001 " +
+                              format("%.17g", s00_12) + " 0.25\n";
+    const std::string at = style + "\n";
+    in.insert(in.find(at) + at.size(), lines);
+    return in;
+  };
+  LAMMPS *pmb = pdtest::open_lammps();
+  LAMMPS *pd = pdtest::open_lammps();
+  LAMMPS *strong = pdtest::open_lammps();
+  run(pmb, scene("pair_style peri/pmb", "", 0.0002));
+  run(pd, scene("pair_style pd/bond compat pmb", "raw ", 0.0002));
+  run(strong, scene("pair_style pd/bond compat pmb", "raw ", 0.0004));
+  const double broken = evaluate(pd, "f_PD_FAMILY[2]"),
+               uniform = evaluate(strong, "f_PD_FAMILY[2]");
+  report(format("compat pmb, s00 of the 1-2 bonds halved: %g bonds broken (%g with one s00)",
+                broken, uniform) +
+         ", LAMMPS " + std::to_string(LAMMPS_VERSION_NUMBER));
+  // the weak interface must matter, or the two rules could not be told apart
+  EXPECT_GT(broken, uniform);
+  const TrajectoryDifference diff = trajectory_difference(pmb, pd);
+  ASSERT_EQ(diff.nodes, 1000u);
+  const double dx = diff.dx, df = diff.df, fscale = diff.fscale;
+  report(format("against peri/pmb: max |dx| %.3g m, max |df|/max|f| %.3g", dx, df / fscale));
+  EXPECT_LT(dx, 1e-12);
+  EXPECT_LT(df / fscale, 1e-9);
+  pdtest::close_lammps(pmb);
+  pdtest::close_lammps(pd);
+  pdtest::close_lammps(strong);
 }
 
 /* ----------------------------------------------------------------------

@@ -56,3 +56,22 @@ run 0
   EXPECT_EQ(dmg[1], 0.0);
   pdtest::close_lammps(lmp);
 }
+
+// a plugin built for another LAMMPS version stops the deck at `plugin load` with an ERROR that
+// names both versions (LAMMPS itself would only log a failed open, or run another layout)
+TEST(Plugin, BuiltForAnotherVersionIsAnError)
+{
+  ASSERT_GT(strlen(PDFRAC_FOREIGN_PLUGIN_PATH), 0u) << "test loader not built";
+  auto lmp = pdtest::open_lammps();
+  const int plugins_before = LAMMPS_NS::plugin_get_num_plugins();
+  const std::string message =
+      pdtest::error_of(lmp, std::string("plugin load ") + PDFRAC_FOREIGN_PLUGIN_PATH);
+  const int host = LAMMPS_VERSION_NUMBER, claimed = host - 10000;
+  EXPECT_NE(message.find("built for LAMMPS"), std::string::npos) << message;
+  EXPECT_NE(message.find(std::to_string(claimed)), std::string::npos) << message;
+  EXPECT_NE(message.find("this LAMMPS " + std::string(lmp->version)), std::string::npos) << message;
+  EXPECT_NE(message.find(std::to_string(host)), std::string::npos) << message;
+  // and nothing was registered
+  EXPECT_EQ(LAMMPS_NS::plugin_get_num_plugins(), plugins_before);
+  pdtest::close_lammps(lmp);
+}

@@ -48,7 +48,10 @@ variable px atom mass*vx*c_vf
 variable py atom mass*vy*c_vf
 variable pz atom mass*vz*c_vf
 compute P all reduce sum v_px v_py v_pz
-variable dist atom sqrt((x-f_p[1])^2+(y-f_p[2])^2+(z-f_p[3])^2)
+variable sx equal f_p[1]
+variable sy equal f_p[2]
+variable sz equal f_p[3]
+variable dist atom sqrt((x-v_sx)^2+(y-v_sy)^2+(z-v_sz)^2)
 compute dmin all reduce min v_dist
 compute ke all ke
 compute pe all pe
