@@ -5,14 +5,15 @@ cmake_minimum_required(VERSION 3.16)
 project(pdfrac VERSION 0.1.0 LANGUAGES C CXX)
 
 set(PDFRAC_DIR ${CMAKE_CURRENT_SOURCE_DIR})
-set(LAMMPS_SOURCE_DIR "${PDFRAC_DIR}/third_party/lammps-src" CACHE PATH
-  "LAMMPS source tree (top level, containing src/ and cmake/); tools/setup-debian.sh fetches Debian's")
+set(LAMMPS_SOURCE_DIR "${PDFRAC_DIR}/third_party/lammps-2026" CACHE PATH
+  "LAMMPS source tree (top level, containing src/ and cmake/); tools/setup-debian.sh --lammps 2021|2025|2026 fetches Debian's")
 option(PDFRAC_BUILD_TESTS "Build the GoogleTest unit tests" ON)
 option(PDFRAC_BUILD_PLUGIN "Build the package also as a LAMMPS plugin (.so)" ON)
 
 if(NOT EXISTS "${LAMMPS_SOURCE_DIR}/src/version.h")
   message(FATAL_ERROR "LAMMPS_SOURCE_DIR=${LAMMPS_SOURCE_DIR} is not a LAMMPS source tree "
-    "(no src/version.h). Run tools/setup-debian.sh or pass -DLAMMPS_SOURCE_DIR=<tree>.")
+    "(no src/version.h). Run tools/setup-debian.sh [--lammps 2021|2025|2026] or pass "
+    "-DLAMMPS_SOURCE_DIR=<tree>.")
 endif()
 
 find_program(CCACHE_PROGRAM ccache)
@@ -51,6 +52,10 @@ set(PKG_PLUGIN ON CACHE BOOL "" FORCE)
 set(PKG_OPENMP ON CACHE BOOL "" FORCE)
 set(PKG_KSPACE ON CACHE BOOL "" FORCE)
 set(FFT FFTW3 CACHE STRING "" FORCE)
+# dump image (the examples' damage maps) is in the GRAPHICS package from LAMMPS 2026 on
+if(EXISTS ${LAMMPS_SOURCE_DIR}/src/GRAPHICS)
+  set(PKG_GRAPHICS ON CACHE BOOL "" FORCE)
+endif()
 set(WITH_PNG ON CACHE BOOL "" FORCE)
 set(WITH_JPEG ON CACHE BOOL "" FORCE)
 set(WITH_GZIP ON CACHE BOOL "" FORCE)

@@ -16,7 +16,7 @@ import time
 
 BENCH = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(BENCH)
-DEFAULT_LMP = os.path.join(REPO, "build", "lammps", "lmp")
+FIND_LMP = os.path.join(REPO, "tools", "find-lmp")   # the one place that knows the builds
 SECTIONS = ("Pair", "Neigh", "Comm", "Output", "Modify", "Other")
 NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 RELINK = "error while loading shared libraries"     # the lead is relinking the build
@@ -28,15 +28,27 @@ class RunFailed(RuntimeError):
 
 
 # ---------------------------------------------------------------- the binary
+def default_lmp():
+    """$LMP, else the lmp that tools/find-lmp prints ($PDFRAC_BUILD_DIR, $PDFRAC_LAMMPS, the
+    default version's build, the newest build), else None"""
+    if os.environ.get("LMP"):
+        return os.environ["LMP"]
+    try:
+        return subprocess.check_output([FIND_LMP], text=True, stderr=subprocess.DEVNULL).strip()
+    except (OSError, subprocess.CalledProcessError):
+        return None
+
+
 def find_lmp():
-    """$LMP or the PDFRAC build; waits up to 2 minutes if the lead is relinking it."""
-    lmp = os.environ.get("LMP", DEFAULT_LMP)
+    """default_lmp(); waits up to 2 minutes if the lead is relinking it."""
     for _ in range(RETRIES):
-        if os.path.isfile(lmp) and os.access(lmp, os.X_OK):
+        lmp = default_lmp()
+        if lmp and os.path.isfile(lmp) and os.access(lmp, os.X_OK):
             return lmp
-        print(f"waiting for {lmp} ...", flush=True)
+        print(f"waiting for {lmp or 'a PDFRAC build (tools/find-lmp)'} ...", flush=True)
         time.sleep(5)
-    sys.exit(f"ERROR: LAMMPS executable {lmp} not found (set LMP=/path/to/lmp)")
+    sys.exit(f"ERROR: LAMMPS executable {lmp or '(tools/find-lmp found none)'} not found "
+             f"(set LMP=/path/to/lmp)")
 
 
 def build_files(lmp):

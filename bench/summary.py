@@ -71,7 +71,7 @@ def machine_lines():
                 "PRETTY_NAME", "?").strip('"')
     except OSError:
         pass
-    lmp = os.environ.get("LMP", lb.DEFAULT_LMP)
+    lmp = lb.default_lmp() or "lmp"
     comp = "?"
     try:
         h = subprocess.run([lmp, "-h"], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,

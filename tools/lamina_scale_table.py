@@ -15,7 +15,7 @@ The tool exits with status 1 if a factor differs from its closed form by more th
 
 usage: /usr/bin/python3 tools/lamina_scale_table.py [--m 3,4,..] [--phi 0,90,45,25]
        [--kernel conical] [--volume hhb] [--band 0.5] [--rst FILE|none]
-LAMMPS runs through build/lammps/lmp, or the executable named by $LMP.
+LAMMPS runs through the executable named by $LMP, else the lmp that tools/find-lmp prints.
 """
 
 import argparse
@@ -25,8 +25,11 @@ import subprocess
 import sys
 import tempfile
 
+from find_lmp import find_lmp
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
+
 
 
 def run_case(lmp, m, phi, kernel, volume, band):
@@ -84,7 +87,7 @@ def main():
     ap.add_argument("--band", default="0.5")
     ap.add_argument("--rst", default="none")
     args = ap.parse_args()
-    lmp = os.path.abspath(os.environ.get("LMP", os.path.join(ROOT, "build", "lammps", "lmp")))
+    lmp = os.path.abspath(find_lmp())
     ms = [int(v) for v in args.m.split(",")]
     phis = [float(v) for v in args.phi.split(",")]
     rows, bad = [], 0

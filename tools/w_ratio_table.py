@@ -16,7 +16,8 @@ without round-off (this matters for volume pmb, whose cut r0^2 <= delta^2 has no
 
 Prints the table, compares it with the published 2D values (pd-reference.md section 1)
 and writes it as RST (default doc/w_ratio_table.rst, included by doc/pair_pd_bond.rst).
-LAMMPS runs through its executable: build/lammps/lmp, or the one named by $LMP.
+LAMMPS runs through its executable: the one named by $LMP, else the lmp that tools/find-lmp
+prints.
 
 usage: /usr/bin/python3 tools/w_ratio_table.py [--no-3d] [--spacing DX] [--rst FILE|none]
 """
@@ -27,9 +28,10 @@ import subprocess
 import sys
 import time
 
+from find_lmp import find_lmp
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
-DEFAULT_LMP = os.path.join(REPO, "build", "lammps", "lmp")
 DEFAULT_RST = os.path.join(REPO, "doc", "w_ratio_table.rst")
 
 EPS = 1.0e-4          # isotropic strain
@@ -51,6 +53,7 @@ REFERENCE_2D = {
     ("conical", "full", 3): 0.957, ("conical", "hhb", 3): 0.942,
     ("conical", "full", 4): 0.985, ("conical", "hhb", 4): 0.976,
 }
+
 
 
 def classical_energy(dim):
@@ -194,7 +197,7 @@ def main():
                     help=f"RST output file, or 'none' (default {DEFAULT_RST})")
     args = ap.parse_args()
 
-    lmp = os.environ.get("LMP", DEFAULT_LMP)
+    lmp = find_lmp()
     if not (os.path.isfile(lmp) and os.access(lmp, os.X_OK)):
         sys.exit(f"ERROR: LAMMPS executable {lmp} not found (set LMP=/path/to/lmp)")
 

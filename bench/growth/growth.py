@@ -33,7 +33,6 @@ sys.path.insert(0, BENCH)
 import lmpbench as lb  # noqa: E402  (bench/lmpbench.py)
 
 REPO = lb.REPO
-DEFAULT_LMP = lb.DEFAULT_LMP
 DEFAULT_OUT = os.path.join(BENCH, "out", "growth")
 
 # ---------------------------------------------------------------- the problem
@@ -542,7 +541,7 @@ def main():
     if mem_avail and limit > mem_avail:
         print(f"WARNING: --mem-limit {args.mem_limit:g} GB exceeds MemAvailable "
               f"{mem_avail / 2**30:.1f} GB")
-    print(f"lmp: {os.environ.get('LMP', DEFAULT_LMP)}" + (f"; mpirun: {args.mpirun} -np {args.np}"
+    print(f"lmp: {lb.default_lmp()}" + (f"; mpirun: {args.mpirun} -np {args.np}"
                                                          if args.np > 1 else ""))
     print(f"csv: {csv_path}\n")
 

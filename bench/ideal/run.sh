@@ -2,7 +2,8 @@
 # PDFRAC bench/ideal: build and run the standalone ideal bond loop (ideal_loop.cpp), run the
 # package's block benchmark (bench/run-block.sh), and print the package's bond-update rate
 # as a fraction of the ideal loop's. See bench/ideal/README.md.
-# Usage: bench/ideal/run.sh [-n STEPS] [-r REPEAT]      (defaults 200, 3; CXX=g++, LMP=lmp)
+# Usage: bench/ideal/run.sh [-n STEPS] [-r REPEAT]      (defaults 200, 3; CXX=g++; LMP, default
+#        the lmp that tools/find-lmp prints)
 # Binaries and output go to bench/out/ideal/ (git-ignored). Exit status non-zero if a check
 # fails (variants disagree, LAMMPS forces differ, a run fails).
 set -u
@@ -59,7 +60,7 @@ BLOCKDIR="$(sed -n 's/.*LAMMPS inputs and logs.* in \(.*\))$/\1/p' "$OUT/block-$
 # the same LAMMPS input with "contact none" (compat pmb turns peri/pmb's short-range contact
 # pass on by default; the ideal loop has none): fastest Pair time of REPEAT runs
 NOCONTACT=""
-LMP_BIN="${LMP:-$(dirname "$BENCH")/build/lammps/lmp}"
+LMP_BIN="${LMP:-$("$(dirname "$BENCH")/tools/find-lmp")}"
 if [ -n "$BLOCKDIR" ] && [ -f "$BLOCKDIR/pd-0.in" ]; then
   sed 's#^pair_style .*#pair_style      pd/bond compat pmb contact none#; /^write_dump/d' \
     "$BLOCKDIR/pd-0.in" > "$OUT/nocontact-$STAMP.in"

@@ -91,7 +91,7 @@ def main():
     ap.add_argument("-var", dest="var", nargs="+", action="append", default=[],
                     metavar=("NAME", "VALUE"),
                     help="passed to lmp as -var NAME VALUE... (repeatable), e.g. -var tend 10; "
-                         "images defaults to 0 here")
+                         "images defaults to 0 here, outdir to . (the run's folder)")
     ap.add_argument("--np", type=int, default=2, help="ranks of the parallel run (default 2)")
     ap.add_argument("--dtol", type=float, default=1e-9,
                     help="max |damage difference| per node (default 1e-9)")
@@ -106,6 +106,8 @@ def main():
             sys.exit(f"ERROR: -var needs a name and a value, got {v}")
     if not any(v[0] == "images" for v in args.var):
         args.var.insert(0, ["images", "0"])
+    if not any(v[0] == "outdir" for v in args.var):   # the example's files in the run folder
+        args.var.insert(0, ["outdir", "."])
     varargs = [w for v in args.var for w in ["-var"] + v]
 
     lmp = lb.find_lmp()

@@ -1,16 +1,19 @@
 #!/usr/bin/python3
-"""PDFRAC composite example: figures from the runs of run.sh.
+"""PDFRAC composite example: figures from the runs of run.sh (their output folder, out/).
 
-  images/montage-all.png, images/montage-fiber.png: final damage maps of the main runs
-      (all bonds; fiber bonds only)
-  images/splitting-phi0.png: splitting-crack extent |x| against time for the phi = 0
+  out/images/montage-all.png, out/images/montage-fiber.png: final damage maps of the main
+      runs (all bonds; fiber bonds only)
+  out/images/splitting-phi0.png: splitting-crack extent |x| against time for the phi = 0
       m- and delta-convergence runs, and the table of splitting speeds (printed)
 The splitting crack is followed from the upper notch tip (0, a) towards +x by compute
 pd/cracktip (cracked nodes connected to the notch tip, damage >= 0.3); the table gives the
 times it reaches x = 5 and 15 mm and the mean speed between them (the tip jumps where it
 joins matrix damage ahead of it, so instantaneous speeds mean little).
-usage: /usr/bin/python3 plot_runs.py   (from this folder, after ./run.sh)
+usage: /usr/bin/python3 plot_runs.py [--out DIR] [--images]   (after ./run.sh)
+  --out DIR  the runs' output folder (default $OUT, else out/; relative to this folder)
+  --images   write the PNGs into images/ (the committed pictures) instead of DIR/images/
 """
+import argparse
 import os
 
 import matplotlib
@@ -20,6 +23,7 @@ import matplotlib.image as mpimg
 import matplotlib.pyplot as plt
 import numpy as np
 
+HERE = os.path.dirname(os.path.abspath(__file__))
 MAPS = [("phi0-A-30MPa", 40), ("phi0-B-30MPa", 40), ("phi90-A-4MPa", 40),
         ("phi90-B-12MPa", 40), ("phi45-A-500us", 500), ("phi45-B-33MPa", 40),
         ("phi25-A-m5", 40), ("phi25-A-m7", 40), ("phi0-A-d4m6", 50)]
@@ -27,10 +31,10 @@ CONV = ["phi0-A-d4m3", "phi0-A-d4m6", "phi0-A-d4m12", "phi0-A-d2m3", "phi0-A-d2m
         "phi0-A-d2m8", "phi0-A-d4m5", "phi0-A-d3m5", "phi0-A-d2m5", "phi0-A-d1m5"]
 
 
-def montage(kind):
+def montage(kind, out, imgdir):
     fig, axs = plt.subplots(3, 3, figsize=(9, 9.6))
     for ax, (run, t) in zip(axs.flat, MAPS):
-        path = f"images/{run}-{kind}-{t}us.png"
+        path = os.path.join(out, "images", f"{run}-{kind}-{t}us.png")
         ax.axis("off")
         if os.path.exists(path):
             ax.imshow(mpimg.imread(path))
@@ -38,14 +42,14 @@ def montage(kind):
     scale = "0 blue ... 0.5 red" if kind == "all" else "0 blue ... 1 red"
     fig.suptitle(f"damage of {'all bonds' if kind == 'all' else 'fiber bonds only'} ({scale})")
     fig.tight_layout()
-    fig.savefig(f"images/montage-{kind}.png", dpi=70)
+    fig.savefig(os.path.join(imgdir, f"montage-{kind}.png"), dpi=70)
 
 
-def splitting():
+def splitting(out, imgdir):
     fig, ax = plt.subplots(figsize=(6.5, 4.2))
     print(f"{'run':>14} {'t(5 mm) us':>11} {'t(15 mm) us':>12} {'mean speed m/s':>15}")
     for run in CONV:
-        path = f"extent.{run}"
+        path = os.path.join(out, f"extent.{run}")
         if not os.path.exists(path):
             continue
         d = np.loadtxt(path, comments="#")
@@ -64,10 +68,18 @@ def splitting():
     ax.set_title("phi = 0, case A, 30 MPa: splitting from the notch tips")
     ax.legend(fontsize=7, ncol=2)
     fig.tight_layout()
-    fig.savefig("images/splitting-phi0.png", dpi=80)
+    fig.savefig(os.path.join(imgdir, "splitting-phi0.png"), dpi=80)
 
 
 if __name__ == "__main__":
-    montage("all")
-    montage("fiber")
-    splitting()
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--out", default=os.environ.get("OUT", "out"))
+    ap.add_argument("--images", action="store_true")
+    args = ap.parse_args()
+    out = os.path.join(HERE, args.out)
+    imgdir = os.path.join(HERE if args.images else out, "images")
+    os.makedirs(imgdir, exist_ok=True)
+    montage("all", out, imgdir)
+    montage("fiber", out, imgdir)
+    splitting(out, imgdir)
+    print(f"wrote {imgdir}/montage-all.png, montage-fiber.png, splitting-phi0.png")

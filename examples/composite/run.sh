@@ -1,24 +1,37 @@
 #!/bin/sh
-# The short runs of the composite example (serial, from this folder), each writing
-# log.<name> and damage maps images/<name>-{all,fiber}-<t>us.png. The list is the seed's
-# (Hu 2012 ch. 4) where it was affordable on a shared 2-core machine; see README.md.
+# The short runs of the composite example (serial, from this folder), each writing into out/:
+# out/log.<name>, out/extent.<name>, out/damage.final.<name> and the damage maps
+# out/images/<name>-{all,fiber}-<t>us.png. The list is the seed's (Hu 2012 ch. 4) where it
+# was affordable on a shared 2-core machine; see README.md.
 #   ./run.sh            all runs below
 #   ./run.sh NAME ...   only those runs
-# Environment: LMP (LAMMPS binary, default: the PDFRAC build).
+#   ./run.sh NAME -var tend 5 ...   one run with extra lmp arguments (a short check)
+# Environment: LMP (LAMMPS binary, default: the lmp that tools/find-lmp prints),
+#              OUT (output folder, relative to this folder, default out).
 set -e
 cd "$(dirname "$0")"
-LMP=${LMP:-../../build/lammps/lmp}
+LMP=${LMP:-$(../../tools/find-lmp)}
+OUT=${OUT:-out}
+mkdir -p "$OUT"
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
 run() {
   name=$1; shift
   if [ -n "$ONLY" ] && ! echo " $ONLY " | grep -q " $name "; then return 0; fi
-  echo "== $name: $*"
+  echo "== $name: $*${EXTRA:+; with $EXTRA}"
   start=$(date +%s)
-  "$LMP" -in in.composite -log log.$name -screen none -var out $name "$@"
-  grep -E "^(composite:|FINAL)" log.$name
+  "$LMP" -in in.composite -log "$OUT/log.$name" -screen none -var outdir "$OUT" -var out $name \
+    $EXTRA "$@"
+  grep -E "^(composite:|FINAL)" "$OUT/log.$name"
   echo "   wall $(( $(date +%s) - start )) s"
 }
-ONLY="$*"
+ONLY=""
+EXTRA=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    -var) EXTRA="$*"; break ;;
+    *) ONLY="$ONLY $1"; shift ;;
+  esac
+done
 # phi = 0: fibers across the notch (Case A: along the load)
 run phi0-A-30MPa   -var phi 0  -var case A -var sigma 30e6
 run phi0-B-30MPa   -var phi 0  -var case B -var sigma 30e6

@@ -1,10 +1,14 @@
 #!/usr/bin/python3
 """Tip speed and crack path of the crack-branching example, from its tip file.
 
-Reads tips.crack-branching (fix ave/time of compute pd/cracktip, written by in.crack-branching)
-and writes images/tip-speed.png: the leading tip's speed (per output interval, and averaged
-over 2 microseconds) against time, with the Rayleigh speed of the glass and the branching
-time, and the leading tip's position. Usage: ./plot_tips.py [TIPFILE] [PNG] [--E E --rho RHO]
+Reads out/tips.crack-branching (fix ave/time of compute pd/cracktip, written by
+in.crack-branching) and writes out/images/tip-speed.png: the leading tip's speed (per output
+interval, and averaged over 2 microseconds) against time, with the Rayleigh speed of the glass
+and the branching time, and the leading tip's position. A tip file tips.NAME other than
+tips.crack-branching gives NAME-tip-speed.png.
+Usage: ./plot_tips.py [TIPFILE] [PNG] [--out DIR] [--images] [--E E --rho RHO]
+  --out DIR  the run's output folder (default $OUT, else out/; relative to this folder)
+  --images   write the PNG into images/ (the committed picture) instead of DIR/images/
 """
 import argparse
 import math
@@ -40,12 +44,24 @@ def rayleigh_speed(E, rho, nu=1.0 / 3.0):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     here = os.path.dirname(os.path.abspath(__file__))
-    ap.add_argument("tipfile", nargs="?", default=os.path.join(here, "tips.crack-branching"))
-    ap.add_argument("png", nargs="?", default=os.path.join(here, "images", "tip-speed.png"))
+    ap.add_argument("tipfile", nargs="?", help="default DIR/tips.crack-branching")
+    ap.add_argument("png", nargs="?", help="default DIR/images/tip-speed.png")
+    ap.add_argument("--out", default=os.environ.get("OUT", "out"),
+                    help="the run's output folder (default $OUT, else out/)")
+    ap.add_argument("--images", action="store_true",
+                    help="write the PNG into images/ (the committed picture)")
     ap.add_argument("--E", type=float, default=72.0e9)
     ap.add_argument("--rho", type=float, default=2440.0)
     ap.add_argument("--window", type=float, default=2.0, help="averaging window (us)")
     args = ap.parse_args()
+    out = os.path.join(here, args.out)
+    if args.tipfile is None:
+        args.tipfile = os.path.join(out, "tips.crack-branching")
+    if args.png is None:
+        name = os.path.basename(args.tipfile)
+        name = name[len("tips."):] if name.startswith("tips.") else name
+        name = "tip-speed.png" if name == "crack-branching" else f"{name}-tip-speed.png"
+        args.png = os.path.join(here if args.images else out, "images", name)
 
     d = read_tips(args.tipfile)
     t, ntips, x, speed = d[:, 1], d[:, 2], d[:, 4], d[:, 6]

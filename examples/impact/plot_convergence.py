@@ -1,13 +1,19 @@
 """Convergence of the residual speed (examples/impact at 200 m/s) from the pdtrade sweep
 convergence/sweep.csv, beside the seed dissertation's values (its own geometry) ->
-convergence/residual-speed.png. Usage: python3 plot_convergence.py [sweep.csv]"""
+out/convergence/residual-speed.png.
+Usage: python3 plot_convergence.py [--out DIR] [--images] [sweep.csv]
+  --out DIR  output folder (default $OUT, else out/; relative to this folder)
+  --images   write convergence/residual-speed.png (the committed picture) instead"""
+import argparse
 import csv
-import sys
+import os
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+
+HERE = os.path.dirname(os.path.abspath(__file__))
 
 # Hu 2012 / Hu et al. 2013 (pd-reference §3): residual speed (m/s) by (delta mm, m)
 SEED = {(2.0, 4): 168.6, (1.0, 4): 179.9, (0.5, 4): 183.0, (1.0, 3): 180.3, (1.0, 5): 179.0,
@@ -15,8 +21,12 @@ SEED = {(2.0, 4): 168.6, (1.0, 4): 179.9, (0.5, 4): 183.0, (1.0, 3): 180.3, (1.0
 
 
 def main():
-    path = sys.argv[1] if len(sys.argv) > 1 else "convergence/sweep.csv"
-    rows = [r for r in csv.DictReader(open(path)) if r["status"] == "ok"]
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("sweep", nargs="?", default=os.path.join(HERE, "convergence", "sweep.csv"))
+    ap.add_argument("--out", default=os.environ.get("OUT", "out"))
+    ap.add_argument("--images", action="store_true")
+    args = ap.parse_args()
+    rows = [r for r in csv.DictReader(open(args.sweep)) if r["status"] == "ok"]
     ours = {(round(float(r["delta"]) * 1e3, 4), int(float(r["m"]))): float(r["residual_speed"])
             for r in rows}
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
@@ -42,8 +52,11 @@ def main():
         a.grid(alpha=0.3)
         a.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig("convergence/residual-speed.png", dpi=120)
-    print("wrote convergence/residual-speed.png")
+    pngdir = os.path.join(HERE if args.images else os.path.join(HERE, args.out), "convergence")
+    os.makedirs(pngdir, exist_ok=True)
+    png = os.path.join(pngdir, "residual-speed.png")
+    fig.savefig(png, dpi=120)
+    print("wrote", png)
 
 
 if __name__ == "__main__":

@@ -1,8 +1,11 @@
 """Damage maps of the impact example from the final dumps damage.v<speed> (write_dump of
 id type x0 y0 z0 x y z damage, x0 = reference position): the strike face (top glass
 layer), the back face (bottom PC layer) and the cross section y0 = 0 (the layer nearest to
-it), in reference coordinates -> images/damage-v<speed>.png.
-Usage: python3 plot_damage.py [dumps...]"""
+it), in reference coordinates, from out/ -> out/images/damage-v<speed>.png.
+Usage: python3 plot_damage.py [--out DIR] [--images] [dumps...]
+  --out DIR  the runs' output folder (default $OUT, else out/; relative to this folder)
+  --images   write the PNGs into images/ (the committed pictures) instead of DIR/images/"""
+import argparse
 import glob
 import os
 import re
@@ -14,6 +17,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+HERE = os.path.dirname(os.path.abspath(__file__))
+
 
 def read_dump(path):
     with open(path) as f:
@@ -23,10 +28,18 @@ def read_dump(path):
 
 
 def main():
-    dumps = sys.argv[1:] or sorted(glob.glob("damage.v*"), key=lambda f: float(f.split("v")[-1]))
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("dumps", nargs="*", help="default DIR/damage.v*")
+    ap.add_argument("--out", default=os.environ.get("OUT", "out"))
+    ap.add_argument("--images", action="store_true")
+    args = ap.parse_args()
+    out = os.path.join(HERE, args.out)
+    dumps = args.dumps or sorted(glob.glob(os.path.join(out, "damage.v*")),
+                                 key=lambda f: float(os.path.basename(f).split("v")[-1]))
     if not dumps:
-        sys.exit("no damage.v* dumps: run ./run.sh first")
-    os.makedirs("images", exist_ok=True)
+        sys.exit(f"no damage.v* dumps in {out}: run ./run.sh first")
+    imgdir = os.path.join(HERE if args.images else out, "images")
+    os.makedirs(imgdir, exist_ok=True)
     for path in dumps:
         d = read_dump(path)
         x0, y0, z0, dmg = d[:, 2] * 1e3, d[:, 3] * 1e3, d[:, 4] * 1e3, d[:, 8]
@@ -49,14 +62,14 @@ def main():
             ax.set_ylabel(lb)
             ax.set_aspect("equal")
         fig.colorbar(sc, ax=axes, shrink=0.8, label="damage")
-        name = path.split(".")[-1]
+        name = os.path.basename(path).split(".")[-1]
         speed = re.search(r"v(\d+)", name)
         fig.suptitle(f"impact at {speed.group(1) if speed else '?'} m/s ({name}, {len(d)} nodes): "
                      f"damage at the end, reference positions")
-        out = f"images/damage-{name}.png"
-        fig.savefig(out, dpi=110)
+        png = os.path.join(imgdir, f"damage-{name}.png")
+        fig.savefig(png, dpi=110)
         plt.close(fig)
-        print("wrote", out)
+        print("wrote", png)
 
 
 if __name__ == "__main__":

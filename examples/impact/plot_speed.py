@@ -1,14 +1,19 @@
 """Projectile speed profiles of the impact example: speed.v<speed> files (fix ave/time of
-fix pd/projectile) -> images/speed-profiles.png. Usage: python3 plot_speed.py [files...]"""
+fix pd/projectile) in out/ -> out/images/speed-profiles.png.
+Usage: python3 plot_speed.py [--out DIR] [--images] [files...]
+  --out DIR  the runs' output folder (default $OUT, else out/; relative to this folder)
+  --images   write the PNG into images/ (the committed picture) instead of DIR/images/"""
+import argparse
 import glob
 import os
-import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
 
 
 def read(path):
@@ -17,15 +22,23 @@ def read(path):
 
 
 def main():
-    files = sys.argv[1:] or sorted(glob.glob("speed.v*"), key=lambda f: float(f.split("v")[-1]))
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("files", nargs="*", help="default DIR/speed.v*")
+    ap.add_argument("--out", default=os.environ.get("OUT", "out"))
+    ap.add_argument("--images", action="store_true")
+    args = ap.parse_args()
+    out = os.path.join(HERE, args.out)
+    files = args.files or sorted(glob.glob(os.path.join(out, "speed.v*")),
+                                 key=lambda f: float(os.path.basename(f).split("v")[-1]))
     if not files:
-        sys.exit("no speed.v* files: run ./run.sh first")
-    os.makedirs("images", exist_ok=True)
+        ap.exit(1, f"no speed.v* files in {out}: run ./run.sh first\n")
+    imgdir = os.path.join(HERE if args.images else out, "images")
+    os.makedirs(imgdir, exist_ok=True)
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
     for f in files:
         d = read(f)
         t, vz, speed, perf = d[:, 1], d[:, 3], d[:, 4], d[:, 7]
-        label = f.split(".")[-1].replace("v", "") + " m/s"
+        label = os.path.basename(f).split(".")[-1].replace("v", "") + " m/s"
         line, = ax1.plot(t, -vz, label=label)
         hit = np.nonzero(perf > 0.5)[0]
         if hit.size:
@@ -42,8 +55,9 @@ def main():
         a.grid(alpha=0.3)
         a.legend()
     fig.tight_layout()
-    fig.savefig("images/speed-profiles.png", dpi=120)
-    print("wrote images/speed-profiles.png")
+    png = os.path.join(imgdir, "speed-profiles.png")
+    fig.savefig(png, dpi=120)
+    print("wrote", png)
 
 
 if __name__ == "__main__":

@@ -7,8 +7,8 @@ definition), broken bonds, timings.
     ./compare.py --np 1 2        also on 2 ranks (and 1-vs-2-rank round-off of each style)
     ./compare.py --analyse-only  reuse the dumps and logs in out/
 
-Environment: LMP (LAMMPS binary, default /work/main/build/lammps/lmp), MPIRUN (default
-mpirun, used only for more than one rank).
+Environment: LMP (LAMMPS binary, default: the lmp that tools/find-lmp prints), MPIRUN
+(default mpirun, used only for more than one rank), OUT (default of --out).
 
 Exit status: 1 if, at a dumped step before the first contact (a node pair closer than
 peri/pmb's contact distance) in either run, the forces differ by more than --ftol relative
@@ -52,6 +52,16 @@ DELTA = 0.0015001   # horizon
 
 
 # ---------------------------------------------------------------- running
+
+def find_lmp():
+    """$LMP, else the lmp that tools/find-lmp prints"""
+    if os.environ.get("LMP"):
+        return os.environ["LMP"]
+    tool = os.path.join(HERE, "..", "..", "tools", "find-lmp")
+    try:
+        return subprocess.check_output([tool], text=True).strip()
+    except (OSError, subprocess.CalledProcessError):
+        sys.exit("ERROR: no LAMMPS executable (tools/find-lmp found none; set LMP=/path/to/lmp)")
 
 def lmp_command(lmp, np_):
     if np_ == 1:
@@ -372,14 +382,15 @@ def main():
     ap.add_argument("--ftol", type=float, default=1e-8)
     ap.add_argument("--contact", default="auto",
                     help="pd/bond contact keyword value (auto = none given)")
-    ap.add_argument("--out", default="out", help="work folder (relative to this folder)")
+    ap.add_argument("--out", default=os.environ.get("OUT", "out"),
+                    help="work folder (relative to this folder; default $OUT, else out)")
     ap.add_argument("--no-timing", action="store_true", help="skip the runs without dumps")
     ap.add_argument("--analyse-only", action="store_true")
     ap.add_argument("--save-logs", action="store_true",
                     help="copy the timing logs to log.<date>.peri-compare-<style>.g++.<np>")
     args = ap.parse_args()
 
-    lmp = os.environ.get("LMP", "/work/main/build/lammps/lmp")
+    lmp = find_lmp()
     env = dict(os.environ)
     if os.getuid() == 0:
         env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")

@@ -155,6 +155,10 @@ class Runner:
                "-var", "m", f"{m:g}"]
         for k, v in user_vars.items():
             cmd += ["-var", k] + v.split()
+        # each run has its own folder (the working directory): the examples' inputs write their
+        # files (tip file, final dump) into it, not into their default out/ (a --var outdir=...
+        # given above comes first and wins)
+        cmd += ["-var", "outdir", "."]
         if self.args.np:
             cmd = self.args.mpirun.split() + ["-np", str(self.args.np)] + cmd
         if STDBUF:   # line-buffered screen output: LAMMPS stops on an error without flushing
@@ -860,7 +864,7 @@ def main(argv=None):
     others = [n for n in rows if n not in names]
 
     say = print
-    lmp = lmpbench.find_lmp() if todo and not args.dry_run else lmpbench.DEFAULT_LMP
+    lmp = lmpbench.find_lmp() if todo and not args.dry_run else (lmpbench.default_lmp() or "lmp")
     la0, l0 = lmpbench.load_line("before")
     say(f"pdtrade: scene {scene}, profile {os.path.basename(args.profile)}, mode {args.mode}")
     say(f"  lmp: {lmp}{f' via {args.mpirun} -np {args.np}' if args.np else ''}"
