@@ -49,7 +49,7 @@ for tag in "${wanted[@]}"; do
     [ "$nfail" = 0 ] || status=1
     lmp=$("$here/tools/find-lmp" "$tag")
     out="out/matrix-$tag"
-    if LMP=$lmp python3 "$here/examples/peri-compare/compare.py" --nsteps "$steps" --no-timing \
+    if LMP=$lmp /usr/bin/python3 "$here/examples/peri-compare/compare.py" --nsteps "$steps" --no-timing \
         --report 0 "$steps" --out "$out" >"$logs/peri-compare-$tag.log" 2>&1; then
       ok=yes
     else
