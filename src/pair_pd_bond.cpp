@@ -21,7 +21,9 @@
 #include "memory.h"
 #include "modify.h"
 #include "neighbor.h"
+#include "pd_bond_force.h"
 #include "pdfrac_compat.h"
+#include "pdfrac_parse.h"
 #include "math_const.h"
 #include "update.h"
 
@@ -67,7 +69,7 @@ PairPDBond::PairPDBond(LAMMPS *lmp) :
     volume_rule(pdfrac::VolumeRule::HHB), thickness(1.0), compat_pmb(false), model_set(false),
     volume_set(false), thickness_set(false), contact_set(false), contact(CONTACT_NONE),
     contact_cut(0.0), dt_stable(0.0), surface(false), storage(STORAGE_AUTO), damage_beta(0.0),
-    damage_phic(0.0), c0(nullptr), s00(nullptr), alpha(nullptr), delta(nullptr), youngs(nullptr),
+    damage_phic(0.0), unstable_warn(false), energy_broken(0.0), c0(nullptr), s00(nullptr), alpha(nullptr), delta(nullptr), youngs(nullptr),
     g0(nullptr), cfiber(nullptr), s0fiber(nullptr), any_lamina(false), lamina_logged(false),
     cut_global(0.0), max_spacing(0.0), family(nullptr), s0_new(nullptr), stiffness(nullptr),
     node_damage(nullptr), intact_now(nullptr), nmax(0), nmax_stiffness(0), nmax_damage(0),
@@ -579,6 +581,7 @@ PairPDBond::LoopOutput PairPDBond::serial_output()
   out.eng = 0.0;
   for (double &v : out.virial) v = 0.0;
   out.nbreak = 0;
+  out.eng_broken = 0.0;
   out.nonfinite = 0;
   return out;
 }
@@ -634,6 +637,7 @@ void PairPDBond::begin_step(bool contact_scan)
 
 void PairPDBond::end_step(const LoopOutput &total)
 {
+  energy_broken += total.eng_broken;
   // one collective per step: a node with a non-finite force, and whether a bond broke
   bigint mine[2] = {(bigint) total.nonfinite, total.nbreak > 0 ? 1 : 0}, any[2] = {0, 0};
   MPI_Allreduce(mine, any, 2, MPI_LMP_BIGINT, MPI_MAX, world);
@@ -1044,6 +1048,47 @@ double PairPDBond::stable_timestep(bool intact_only)
   return all;
 }
 
+// the energy ledger's terms, in energy units: node i's bonds hold V_i V_j c w s^2 r0 / 2,
+// half of it counted on each end
+double PairPDBond::elastic_energy()
+{
+  if (!family || !family->built()) return 0.0;
+  const int nlocal = atom->nlocal;
+  std::vector<double> half(atom->nmax, 0.0);
+  double **x = atom->x;
+  const int *type = atom->type;
+  family->sum_over_bonds(half.data(), [&](int i, int j, int b) {
+    const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+    const double r0 = family->r0(i, b);
+    const double s = (sqrt(dx * dx + dy * dy + dz * dz) - r0) / r0;
+    return 0.25 * PDFRAC_NS::bond_coefficient(*this, *family, type, i, j, b) * s * s * r0;
+  });
+  double sum = 0.0;
+  for (int i = 0; i < nlocal; i++) sum += half[i] * atom->vfrac[i];
+  return sum;
+}
+
+// peri/pmb's contact force density 15 c0 V_j (d - r) / delta on both nodes derives from
+// 15 c0 V_i V_j (d - r)^2 / (2 delta) when the volumes are equal
+double PairPDBond::contact_energy()
+{
+  if (contact == CONTACT_NONE) return 0.0;
+  double **x = atom->x;
+  const double *vfrac = atom->vfrac;
+  const int *type = atom->type;
+  double sum = 0.0;
+  for (const auto &p : contact_pairs) {
+    const double dx = x[p.i][0] - x[p.j][0], dy = x[p.i][1] - x[p.j][1],
+                 dz = x[p.i][2] - x[p.j][2];
+    const double r = sqrt(dx * dx + dy * dy + dz * dz);
+    if (r >= p.d) continue;
+    const int it = type[p.i], jt = type[p.j];
+    sum += 0.5 * 15.0 * c0[it][jt] * vfrac[p.i] * vfrac[p.j] * (r - p.d) * (r - p.d) /
+           delta[it][jt];
+  }
+  return sum;
+}
+
 /* ----------------------------------------------------------------------
    choice of the loop: law, geometry storage, dimension, energy/virial
 ------------------------------------------------------------------------- */
@@ -1315,6 +1360,7 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
   double eng = 0.0;
   double vir[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   bigint nbreak = 0;
+  double eng_broken = 0.0;
 
   const int *const rows = out.rows;
   for (int k = ifrom; k < ito; k++) {
@@ -1376,9 +1422,12 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
                                          : PmbCriticalStretch::breaks(s, s0i, s0node[j])))
                         : CriticalStretch::breaks(s, ch.s0[q]);
           nbreak += over ? 1 : 0;
-          if (over) gone_bonds[ngone++] = b;
-          const bool gone = Law::breaks_before_force && over;    // carries no force
           const double vjq = uniform ? vi : vj[q];
+          if (over) {
+            gone_bonds[ngone++] = b;
+            eng_broken += 0.5 * e.coef * s * s * e.r0 * vi * vjq;
+          }
+          const bool gone = Law::breaks_before_force && over;    // carries no force
           if (Law::uses_damage && !gone) {
             intact_i += e.weight * vjq;
             intact[j] += e.weight * vi;
@@ -1434,6 +1483,7 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
   out.eng += eng;
   for (int k = 0; k < 6; k++) out.virial[k] += vir[k];
   out.nbreak += nbreak;
+  out.eng_broken += eng_broken;
 }
 
 /* ----------------------------------------------------------------------

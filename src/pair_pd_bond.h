@@ -63,8 +63,15 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   int geometry_storage() const override { return storage; }
   bool keeps_atom_x0() const override { return compat_pmb; }
 
-  // the node spacing implied by a node volume
-  double node_spacing(double volume) const;
+  double horizon(int itype, int jtype) const override
+  {
+    return delta[MIN(itype, jtype)][MAX(itype, jtype)];
+  }
+  double node_spacing(double volume) const override;
+  double elastic_energy() override;
+  double contact_energy() override;
+  double broken_bond_energy() const override { return energy_broken; }
+  bool unstable_is_error() const override { return !unstable_warn; }
 
   // is the type a lamina (pair_coeff I I lamina ...)
   bool is_lamina(int itype) const
@@ -90,6 +97,8 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   bool surface;                       // energy-based surface correction at build time
   int storage;                        // PDBondModel::Storage
   double damage_beta, damage_phic;    // damage-raised critical stretch (beta = 0: off)
+  bool unstable_warn;                 // a run gone unstable: WARNING instead of ERROR
+  double energy_broken;               // energy the bonds held when they broke (this rank)
 
   // per type pair
   double **c0, **s00, **alpha, **delta;
@@ -146,6 +155,7 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
     double *intact;     // damage law: intact family volume
     double *partner;    // rows of four per node: the partners' sums (see scatter_chunk)
     double eng, virial[6];
+    double eng_broken;    // energy of the bonds that broke, V_i V_j c w s^2 r0 / 2
     bigint nbreak;
     tagint nonfinite;    // ID of a node with a non-finite force (0: none)
     // a thread's share may be part of each row: its bonds [first_of[i], end_of[i])

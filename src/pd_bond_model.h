@@ -14,6 +14,11 @@ class PDBondModel {
  public:
   // largest reference bond length of any family (for the box-size check)
   virtual double max_bond_length() const = 0;
+  // the horizon of the type pair as set now (pair_coeff), to tell families built with
+  // another one
+  virtual double horizon(int itype, int jtype) const = 0;
+  // the node spacing implied by a node volume (2D: the area over the thickness)
+  virtual double node_spacing(double volume) const = 0;
 
   // is the pair (itype, jtype) with reference bond vector xi (length r0) a bond, and with
   // what weight (partial-volume fraction times kernel shape)? vi, vj: node volumes
@@ -54,6 +59,16 @@ class PDBondModel {
 
   // Silling-Askari stable time step of the families (intact bonds only, or all)
   virtual double stable_timestep(bool intact_only) = 0;
+
+  // the energy ledger (compute pd/energy/ledger), in energy units (force x distance), sums
+  // over this rank's nodes and bonds only (the caller reduces): the elastic energy of the
+  // intact bonds at the current positions, the energy of the contact pairs, and the energy
+  // the bonds held at the step they broke, since the families were built
+  virtual double elastic_energy() = 0;
+  virtual double contact_energy() = 0;
+  virtual double broken_bond_energy() const = 0;
+  // a run that went unstable: an ERROR (true, the default) or a WARNING
+  virtual bool unstable_is_error() const { return true; }
 
   // how bond geometries are stored: a shared table when they fit (AUTO), always per bond,
   // or a table or an error

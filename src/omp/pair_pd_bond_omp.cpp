@@ -71,6 +71,7 @@ void PairPDBondOMP::compute(int eflag, int vflag)
   grow_partner_rows(nthreads);
   LoopOutput total = serial_output();
   bigint nbreak = 0;
+  double eng_broken = 0.0;
   tagint nonfinite = 0;
   const bool ghosts_on_first_before = ghosts_on_first;
   if (bonds_changed || neighbor->ago == 0 || (int) thread_first.size() != nthreads + 1 ||
@@ -196,6 +197,7 @@ void PairPDBondOMP::compute(int eflag, int vflag)
       eng_vdwl += out.eng;
       for (int k = 0; k < 6; k++) virial[k] += out.virial[k];
       nbreak += out.nbreak;
+      eng_broken += out.eng_broken;
       if (out.nonfinite && !nonfinite) nonfinite = out.nonfinite;
     }
 
@@ -243,6 +245,7 @@ void PairPDBondOMP::compute(int eflag, int vflag)
   // removed in the loop without keeping the rows' order
   if (!ghosts_on_first && nbreak > 0) rows_ordered = false;
   total.nbreak = nbreak;
+  total.eng_broken = eng_broken;
   total.nonfinite = nonfinite;
   bonds_changed = nbreak > 0;
   end_step(total);
