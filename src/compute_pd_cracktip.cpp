@@ -18,6 +18,7 @@
 #include "pair_pd_bond.h"
 #include "pdfrac_compat.h"
 #include "pdfrac_mpi.h"
+#include "pdfrac_parse.h"
 #include "update.h"
 
 #include <cmath>
@@ -40,15 +41,17 @@ ComputePDCrackTip::ComputePDCrackTip(LAMMPS *lmp, int narg, char **arg) :
   int iarg = 3;
   auto value = [&](const char *key) {
     if (iarg + 1 >= narg) error->all(FLERR, "Compute pd/cracktip: keyword '{}' needs a value", key);
-    return utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    return PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, "Compute pd/cracktip", key);
   };
   while (iarg < narg) {
     const std::string key = arg[iarg];
     if (key == "seed") {
       if (iarg + 2 >= narg)
         error->all(FLERR, "Compute pd/cracktip: keyword 'seed' needs 2 values: x y");
-      options.seed_x = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      options.seed_y = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      options.seed_x =
+          PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, "Compute pd/cracktip", "seed x");
+      options.seed_y =
+          PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 2], lmp, "Compute pd/cracktip", "seed y");
       seed_set = true;
       iarg += 3;
       continue;

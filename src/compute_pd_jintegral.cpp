@@ -20,6 +20,7 @@
 #include "pair_pd_bond.h"
 #include "pd_bond_force.h"
 #include "pdfrac_compat.h"
+#include "pdfrac_parse.h"
 #include "update.h"
 
 #include <algorithm>
@@ -78,7 +79,7 @@ ComputePDJIntegral::ComputePDJIntegral(LAMMPS *lmp, int narg, char **arg) :
   auto number = [&](int k, const char *key) {
     if (iarg + k >= narg)
       error->all(FLERR, "Compute pd/jintegral: keyword '{}' needs {} value(s)", key, k);
-    return utils::numeric(FLERR, arg[iarg + k], false, lmp);
+    return PDFRAC_NS::finite_numeric(FLERR, arg[iarg + k], lmp, "Compute pd/jintegral", key);
   };
   while (iarg < narg) {
     const std::string key = arg[iarg];

@@ -13,6 +13,7 @@
 #include "fix_pd_nofail.h"
 #include "fix_pd_precrack.h"
 #include "force.h"
+#include "math_const.h"
 #include "memory.h"
 #include "modify.h"
 #include "neigh_list.h"
@@ -24,12 +25,20 @@
 #include "update.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <set>
 
+#if defined(__unix__) || defined(__APPLE__)
+#include <sys/resource.h>
+#include <unistd.h>
+#endif
+
 using namespace LAMMPS_NS;
 using namespace FixConst;
+using MathConst::MY_PI;
 using PDFRAC_NS::PDBondModel;
 
 namespace {
@@ -53,6 +62,90 @@ bool geometry_equal(const FixPDFamily::Geometry &a, const FixPDFamily::Geometry 
 constexpr std::size_t kMaxBuildTable = 1 << 18;
 // bonds broken between two renumberings that node_damage subtracts one by one (24 MB)
 constexpr std::size_t kMaxBrokenLog = 1 << 20;
+
+// LAMMPS's bins (nbin_standard.cpp, 29 Sep 2021 to 4 Jul 2026): "Cannot use neighbor bins -
+// box size << cutoff" when the bin size it wants exceeds the bin it gets by this factor
+constexpr double kCutToBinRatio = 100.0;
+
+// two nodes closer than this fraction of the node spacing are one node given twice
+constexpr double kDuplicateFraction = 1.0e-9;
+
+// Domain::small, the margin a shrink-wrapped boundary keeps around the atoms, is protected:
+// a pointer to it taken in a derived class is a pointer to Domain's member
+struct DomainMargin : Domain {
+  static double (Domain::*margin())[3] { return &DomainMargin::small; }
+};
+
+// ID and value of the entry with the smallest ID over all ranks (0: none); value from the
+// rank that holds it. Collective.
+void smallest_tag(MPI_Comm world, tagint mine, const double *value, int nvalue, tagint &tag,
+                  double *value_all)
+{
+  tagint key = mine > 0 ? mine : MAXTAGINT;
+  MPI_Allreduce(&key, &tag, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+  std::vector<double> v(nvalue, 0.0);
+  if (tag != MAXTAGINT && key == tag)
+    for (int k = 0; k < nvalue; k++) v[k] = value[k];
+  if (nvalue) MPI_Allreduce(v.data(), value_all, nvalue, MPI_DOUBLE, MPI_SUM, world);
+  if (tag == MAXTAGINT) tag = 0;
+}
+
+double gigabytes(double bytes)
+{
+  return bytes / (1024.0 * 1024.0 * 1024.0);
+}
+
+// this machine's memory in bytes: physical, and what can be allocated now (Linux
+// MemAvailable; physical elsewhere); 0 if unknown
+void machine_memory(double &physical, double &available)
+{
+  physical = available = 0.0;
+#if defined(_SC_PHYS_PAGES) && defined(_SC_PAGESIZE)
+  const long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGESIZE);
+  if (pages > 0 && size > 0) physical = available = (double) pages * (double) size;
+#endif
+#if defined(__linux__)
+  if (FILE *fp = fopen("/proc/meminfo", "r")) {
+    char line[256];
+    while (fgets(line, sizeof(line), fp)) {
+      double kb = 0.0;
+      if (sscanf(line, "MemAvailable: %lf kB", &kb) == 1) {
+        available = kb * 1024.0;
+        break;
+      }
+    }
+    fclose(fp);
+  }
+#endif
+}
+
+// room left under this process's address-space limit (ulimit -v), in bytes; -1: no limit
+double address_space_room()
+{
+#if defined(__linux__)
+  struct rlimit rl;
+  if (getrlimit(RLIMIT_AS, &rl) != 0 || rl.rlim_cur == RLIM_INFINITY) return -1.0;
+  double used = 0.0;
+  if (FILE *fp = fopen("/proc/self/statm", "r")) {
+    double pages = 0.0;
+    if (fscanf(fp, "%lf", &pages) == 1) used = pages * (double) sysconf(_SC_PAGESIZE);
+    fclose(fp);
+  }
+  return MAX((double) rl.rlim_cur - used, 0.0);
+#else
+  return -1.0;
+#endif
+}
+
+std::uint32_t host_hash()
+{
+  char name[MPI_MAX_PROCESSOR_NAME + 1] = {0};
+  int len = 0;
+  MPI_Get_processor_name(name, &len);
+  std::uint32_t h = 2166136261u;
+  for (int k = 0; k < len; k++) h = (h ^ (unsigned char) name[k]) * 16777619u;
+  return h;
+}
 }    // namespace
 
 std::size_t FixPDFamily::GeometryHash::operator()(const Geometry &g) const
@@ -75,10 +168,21 @@ FixPDFamily::FixPDFamily(LAMMPS *lmp, int narg, char **arg) :
     damage_sums_since_last(0), built_flag(0), grown(0), grown_fiber(0), nrows(0), local_mode(false),
     list(nullptr), nbond_total(0), use_table(false), gindex(nullptr), r0_direct(nullptr),
     weight_direct(nullptr), nofail_direct(nullptr), build_indexed(false), build_index(nullptr),
-    version(0), partner_version_(0), fibers(false), log_generation(0), comm_array(nullptr),
-    comm_width(1)
+    build_ntypes(0), precrack_cut(0), rebuild_pending(false), version(0), partner_version_(0),
+    fibers(false), log_generation(0), comm_array(nullptr), comm_width(1)
 {
   if (narg != 3) error->all(FLERR, "Illegal fix PD_FAMILY command: takes no arguments");
+  // one set of families: a second fix would build and store them all again, and the pair
+  // computes the bonds of only one. (A fix being replaced under its own ID is a null entry.)
+  for (int k = 0; k < modify->nfix; k++) {
+    auto other = dynamic_cast<FixPDFamily *>(modify->fix[k]);
+    if (other && other != this)
+      error->all(FLERR,
+                 "Fix PD_FAMILY: fix {} would build the bond families a second time: fix {} "
+                 "(style PD_FAMILY) holds them already. Fix PD_FAMILY is internal: pair_style "
+                 "pd/bond creates it with ID PD_FAMILY; do not define it yourself",
+                 id, other->id);
+  }
 
   restart_global = 1;
   restart_peratom = 1;
@@ -278,17 +382,422 @@ void FixPDFamily::set_exchange_size()
 
 void FixPDFamily::init()
 {
-  if (!dynamic_cast<PDBondModel *>(force->pair))
-    error->all(FLERR, "Fix PD_FAMILY requires a PDFRAC pair style (pd/bond)");
+  auto model = dynamic_cast<PDBondModel *>(force->pair);
+  if (!model) error->all(FLERR, "Fix PD_FAMILY requires a PDFRAC pair style (pd/bond)");
   if (!atom->peri_flag) error->all(FLERR, "Fix PD_FAMILY requires atom_style peri");
   if (atom->map_style == Atom::MAP_NONE)
     error->all(FLERR, "Fix PD_FAMILY requires an atom map, see atom_modify");
-  if (!built_flag) PDFRAC_COMPAT::request_occasional_full_list(neighbor, this, instance_me);
+  // the checks are for runs and minimizations: other commands call init() too (velocity,
+  // write_restart), maybe before the input is complete. The pair's init_one has run, so its
+  // cutoff and horizons are those of the run; LAMMPS's neighbor and comm init come after.
+  rebuild_pending = false;
+  if (update->whichflag != 0) {
+    check_2d_plane(model);
+    if (built_flag) rebuild_pending = horizons_changed(model);
+    if (!built_flag || rebuild_pending) {
+      check_neighbor_bins(model);
+      check_node_volumes(model);
+      check_build_memory(model);
+    }
+  }
+  if (!built_flag || rebuild_pending)
+    PDFRAC_COMPAT::request_occasional_full_list(neighbor, this, instance_me);
+}
+
+/* ----------------------------------------------------------------------
+   2D nodes lie on z = 0. The 2D bond forces ignore z, so a node off the plane got a
+   reference length (the 3D distance) that no in-plane state matches: an undeformed plate
+   under stress. The owner rule takes z first, so it also stored whole families on one node.
+   Exactly 0 is not demanded: |z| up to 1e-12 of the node spacing, as converted or rotated
+   coordinates in data files leave, changes a bond length by 1e-24 of itself, far below
+   round-off, and the 2D scan takes xi_z = 0, so such a z changes nothing at all.
+------------------------------------------------------------------------- */
+
+void FixPDFamily::check_2d_plane(PDBondModel *model)
+{
+  if (domain->dimension != 2) return;
+  double **x = atom->x;
+  double **x0 = atom->x0;
+  const double *vfrac = atom->vfrac;
+  const bool check_x0 = model->keeps_atom_x0() && x0;
+  tagint bad = 0;
+  double what[2] = {0.0, 0.0};    // z, and 1 if it is x0's z
+  for (int i = 0; i < atom->nlocal; i++) {
+    const double tol = 1.0e-12 * model->node_spacing(vfrac[i]);
+    const bool off_x = fabs(x[i][2]) > tol;
+    const bool off_x0 = check_x0 && fabs(x0[i][2]) > tol;
+    if ((off_x || off_x0) && (bad == 0 || atom->tag[i] < bad)) {
+      bad = atom->tag[i];
+      what[0] = off_x ? x[i][2] : x0[i][2];
+      what[1] = off_x ? 0.0 : 1.0;
+    }
+  }
+  tagint first = 0;
+  double all[2];
+  smallest_tag(world, bad, what, 2, first, all);
+  if (!first) return;
+  if (all[1] == 0.0)
+    error->all(FLERR,
+               "Fix PD_FAMILY: atom {} is at z = {} in a 2D simulation; 2D nodes must lie on "
+               "z = 0 (set group all z 0, or fix the data file)",
+               first, all[0]);
+  error->all(FLERR,
+             "Fix PD_FAMILY: atom {} has its reference position x0 at z = {} in a 2D simulation "
+             "(compat pmb keeps the x0 of create_atoms or read_data); 2D nodes must lie on "
+             "z = 0: fix the data file",
+             first, all[0]);
+}
+
+double FixPDFamily::largest_horizon(PDBondModel *model, int itype) const
+{
+  double d = 0.0;
+  for (int j = 1; j <= atom->ntypes; j++) d = MAX(d, model->horizon(itype, j));
+  return d;
+}
+
+/* ----------------------------------------------------------------------
+   LAMMPS's neighbor bins fail with "Cannot use neighbor bins - box size << cutoff" when a
+   box extent is below 1/100 of the bin size (half the neighbor cutoff): nbin_standard.cpp
+   takes nbin = max(1, (int) (extent / binsize)) bins (1 along z in 2D) and stops if
+   binsize * nbin / extent > 100. The same test here, with the box that setup's reset_box
+   will make (shrink-wrapped sides at the atoms, plus Domain's margin), names the cause.
+------------------------------------------------------------------------- */
+
+void FixPDFamily::check_neighbor_bins(PDBondModel *model)
+{
+  if (neighbor->style != Neighbor::BIN || domain->triclinic || atom->natoms == 0) return;
+  const int dim = domain->dimension;
+  const double cutforce = force->pair->cutforce;
+  const double skin = neighbor->skin;
+  const double cut = cutforce + skin;
+  double binsize = neighbor->binsizeflag ? neighbor->binsize_user : 0.5 * cut;
+
+  double **x = atom->x;
+  double ext[6] = {-DBL_MAX, -DBL_MAX, -DBL_MAX, -DBL_MAX, -DBL_MAX, -DBL_MAX}, all[6];
+  double vrange[2] = {-DBL_MAX, -DBL_MAX};    // -min V, max V
+  for (int i = 0; i < atom->nlocal; i++) {
+    for (int d = 0; d < 3; d++) {
+      ext[2 * d] = MAX(ext[2 * d], -x[i][d]);
+      ext[2 * d + 1] = MAX(ext[2 * d + 1], x[i][d]);
+    }
+    vrange[0] = MAX(vrange[0], -atom->vfrac[i]);
+    vrange[1] = MAX(vrange[1], atom->vfrac[i]);
+  }
+  MPI_Allreduce(ext, all, 6, MPI_DOUBLE, MPI_MAX, world);
+  double vall[2];
+  MPI_Allreduce(vrange, vall, 2, MPI_DOUBLE, MPI_MAX, world);
+
+  const double *small = domain->*DomainMargin::margin();
+  const double minlo[3] = {domain->minxlo, domain->minylo, domain->minzlo};
+  const double minhi[3] = {domain->minxhi, domain->minyhi, domain->minzhi};
+  const int periodic[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
+  double box[3];
+  bool shrunk[3];
+  for (int d = 0; d < 3; d++) {
+    double lo = domain->boxlo[d], hi = domain->boxhi[d];
+    shrunk[d] = false;
+    if (!periodic[d]) {
+      const int *b = domain->boundary[d];
+      if (b[0] == 2) lo = -all[2 * d] - small[d];
+      if (b[0] == 3) lo = MIN(-all[2 * d] - small[d], minlo[d]);
+      if (b[1] == 2) hi = all[2 * d + 1] + small[d];
+      if (b[1] == 3) hi = MAX(all[2 * d + 1] + small[d], minhi[d]);
+      shrunk[d] = b[0] >= 2 || b[1] >= 2;
+    }
+    box[d] = hi - lo;
+  }
+  if (binsize == 0.0) binsize = box[0];
+
+  const char *axis = "xyz";
+  for (int d = 0; d < 3; d++) {
+    const int nbin = (dim == 2 && d == 2) ? 1 : MAX(1, (int) (box[d] / binsize));
+    if (!(binsize * nbin > kCutToBinRatio * box[d])) continue;
+
+    double horizon = 0.0;
+    for (int t = 1; t <= atom->ntypes; t++) horizon = MAX(horizon, largest_horizon(model, t));
+    const double vmax = vall[1], spacing = model->node_spacing(vmax);
+    const double spacing_min = model->node_spacing(-vall[0]);
+    const double span = all[2 * d] + all[2 * d + 1];
+    std::string cause;
+    if (neighbor->binsizeflag && neighbor->binsize_user > 0.5 * cut)
+      cause = fmt::format("The bin size {:.6g} of neigh_modify binsize is the cause: remove it, "
+                          "or give one of about half the cutoff",
+                          neighbor->binsize_user);
+    else if (skin > cutforce)
+      cause = fmt::format("The skin {:.6g} is most of it (the default skin of units metal and "
+                          "real is 2 distance units): give a skin of a fraction of the horizon, "
+                          "e.g. 'neighbor {:.3g} bin'",
+                          skin, 0.25 * horizon);
+    else if (spacing > horizon)
+      cause = fmt::format(
+          "The node spacing {:.6g} implied by the largest node volume {:.6g} is larger than "
+          "the horizon: node volumes must be dx^3 in 3D, dx^2 x thickness in 2D (create_atoms "
+          "leaves volume 1; set group ... volume)",
+          spacing, vmax);
+    else if (box[d] < 0.5 * spacing_min && dim == 2 && d == 2)
+      cause = fmt::format("A 2D box needs a z extent of at least {:.3g}: create it with z from "
+                          "about -{:.3g} to {:.3g} (half the node spacing)",
+                          binsize / kCutToBinRatio, 0.5 * spacing_min, 0.5 * spacing_min);
+    else if (box[d] < 0.5 * spacing_min && shrunk[d])
+      cause = fmt::format("The nodes span only {:.6g} along {} in a shrink-wrapped box (a "
+                          "single node, or all nodes on one line or plane): give the box a "
+                          "fixed extent along {} (boundary f), or use 'neighbor {:.3g} nsq'",
+                          span, axis[d], axis[d], skin);
+    else if (box[d] < 0.5 * spacing_min)
+      cause = fmt::format("The box is only {:.6g} along {}: make it at least the node spacing",
+                          box[d], axis[d]);
+    else
+      cause = fmt::format("The horizon {:.6g} is {:.3g} times the box extent along {}: check "
+                          "pair_coeff's delta (distance units of the box; typically 3 node "
+                          "spacings, here about {:.3g})",
+                          horizon, horizon / box[d], axis[d], 3.0 * spacing_min);
+    error->all(FLERR,
+               "Fix PD_FAMILY: the neighbor cutoff {:.6g} (family cutoff {:.6g}: horizon up to "
+               "{:.6g}, node spacing {:.6g} from the largest node volume {:.6g}; plus the skin "
+               "{:.6g}) is too large for the box extent {:.6g} along {}, so LAMMPS would stop "
+               "with 'Cannot use neighbor bins - box size << cutoff'. {}",
+               cut, cutforce, horizon, spacing, vmax, skin, box[d], axis[d], cause);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   a node's volume sets its node spacing (model->node_spacing), and with it the family
+   cutoff of every node (HHB: horizon + half the largest spacing). A spacing above the
+   horizon is never meant: either the volume does not fit the node distances (create_atoms
+   leaves volume 1), or the horizon is below the node spacing. The nearest node of the first
+   such node (smallest ID) tells which, at O(N) once.
+------------------------------------------------------------------------- */
+
+void FixPDFamily::check_node_volumes(PDBondModel *model)
+{
+  const int nlocal = atom->nlocal;
+  const double *vfrac = atom->vfrac;
+  const int *type = atom->type;
+  double **x = atom->x;
+  std::vector<double> reach(atom->ntypes + 1, 0.0);
+  for (int t = 1; t <= atom->ntypes; t++) reach[t] = largest_horizon(model, t);
+  tagint bad = 0;
+  bigint nbad = 0;
+  double what[5] = {0, 0, 0, 0, 0};    // position, volume, type
+  for (int i = 0; i < nlocal; i++) {
+    if (!(model->node_spacing(vfrac[i]) > reach[type[i]])) continue;
+    nbad++;
+    if (bad == 0 || atom->tag[i] < bad) {
+      bad = atom->tag[i];
+      what[0] = x[i][0];
+      what[1] = x[i][1];
+      what[2] = x[i][2];
+      what[3] = vfrac[i];
+      what[4] = type[i];
+    }
+  }
+  tagint first = 0;
+  double all[5];
+  smallest_tag(world, bad, what, 5, first, all);
+  if (!first) return;
+  bigint nbad_all = 0;
+  MPI_Allreduce(&nbad, &nbad_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+
+  // its nearest node, over all ranks
+  double near = DBL_MAX, near_all = DBL_MAX;
+  for (int i = 0; i < nlocal; i++) {
+    if (atom->tag[i] == first) continue;
+    double d[3] = {x[i][0] - all[0], x[i][1] - all[1], x[i][2] - all[2]};
+    PDFRAC_COMPAT::minimum_image(domain, d[0], d[1], d[2]);
+    near = MIN(near, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  }
+  MPI_Allreduce(&near, &near_all, 1, MPI_DOUBLE, MPI_MIN, world);
+  const std::string nearest = near_all == DBL_MAX
+                                  ? std::string("there is no other node")
+                                  : fmt::format("its nearest node is {:.6g} away", sqrt(near_all));
+  const double volume = all[3], spacing = model->node_spacing(volume);
+  const int itype = (int) all[4];
+  const double horizon = reach[itype];
+  const std::string others =
+      nbad_all > 1 ? fmt::format("; {} such nodes in all", nbad_all) : std::string();
+  if (near_all != DBL_MAX && spacing > 2.0 * sqrt(near_all))
+    error->all(FLERR,
+               "Fix PD_FAMILY: atom {} has volume {:.6g}, which implies a node spacing of {:.6g}, "
+               "more than its horizon {:.6g}, while {}{}; node volumes must fit the node "
+               "distances, dx^3 in 3D, dx^2 x thickness in 2D (set group ... volume; "
+               "create_atoms leaves volume 1)",
+               first, volume, spacing, horizon, nearest, others);
+  error->all(FLERR,
+             "Fix PD_FAMILY: the horizon {:.6g} of atom {} (type {}) is below its node spacing "
+             "{:.6g} (from its volume {:.6g}; {}{}): the horizon must exceed the node spacing "
+             "(typically delta = 3 dx)",
+             horizon, first, itype, spacing, volume, nearest, others);
 }
 
 void FixPDFamily::init_list(int, NeighList *ptr)
 {
   list = ptr;
+}
+
+/* ----------------------------------------------------------------------
+   the memory of a build, before it starts. The occasional full list holds every node
+   within the neighbor cutoff R of each node, and the rows of the build are rectangular:
+   nrows x (most bonds stored on one node) x (partner 4 + build index 4 + flags 1 + table
+   index 2 bytes at the peak). Where nodes fill a ball of radius R, a node has about
+   ball(R) / (node spacing)^dim partners (a disc in 2D, the volume over the thickness);
+   with a horizon of the body's size, all nodes, and the top node stores them all. The
+   counts are taken exactly at a few sample nodes (the one nearest the centre of the body,
+   the top one, and each rank's node of the smallest volume), at O(N) per sample.
+
+   Why it segfaulted (40,000 nodes, 1 m horizon, neighbor nsq, neigh_modify one 50000):
+   LAMMPS's MyPage returns a null chunk when a page cannot be allocated, and NPair's builds
+   write the neighbors through it before they check the page's status. The same happens when
+   a node has more neighbors than neigh_modify one (the writes run past the page). Both are
+   refused here before the list is built.
+------------------------------------------------------------------------- */
+
+void FixPDFamily::check_build_memory(PDBondModel *model)
+{
+  const bigint natoms = atom->natoms;
+  if (natoms < 2) return;
+  const int nlocal = atom->nlocal;
+  const int dim = domain->dimension;
+  const double rc = force->pair->cutforce;
+  const double cut = rc + neighbor->skin;
+  double **x = atom->x;
+  const double *vfrac = atom->vfrac;
+
+  // samples: local candidates of each rank, gathered on all
+  double sum[4] = {0, 0, 0, 0}, sum_all[4];
+  double vmin = DBL_MAX;
+  for (int i = 0; i < nlocal; i++) {
+    for (int d = 0; d < 3; d++) sum[d] += x[i][d];
+    sum[3] += 1.0;
+    vmin = MIN(vmin, vfrac[i]);
+  }
+  MPI_Allreduce(sum, sum_all, 4, MPI_DOUBLE, MPI_SUM, world);
+  double vmin_all = DBL_MAX;
+  MPI_Allreduce(&vmin, &vmin_all, 1, MPI_DOUBLE, MPI_MIN, world);
+  const double centre[3] = {sum_all[0] / sum_all[3], sum_all[1] / sum_all[3],
+                            sum_all[2] / sum_all[3]};
+  auto above = [](const double *a, const double *b) {
+    if (a[2] != b[2]) return a[2] > b[2];
+    if (a[1] != b[1]) return a[1] > b[1];
+    return a[0] > b[0];
+  };
+  std::vector<double> mine;
+  if (nlocal) {
+    int central = 0, top = 0, densest = 0;
+    double best = DBL_MAX;
+    for (int i = 0; i < nlocal; i++) {
+      const double d2 = (x[i][0] - centre[0]) * (x[i][0] - centre[0]) +
+                        (x[i][1] - centre[1]) * (x[i][1] - centre[1]) +
+                        (x[i][2] - centre[2]) * (x[i][2] - centre[2]);
+      if (d2 < best) {
+        best = d2;
+        central = i;
+      }
+      if (above(x[i], x[top])) top = i;
+      if (vfrac[i] < vfrac[densest]) densest = i;
+    }
+    for (int i : {central, top, densest}) mine.insert(mine.end(), {x[i][0], x[i][1], x[i][2]});
+  }
+  std::vector<double> samples = PDFRAC_NS::gather_on_all(world, mine);
+  // at most 64 samples, spread over the ranks
+  const int ncand = (int) samples.size() / 3;
+  const int stride = (ncand + 63) / 64;
+  std::vector<double> picked;
+  for (int k = 0; k < ncand; k += MAX(stride, 1))
+    picked.insert(picked.end(), samples.begin() + 3 * k, samples.begin() + 3 * k + 3);
+  const int ns = (int) picked.size() / 3;
+
+  // per sample: nodes within the neighbor cutoff (the sample itself included), and the
+  // nodes within the family cutoff that it would store (the owner rule of the scan)
+  std::vector<double> count(2 * ns, 0.0), count_all(2 * ns, 0.0);
+  const double cut2 = cut * cut, rc2 = rc * rc;
+  for (int s = 0; s < ns; s++) {
+    const double *p = &picked[3 * s];
+    double full = 0.0, owned = 0.0;
+    for (int i = 0; i < nlocal; i++) {
+      double xi[3] = {x[i][0] - p[0], x[i][1] - p[1], x[i][2] - p[2]};
+      PDFRAC_COMPAT::minimum_image(domain, xi[0], xi[1], xi[2]);
+      if (dim == 2) xi[2] = 0.0;
+      const double r2 = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
+      if (r2 > cut2) continue;
+      full += 1.0;
+      const bool owns =
+          xi[2] < 0.0 || (xi[2] == 0.0 && (xi[1] < 0.0 || (xi[1] == 0.0 && xi[0] < 0.0)));
+      if (r2 <= rc2 && owns) owned += 1.0;
+    }
+    count[2 * s] = full;
+    count[2 * s + 1] = owned;
+  }
+  if (ns) MPI_Allreduce(count.data(), count_all.data(), 2 * ns, MPI_DOUBLE, MPI_SUM, world);
+  double neigh_max = 0.0, neigh_mean = 0.0, stored_max = 0.0;
+  for (int s = 0; s < ns; s++) {
+    const double full = count_all[2 * s] - 1.0;    // not itself
+    neigh_max = MAX(neigh_max, full);
+    neigh_mean += full / ns;
+    stored_max = MAX(stored_max, count_all[2 * s + 1]);
+  }
+  // the ball (disc) of radius R over the smallest node volume, for the message
+  const double h = model->node_spacing(vmin_all);
+  const double ball =
+      dim == 2 ? MY_PI * cut * cut / (h * h) : 4.0 / 3.0 * MY_PI * cut * cut * cut / (h * h * h);
+  const double ball_capped = MIN(ball, (double) natoms - 1.0);
+
+  if (neigh_max > neighbor->oneatom)
+    error->all(FLERR,
+               "Fix PD_FAMILY: a node has {:.0f} nodes within the neighbor cutoff {:.6g} (family "
+               "cutoff {:.6g} + skin {:.6g}; about {:.0f} from the {} of that radius over the "
+               "smallest node volume {:.6g}), more than the {} a node may have in a neighbor "
+               "list (neigh_modify one): raise it, e.g. 'neigh_modify one {:.0f} page {:.0f}', "
+               "or check the horizon and the node volumes",
+               neigh_max, cut, rc, neighbor->skin, ball_capped, dim == 2 ? "disc" : "ball",
+               vmin_all, neighbor->oneatom, 1.2 * neigh_max + 1, 12.0 * neigh_max + 10);
+
+  // bytes of this rank: the list and the rows at the peak of the build, plus 10 % for the
+  // allocator and the rest of the process (measured: 22.8 GB for 40,000 nodes with a 1 m
+  // horizon, against 22.4 GB of list and rows)
+  const double per_slot =
+      (double) sizeof(tagint) + sizeof(std::uint32_t) + 1.0 + sizeof(std::uint16_t);
+  const double list_bytes = (double) nlocal * neigh_mean * sizeof(int);
+  const double row_bytes = (double) (nlocal + 16) * stored_max * per_slot;
+  const double bytes = 1.1 * (list_bytes + row_bytes);
+
+  // summed over the ranks of each host, against what the host can hold now, and each rank's
+  // room under its address-space limit (ulimit -v)
+  double physical, available;
+  machine_memory(physical, available);
+  const double room = address_space_room();
+  const std::vector<double> me = {(double) host_hash(), bytes,    room, available, physical,
+                                  list_bytes,           row_bytes};
+  const std::vector<double> ranks = PDFRAC_NS::gather_on_all(world, me);
+  const int nrec = (int) me.size(), nprocs = (int) ranks.size() / nrec;
+  for (int p = 0; p < nprocs; p++) {
+    const double *r = &ranks[nrec * p];
+    if (r[2] >= 0.0 && r[1] > r[2])
+      error->all(FLERR,
+                 "Fix PD_FAMILY: building the bond families needs about {:.3g} GB on rank {} "
+                 "(neighbor list {:.3g} GB and family rows {:.3g} GB, plus 10 %: up to {:.0f} "
+                 "nodes within the neighbor cutoff {:.6g} of a node, {:.0f} bonds stored on "
+                 "one), more than "
+                 "the {:.3g} GB left under its address-space limit (ulimit -v): lower the "
+                 "horizon, use more MPI ranks, or raise the limit",
+                 gigabytes(r[1]), p, gigabytes(r[5]), gigabytes(r[6]), neigh_max, cut, stored_max,
+                 gigabytes(r[2]));
+    double host = 0.0;
+    int nhost = 0;
+    for (int q = 0; q < nprocs; q++)
+      if (ranks[nrec * q] == r[0]) {
+        host += ranks[nrec * q + 1];
+        nhost++;
+      }
+    if (r[3] > 0.0 && host > r[3])
+      error->all(FLERR,
+                 "Fix PD_FAMILY: building the bond families needs about {:.3g} GB on the host "
+                 "of rank {} ({} ranks; neighbor list and family rows of up to {:.0f} nodes "
+                 "within the neighbor cutoff {:.6g} of a node, {:.0f} bonds stored on one), more "
+                 "than the {:.3g} GB of memory available there ({:.3g} GB physical): lower the "
+                 "horizon (the family grows as its {}) or the nodes per host",
+                 gigabytes(host), p, nhost, neigh_max, cut, stored_max, gigabytes(r[3]),
+                 gigabytes(r[4]), dim == 2 ? "square" : "cube");
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -442,13 +951,62 @@ bigint FixPDFamily::remove_bonds_to_deleted(const std::vector<std::pair<int, int
 
 void FixPDFamily::setup_post_neighbor()
 {
-  if (!built_flag) {
-    build_families();
+  bool built_now = false;
+  if (!built_flag || rebuild_pending) {
+    build_families(rebuild_pending);
+    if (rebuild_pending && comm->me == 0)
+      for (const auto &change : horizon_changes)
+        utils::logmesg(lmp, "Fix PD_FAMILY: {}: families rebuilt\n", change);
+    rebuild_pending = false;
     built_flag = 1;
     fresh = true;
+    built_now = true;
   } else
     to_local();
-  apply_precracks_and_nofail();
+  apply_precracks_and_nofail(built_now);
+}
+
+/* ----------------------------------------------------------------------
+   the horizons of the build. The bonds' weights (partial volumes, kernel shape) and the
+   family cutoff depend on the horizon; c0 and s0 are the pair's, from pair_coeff: a
+   horizon changed between runs would give the old families the new c0 and s0 (8x lower
+   energy for twice the horizon). Before any bond broke the families are built again at the
+   new horizon (pre-cracks are applied again at every setup); after, the broken bonds cannot
+   be carried over.
+------------------------------------------------------------------------- */
+
+void FixPDFamily::record_build_horizons(PDBondModel *model)
+{
+  const int n = atom->ntypes;
+  build_ntypes = n;
+  build_horizon.assign((size_t) (n + 1) * (n + 1), 0.0);
+  for (int i = 1; i <= n; i++)
+    for (int j = 1; j <= n; j++) build_horizon[(size_t) i * (n + 1) + j] = model->horizon(i, j);
+}
+
+bool FixPDFamily::horizons_changed(PDBondModel *model)
+{
+  horizon_changes.clear();
+  const int n = atom->ntypes;
+  // unknown (a restart file from before the horizons were kept): nothing to compare
+  if (build_horizon.empty() || build_ntypes != n) return false;
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) {
+      const double was = build_horizon[(size_t) i * (n + 1) + j], now = model->horizon(i, j);
+      if (was != now)
+        horizon_changes.push_back(
+            fmt::format("horizon of types {} {} changed from {} to {}", i, j, was, now));
+    }
+  if (horizon_changes.empty()) return false;
+  const bigint broken = count_broken() - precrack_cut;
+  if (broken > 0)
+    error->all(FLERR,
+               "Fix PD_FAMILY: {} after {} bonds broke: broken bonds cannot be carried to a "
+               "new horizon. Give pair_coeff the horizon of the build again, or start anew "
+               "with the new horizon: pair_style none, then pair_style pd/bond and pair_coeff, "
+               "on a fresh data file (or a restart file written before the bonds broke)",
+               horizon_changes.front(), broken);
+  return true;
 }
 
 void FixPDFamily::post_neighbor()
@@ -471,7 +1029,7 @@ bool FixPDFamily::indices_still_valid() const
 
 /* ---------------------------------------------------------------------- */
 
-void FixPDFamily::build_families()
+void FixPDFamily::build_families(bool from_reference)
 {
   auto model = dynamic_cast<PDBondModel *>(force->pair);
   const double rmax = model->max_bond_length();
@@ -487,13 +1045,69 @@ void FixPDFamily::build_families()
                  prd[d], axis[d], rmax);
 
   neighbor->build_one(list);
+
+  // a rebuild takes the bond vectors at the reference positions x0, of which the nodes may
+  // have moved: the list of the current positions holds every pair within the family
+  // cutoff there if no node moved more than half the skin
+  double **x = atom->x;
+  double **x0 = atom->x0;
+  const int nall = atom->nlocal + atom->nghost;
+  std::vector<double> xnow;
+  if (from_reference) {
+    forward_array(x0[0], 3);
+    xnow.assign(&x[0][0], &x[0][0] + 3 * (size_t) nall);
+    double umax = 0.0, umax_all = 0.0;
+    for (int i = 0; i < nall; i++) {
+      const double d[3] = {x[i][0] - x0[i][0], x[i][1] - x0[i][1], x[i][2] - x0[i][2]};
+      double u[3] = {d[0], d[1], d[2]};
+      PDFRAC_COMPAT::minimum_image(domain, u[0], u[1], u[2]);
+      if (i < atom->nlocal) umax = MAX(umax, sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+      // x0 of this image (a ghost's x0 is its owner's): exactly x0 without a periodic shift
+      for (int k = 0; k < 3; k++) x[i][k] = x0[i][k] + (d[k] - u[k]);
+    }
+    MPI_Allreduce(&umax, &umax_all, 1, MPI_DOUBLE, MPI_MAX, world);
+    if (2.0 * umax_all > neighbor->skin) {
+      std::copy(xnow.begin(), xnow.end(), &x[0][0]);
+      error->all(FLERR,
+                 "Fix PD_FAMILY: the {}: the families are rebuilt at the reference positions, "
+                 "but nodes moved up to {:.6g} from them, more than half the neighbor skin "
+                 "{:.6g}; give this run a larger skin ('neighbor {:.3g} bin')",
+                 horizon_changes.empty() ? std::string("horizon changed") : horizon_changes[0],
+                 umax_all, neighbor->skin, 2.5 * umax_all);
+    }
+  }
+
   model->prepare_bonds();
   fibers = model->has_fiber_bonds();
   if (fibers) grow_arrays(atom->nmax);
 
-  // first pass: count, to size the rows; second pass: store
-  std::vector<int> count(atom->nlocal, 0);
-  scan_candidate_bonds(model, [&](int i, int, double, double, int) { count[i]++; });
+  // first pass: count, to size the rows, and see each node's nearest node (both ends of each
+  // pair); second pass: store
+  const int nlocal = atom->nlocal;
+  std::vector<int> count(nlocal, 0);
+  std::vector<double> nearest(nlocal, DBL_MAX);
+  std::vector<double> tiny2(nlocal);
+  for (int i = 0; i < nlocal; i++) {
+    const double tiny = kDuplicateFraction * model->node_spacing(atom->vfrac[i]);
+    tiny2[i] = tiny * tiny;
+  }
+  const tagint *tag = atom->tag;
+  tagint dup_lo = 0, dup_hi = 0;
+  scan_candidate_bonds(
+      model, [&](int i, int, double, double, int) { count[i]++; },
+      [&](int i, int j, double r2) {
+        if (r2 < nearest[i]) nearest[i] = r2;
+        if (r2 <= tiny2[i]) {
+          const tagint lo = MIN(tag[i], tag[j]), hi = MAX(tag[i], tag[j]);
+          if (dup_lo == 0 || lo < dup_lo || (lo == dup_lo && hi < dup_hi)) {
+            dup_lo = lo;
+            dup_hi = hi;
+          }
+        }
+      });
+  for (double &r : nearest)
+    if (r != DBL_MAX) r = sqrt(r);
+  check_nearest_nodes(model, nearest, dup_lo, dup_hi);
   int mymax = 0;
   for (int c : count) mymax = MAX(mymax, c);
   MPI_Allreduce(&mymax, &maxbond, 1, MPI_INT, MPI_MAX, world);
@@ -506,11 +1120,9 @@ void FixPDFamily::build_families()
   build_indexed = model->geometry_storage() != PDBondModel::STORAGE_BOND;
   build_table.clear();
   build_lookup.clear();
-  const int nlocal = atom->nlocal;
   allocate_rows(nlocal);
   set_exchange_size();
 
-  double **x = atom->x;
   const int *type = atom->type;
   for (int i = 0; i < nlocal; i++) nbond[i] = nbroken[i] = 0;
   scan_candidate_bonds(model, [&](int i, int j, double r, double w, int kind) {
@@ -535,9 +1147,8 @@ void FixPDFamily::build_families()
   MPI_Allreduce(&mine, &nbond_total, 1, MPI_LMP_BIGINT, MPI_SUM, world);
 
   // the reference configuration, for pre-cracks and contact (compat pmb: as peri/pmb, the
-  // x0 LAMMPS set at creation)
-  double **x0 = atom->x0;
-  if (!model->keeps_atom_x0()) {
+  // x0 LAMMPS set at creation; a rebuild keeps it)
+  if (!model->keeps_atom_x0() && !from_reference) {
     for (int i = 0; i < nlocal; i++)
       for (int d = 0; d < 3; d++) x0[i][d] = x[i][d];
     forward_array(x0[0], 3);
@@ -547,9 +1158,13 @@ void FixPDFamily::build_families()
   scale_bond_stiffness(model);
   compress_geometry();
   compute_family_volumes();
+  if (from_reference) std::copy(xnow.begin(), xnow.end(), &x[0][0]);
   dt_reference = 0.0;
   version++;
   partners_renumbered();
+  record_build_horizons(model);
+  precrack_cut = 0;
+  check_families_not_empty(model, nearest);
 
   if (comm->me == 0) {
     utils::logmesg(lmp,
@@ -571,6 +1186,121 @@ void FixPDFamily::build_families()
 }
 
 /* ----------------------------------------------------------------------
+   what the first pass of the build saw: two nodes at one position (the owner rule stores
+   none of their bonds, r0 = 0 has no stretch), and node volumes that do not fit the node
+   distances (the node spacing from the volume sets the partial volumes and the family
+   cutoff of all nodes). On grids (sq, sc, hex: HHB's rule) the spacing is the nearest
+   distance; fcc and bcc lattices and jittered or graded sets stay well within a factor 2.
+------------------------------------------------------------------------- */
+
+void FixPDFamily::check_nearest_nodes(PDBondModel *model, const std::vector<double> &nearest,
+                                      tagint dup_lo, tagint dup_hi)
+{
+  // the pair with the smallest lower ID, then the smallest higher one; its position from
+  // the owner of the lower ID
+  tagint lo = 0;
+  double hi_all = 0.0;
+  smallest_tag(world, dup_lo, nullptr, 0, lo, nullptr);
+  if (lo) {
+    double mine = (dup_lo == lo) ? (double) dup_hi : DBL_MAX;
+    MPI_Allreduce(&mine, &hi_all, 1, MPI_DOUBLE, MPI_MIN, world);
+    double where[3] = {0, 0, 0}, where_all[3];
+    const int i = atom->map(lo);
+    if (i >= 0 && i < atom->nlocal)
+      for (int d = 0; d < 3; d++) where[d] = atom->x[i][d];
+    MPI_Allreduce(where, where_all, 3, MPI_DOUBLE, MPI_SUM, world);
+    error->all(FLERR,
+               "Fix PD_FAMILY: atoms {} and {} are at the same position ({:.8g}, {:.8g}, {:.8g}): "
+               "each node "
+               "must be given once (create_atoms twice over one region, or overlapping "
+               "lattices; delete_atoms overlap removes the copies)",
+               lo, (tagint) hi_all, where_all[0], where_all[1], where_all[2]);
+  }
+
+  const double *vfrac = atom->vfrac;
+  bigint off = 0;
+  tagint first = 0;
+  double what[3] = {0, 0, 0};    // volume, spacing, nearest distance
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (nearest[i] == DBL_MAX) continue;
+    const double spacing = model->node_spacing(vfrac[i]);
+    if (spacing <= 2.0 * nearest[i] && nearest[i] <= 2.0 * spacing) continue;
+    off++;
+    if (first == 0 || atom->tag[i] < first) {
+      first = atom->tag[i];
+      what[0] = vfrac[i];
+      what[1] = spacing;
+      what[2] = nearest[i];
+    }
+  }
+  bigint off_all = 0;
+  MPI_Allreduce(&off, &off_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  tagint first_all = 0;
+  double all[3];
+  smallest_tag(world, first, what, 3, first_all, all);
+  if (off_all && comm->me == 0)
+    error->warning(FLERR,
+                   "Fix PD_FAMILY: {} nodes have a node spacing from their volume that differs "
+                   "from the distance to their nearest node by more than a factor 2 (first: atom "
+                   "{}, volume {:.6g}, spacing {:.6g}, nearest node {:.6g} away): check the node "
+                   "volumes (set group ... volume; create_atoms leaves volume 1)",
+                   off_all, first_all, all[0], all[1], all[2]);
+}
+
+/* ----------------------------------------------------------------------
+   nodes without any bond move freely (and a body without bonds has a stable time step of
+   0, which 'timestep $(0.8*f_PD_FAMILY[3])' would take)
+------------------------------------------------------------------------- */
+
+void FixPDFamily::check_families_not_empty(PDBondModel *model, const std::vector<double> &nearest)
+{
+  if (atom->natoms == 0) return;
+  const int nlocal = atom->nlocal;
+  bigint lonely = 0;
+  tagint first = 0;
+  double what[2] = {0, 0};    // nearest distance, horizon
+  double near_min = DBL_MAX, vmax = 0.0;
+  for (int i = 0; i < nlocal; i++) {
+    near_min = MIN(near_min, nearest[i]);
+    vmax = MAX(vmax, atom->vfrac[i]);
+    if (vfamily0[i] > 0.0) continue;
+    lonely++;
+    if (first == 0 || atom->tag[i] < first) {
+      first = atom->tag[i];
+      what[0] = nearest[i] == DBL_MAX ? -1.0 : nearest[i];
+      what[1] = largest_horizon(model, atom->type[i]);
+    }
+  }
+  bigint lonely_all = 0;
+  MPI_Allreduce(&lonely, &lonely_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (lonely_all == 0) return;
+  tagint first_all = 0;
+  double all[2];
+  smallest_tag(world, first, what, 2, first_all, all);
+  auto distance = [](double d) {
+    return d < 0.0 || d == DBL_MAX ? std::string("none within the neighbor cutoff")
+                                   : fmt::format("{:.6g}", d);
+  };
+  if (nbond_total == 0) {
+    double near_all = DBL_MAX, vmax_all = 0.0;
+    MPI_Allreduce(&near_min, &near_all, 1, MPI_DOUBLE, MPI_MIN, world);
+    MPI_Allreduce(&vmax, &vmax_all, 1, MPI_DOUBLE, MPI_MAX, world);
+    double horizon = 0.0;
+    for (int t = 1; t <= atom->ntypes; t++) horizon = MAX(horizon, largest_horizon(model, t));
+    error->all(FLERR,
+               "Fix PD_FAMILY: no node has a bond partner within its horizon (largest horizon "
+               "{:.6g}, node spacing from the node volumes {:.6g}, nearest node distance {}): "
+               "the horizon must exceed the node spacing (typically delta = 3 dx)",
+               horizon, model->node_spacing(vmax_all), distance(near_all));
+  }
+  if (comm->me == 0)
+    error->warning(FLERR,
+                   "Fix PD_FAMILY: {} nodes have no bond partner within their horizon and move "
+                   "freely (first: atom {}, horizon {:.6g}, nearest node {})",
+                   lonely_all, first_all, all[1], distance(all[0]));
+}
+
+/* ----------------------------------------------------------------------
    every pair of nodes of the full list that makes a bond, seen from its owner: the node
    from which the reference bond vector points into the lower half space, z first (the
    lexicographic sign of (z, y, x) of x_j - x_i is negative). Exactly one node of each pair
@@ -581,18 +1311,23 @@ void FixPDFamily::build_families()
    (measured 1.5 % faster on a periodic block than the other way round).
 ------------------------------------------------------------------------- */
 
-template <class Visit> void FixPDFamily::scan_candidate_bonds(PDBondModel *model, Visit visit)
+template <class Visit, class Each>
+void FixPDFamily::scan_candidate_bonds(PDBondModel *model, Visit visit, Each each)
 {
   double **x = atom->x;
   double *vfrac = atom->vfrac;
   int *type = atom->type;
   double w;
+  // 2D nodes lie on z = 0 to round-off (check_2d_plane): xi_z = 0 keeps such z out of the
+  // owner rule and the lengths
+  const double zon = domain->dimension == 2 ? 0.0 : 1.0;
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     const int *jlist = list->firstneigh[i];
     for (int jj = 0; jj < list->numneigh[i]; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
-      const double xi[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
+      const double xi[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], zon * (x[j][2] - x[i][2])};
+      each(i, j, xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
       const bool owner =
           xi[2] < 0.0 || (xi[2] == 0.0 && (xi[1] < 0.0 || (xi[1] == 0.0 && xi[0] < 0.0)));
       if (!owner) continue;
@@ -900,11 +1635,16 @@ void FixPDFamily::compute_family_volumes()
    Both are idempotent, so they are applied at every setup.
 ------------------------------------------------------------------------- */
 
-void FixPDFamily::apply_precracks_and_nofail()
+void FixPDFamily::apply_precracks_and_nofail(bool built_now)
 {
   std::vector<FixPDPrecrack *> cracks;
   for (auto f : PDFRAC_COMPAT::fixes_by_style(modify, "pd/precrack"))
     cracks.push_back(static_cast<FixPDPrecrack *>(f));
+  // a fix applied for the first time counts the bonds of each of its cracks (each crack on
+  // its own, so that one behind another is not idle)
+  std::vector<std::vector<bigint>> counts(cracks.size());
+  for (size_t c = 0; c < cracks.size(); c++)
+    if (cracks[c]->needs_report()) counts[c].assign(cracks[c]->ngeometries(), 0);
   int nofail_bits = 0;
   for (auto f : PDFRAC_COMPAT::fixes_by_style(modify, "pd/nofail")) nofail_bits |= f->groupbit;
 
@@ -925,11 +1665,14 @@ void FixPDFamily::apply_precracks_and_nofail()
       double xi[3] = {x0[j][0] - x0[i][0], x0[j][1] - x0[i][1], x0[j][2] - x0[i][2]};
       PDFRAC_COMPAT::minimum_image(domain, xi[0], xi[1], xi[2]);
       const double q[3] = {x0[i][0] + xi[0], x0[i][1] + xi[1], x0[i][2] + xi[2]};
-      for (auto crack : cracks)
-        if (crack->cuts(mask[i], jmask, x0[i], q)) {
-          gone.push_back(b);
-          break;
-        }
+      bool cut_here = false;
+      for (size_t c = 0; c < cracks.size(); c++) {
+        if (!counts[c].empty())
+          cut_here = cracks[c]->cuts(mask[i], jmask, x0[i], q, counts[c].data()) || cut_here;
+        else if (!cut_here)
+          cut_here = cracks[c]->cuts(mask[i], jmask, x0[i], q);
+      }
+      if (cut_here) gone.push_back(b);
     }
     if (!gone.empty()) remove_bonds(i, gone.data(), (int) gone.size());
     cut += gone.size();
@@ -946,8 +1689,16 @@ void FixPDFamily::apply_precracks_and_nofail()
   if (!cracks.empty()) {
     bigint cut_all = 0;
     MPI_Allreduce(&cut, &cut_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+    precrack_cut += cut_all;
     if (comm->me == 0 && cut_all)
       utils::logmesg(lmp, "PD_FAMILY: {} bonds cut by pre-cracks\n", cut_all);
+  }
+  const double reach = dynamic_cast<PDBondModel *>(force->pair)->max_bond_length();
+  for (size_t c = 0; c < cracks.size(); c++) {
+    if (counts[c].empty()) continue;
+    std::vector<bigint> all(counts[c].size(), 0);
+    MPI_Allreduce(counts[c].data(), all.data(), (int) all.size(), MPI_LMP_BIGINT, MPI_SUM, world);
+    cracks[c]->report_idle_geometries(all, reach, built_now);
   }
 }
 
@@ -1145,12 +1896,21 @@ void FixPDFamily::write_restart(FILE *fp)
 {
   if (comm->me != 0) return;
   // format: bit 0 table storage, bit 1 table entries with their bond kind (files before
-  // fiber bonds have 4 values per entry), bit 2 the per-node records hold vfiber0
-  const int format = (use_table ? 1 : 0) + 2 + (fibers ? 4 : 0);
+  // fiber bonds have 4 values per entry), bit 2 the per-node records hold vfiber0, bit 3 the
+  // horizons of the build follow the table (ntypes, ntypes^2 values, bonds cut by pre-cracks)
+  const bool horizons = !build_horizon.empty();
+  const int format = (use_table ? 1 : 0) + 2 + (fibers ? 4 : 0) + (horizons ? 8 : 0);
   std::vector<double> list = {(double) built_flag, (double) maxbond,      (double) nbond_total,
                               (double) format,     (double) table.size(), dt_reference};
   for (const auto &g : table)
     list.insert(list.end(), {(double) g.itype, (double) g.jtype, g.r0, g.weight, (double) g.kind});
+  if (horizons) {
+    const int n = build_ntypes;
+    list.push_back((double) n);
+    for (int i = 1; i <= n; i++)
+      for (int j = 1; j <= n; j++) list.push_back(build_horizon[(size_t) i * (n + 1) + j]);
+    list.push_back((double) precrack_cut);
+  }
   int n = (int) (list.size() * sizeof(double));
   fwrite(&n, sizeof(int), 1, fp);
   fwrite(list.data(), sizeof(double), list.size(), fp);
@@ -1173,6 +1933,19 @@ void FixPDFamily::restart(char *buf)
   for (int k = 0; k < ntable; k++) {
     const double *g = list + 6 + per_entry * k;
     table.push_back({(int) g[0], (int) g[1], g[2], g[3], per_entry == 5 ? (int) g[4] : 0});
+  }
+  // older files do not say the horizons of the build: a changed one is not detected then
+  build_horizon.clear();
+  build_ntypes = 0;
+  precrack_cut = 0;
+  if (format & 8) {
+    const double *h = list + 6 + per_entry * ntable;
+    const int n = static_cast<int>(h[0]);
+    build_ntypes = n;
+    build_horizon.assign((size_t) (n + 1) * (n + 1), 0.0);
+    for (int i = 1; i <= n; i++)
+      for (int j = 1; j <= n; j++) build_horizon[(size_t) i * (n + 1) + j] = *++h;
+    precrack_cut = static_cast<bigint>(*++h);
   }
   version++;
   partners_renumbered();

@@ -23,6 +23,7 @@ FixStyle(PD_FAMILY,FixPDFamily);
 #include "fix.h"
 
 #include <cstdint>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -219,8 +220,35 @@ class FixPDFamily : public Fix {
   double *comm_array;    // what forward/reverse communication moves
   int comm_width;
 
-  void build_families();
-  template <class Visit> void scan_candidate_bonds(PDFRAC_NS::PDBondModel *model, Visit visit);
+  void build_families(bool from_reference = false);
+  // visit(i, j, r0, weight, kind) for each bond; each(i, j, r0^2) for every pair of the list
+  template <class Visit, class Each>
+  void scan_candidate_bonds(PDFRAC_NS::PDBondModel *model, Visit visit, Each each);
+  template <class Visit> void scan_candidate_bonds(PDFRAC_NS::PDBondModel *model, Visit visit)
+  {
+    scan_candidate_bonds(model, visit, [](int, int, double) {});
+  }
+
+  // checks of the input before and after a build, each an ERROR (or WARNING) on all ranks
+  // that names the cause; see the .cpp
+  void check_2d_plane(PDFRAC_NS::PDBondModel *model);
+  void check_neighbor_bins(PDFRAC_NS::PDBondModel *model);
+  void check_node_volumes(PDFRAC_NS::PDBondModel *model);
+  void check_build_memory(PDFRAC_NS::PDBondModel *model);
+  void check_nearest_nodes(PDFRAC_NS::PDBondModel *model, const std::vector<double> &nearest,
+                           tagint dup_lo, tagint dup_hi);
+  void check_families_not_empty(PDFRAC_NS::PDBondModel *model, const std::vector<double> &nearest);
+  double largest_horizon(PDFRAC_NS::PDBondModel *model, int itype) const;
+
+  // the horizon of every type pair at the build ((ntypes + 1)^2, empty: unknown, from a
+  // restart file written before it was kept), to tell a horizon changed between runs
+  std::vector<double> build_horizon;
+  int build_ntypes;
+  bigint precrack_cut;     // bonds cut by pre-cracks since the build (cut again at a rebuild)
+  bool rebuild_pending;    // the horizon changed before any bond broke: rebuild at setup
+  std::vector<std::string> horizon_changes;    // what changed, logged at the rebuild
+  void record_build_horizons(PDFRAC_NS::PDBondModel *model);
+  bool horizons_changed(PDFRAC_NS::PDBondModel *model);
   void correct_grid_anisotropy(PDFRAC_NS::PDBondModel *model);
   void scale_bond_stiffness(PDFRAC_NS::PDBondModel *model);
   void compress_geometry();
@@ -238,7 +266,7 @@ class FixPDFamily : public Fix {
   bool indices_still_valid() const;
   int pack_exchange_ids(int i, double *buf) const;
   void compute_family_volumes();
-  void apply_precracks_and_nofail();
+  void apply_precracks_and_nofail(bool built_now);
   void set_exchange_size();
   int values_per_bond() const { return use_table ? 2 : 4; }
   int values_per_node() const { return fibers ? 4 : 3; }

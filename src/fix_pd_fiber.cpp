@@ -12,8 +12,8 @@
 #include "group.h"
 #include "pair_pd_bond.h"
 #include "pdfrac_compat.h"
+#include "pdfrac_parse.h"
 
-#include <cmath>
 #include <cstring>
 
 using namespace LAMMPS_NS;
@@ -26,9 +26,7 @@ FixPDFiber::FixPDFiber(LAMMPS *lmp, int narg, char **arg) :
                "Illegal fix pd/fiber command: expected 'fix ID group pd/fiber angle phi' "
                "(phi in degrees), got {} arguments{}",
                narg - 3, narg > 3 ? fmt::format(" starting with '{}'", arg[3]) : std::string());
-  angle = utils::numeric(FLERR, arg[4], false, lmp);
-  if (!std::isfinite(angle))
-    error->all(FLERR, "Fix pd/fiber: angle must be a finite number of degrees, got {}", arg[4]);
+  angle = PDFRAC_NS::finite_numeric(FLERR, arg[4], lmp, "Fix pd/fiber", "angle (degrees)");
 }
 
 // the angle acts on lamina nodes when the families are built: a fix that cannot act is an

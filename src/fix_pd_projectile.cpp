@@ -2,8 +2,10 @@
    PDFRAC: fix pd/projectile. Order within a step (see doc/fix_pd_projectile.rst):
      initial_integrate  projectile half kick (penalty force) and drift, in step with fix nve
      post_integrate     after every fix's drift: owned target nodes inside the sphere are put
-                        on its surface, their velocity changed by the move over dt and the
-                        opposite momentum given to the projectile at once (one Allreduce)
+                        on its surface, their velocity changed by the move over the (sub-)step
+                        and the opposite momentum given to the projectile at once (one
+                        Allreduce); a fast sphere is moved through the drift in sub-steps of at
+                        most R/20 of relative motion, the projection applied in each
      post_force         penalty shell only: force on the nodes, the opposite on the projectile
      final_integrate    projectile half kick (penalty force); perforation check
    Every momentum change of a node has its opposite on the projectile in the same phase of
@@ -19,12 +21,16 @@
 #include "error.h"
 #include "force.h"
 #include "group.h"
+#include "modify.h"
 #include "update.h"
+
+#include "pdfrac_parse.h"
 
 #include "core/rigid_sphere.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <mpi.h>
 
@@ -47,21 +53,39 @@ static const char cite_pd_projectile[] =
     "}\n\n";
 
 namespace {
-constexpr int kVectorSize = 16;
-constexpr int kRestartSize = 25;
+constexpr int kVectorSize = 18;
+constexpr int kRestartSize = 27;
+constexpr int kRestartSizeV1 = 25;    // without the projection energy
 constexpr int kMaxContactIterations = 50;
+// relative motion of sphere and node per contact sub-step, in radii. A push against a node
+// the sphere moves away from (passed over) gives energy; a projection lags the contact by
+// about one sub-step (the residual speed at 1e5 m/s changes by 2 % from R/4 to R/20)
+constexpr double kSubstepFraction = 0.05;
+constexpr int kMaxSubsteps = 1000;
+const char *const kCommand = "Fix pd/projectile";
 double dot3(const double a[3], const double b[3])
 {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+// squared distance from the origin to the segment a-b
+double segment_distance2(const double a[3], const double b[3])
+{
+  const double ab[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  const double len2 = dot3(ab, ab);
+  double t = len2 > 0.0 ? -dot3(a, ab) / len2 : 0.0;
+  t = std::min(1.0, std::max(0.0, t));
+  const double p[3] = {a[0] + t * ab[0], a[1] + t * ab[1], a[2] + t * ab[2]};
+  return dot3(p, p);
 }
 }    // namespace
 
 FixPDProjectile::FixPDProjectile(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), radius(0.0), mass(0.0), nproject(0.0), npenalty(0.0), epenalty(0.0),
     penalty(false), kpenalty(0.0), hpenalty(0.0), allow_overlap(false), perf_offset(0.0),
-    plane_set(false), back_plane(0.0), perforated(false), residual_speed(0.0),
-    perforation_time(0.0), dtv(0.0), dtf(0.0), impact_speed(0.0), started(false),
-    warned_unconverged(false)
+    plane_set(false), plane_given(false), back_plane(0.0), perforated(false),
+    residual_speed(0.0), perforation_time(0.0), dtv(0.0), dtf(0.0), impact_speed(0.0),
+    started(false), warned_unconverged(false), warned_unintegrated(false),
+    eproject(0.0), dproject(0.0)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pd_projectile);
   if (narg < 10)
@@ -73,14 +97,24 @@ FixPDProjectile::FixPDProjectile(LAMMPS *lmp, int narg, char **arg) :
   if (!atom->rmass_flag || !atom->vfrac_flag)
     error->all(FLERR, "Fix pd/projectile requires atom_style peri (per-node density and volume)");
 
-  radius = utils::numeric(FLERR, arg[3], false, lmp);
+  // every number finite: utils::numeric of 29 Sep 2021 turns 1e400 into inf, which passes
+  // "> 0"; later versions refuse 1e400, inf and nan themselves, without naming the argument,
+  // so the string is checked first
+  auto number = [&](const char *str, const std::string &what) {
+    if (!std::isfinite(strtod(str, nullptr)))
+      error->all(FLERR, "{}: {} must be a finite number, got {}", kCommand, what, str);
+    return PDFRAC_NS::finite_numeric(FLERR, str, lmp, kCommand, what);
+  };
+  radius = number(arg[3], "radius R");
   if (!(radius > 0.0))
     error->all(FLERR, "Illegal fix pd/projectile command: radius R = {} must be positive", arg[3]);
+  static const char *const centre_names[3] = {"centre x", "centre y", "centre z"};
+  static const char *const velocity_names[3] = {"velocity vx", "velocity vy", "velocity vz"};
   for (int k = 0; k < 3; k++) {
-    xc[k] = utils::numeric(FLERR, arg[4 + k], false, lmp);
-    vc[k] = utils::numeric(FLERR, arg[7 + k], false, lmp);
+    xc[k] = number(arg[4 + k], centre_names[k]);
+    vc[k] = number(arg[7 + k], velocity_names[k]);
     fproject[k] = fpenalty[k] = 0.0;
-    flight_dir[k] = 0.0;
+    perf_normal[k] = plane_point[k] = 0.0;
   }
 
   bool have_mass = false;
@@ -97,11 +131,16 @@ FixPDProjectile::FixPDProjectile(LAMMPS *lmp, int narg, char **arg) :
       if (have_mass)
         error->all(FLERR, "Illegal fix pd/projectile command: give only one of 'mass' and "
                           "'density'");
-      const double value = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      const double value = number(arg[iarg + 1], kw[0] == 'm' ? "mass M" : "density rho");
       if (!(value > 0.0))
         error->all(FLERR, "Illegal fix pd/projectile command: {} = {} must be positive", kw,
                    arg[iarg + 1]);
       mass = (kw[0] == 'm') ? value : value * 4.0 / 3.0 * M_PI * radius * radius * radius;
+      if (!std::isfinite(mass))
+        error->all(FLERR,
+                   "Fix pd/projectile: the mass 4/3 pi R^3 rho of R = {} and density {} is not "
+                   "a finite number",
+                   arg[3], arg[iarg + 1]);
       have_mass = true;
       iarg += 2;
     } else if (strcmp(kw, "contact") == 0) {
@@ -111,8 +150,8 @@ FixPDProjectile::FixPDProjectile(LAMMPS *lmp, int narg, char **arg) :
         iarg += 2;
       } else if (strcmp(arg[iarg + 1], "penalty") == 0) {
         need(3, "'penalty K h' (stiffness and shell thickness)");
-        kpenalty = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
-        hpenalty = utils::numeric(FLERR, arg[iarg + 3], false, lmp);
+        kpenalty = number(arg[iarg + 2], "contact penalty stiffness K");
+        hpenalty = number(arg[iarg + 3], "contact penalty shell thickness h");
         if (!(kpenalty > 0.0) || !(hpenalty > 0.0))
           error->all(FLERR,
                      "Illegal fix pd/projectile command: contact penalty K = {} and h = {} must "
@@ -132,9 +171,30 @@ FixPDProjectile::FixPDProjectile(LAMMPS *lmp, int narg, char **arg) :
                    arg[iarg + 1]);
       allow_overlap = strcmp(arg[iarg + 1], "yes") == 0;
       iarg += 2;
+    } else if (strcmp(kw, "perforation") == 0 && iarg + 1 < narg &&
+               strcmp(arg[iarg + 1], "plane") == 0) {
+      need(7, "'plane x y z nx ny nz' (a point of the target's back face and its outward "
+              "normal)");
+      static const char *const point_names[3] = {"perforation plane x", "perforation plane y",
+                                                 "perforation plane z"};
+      static const char *const normal_names[3] = {"perforation plane nx", "perforation plane ny",
+                                                  "perforation plane nz"};
+      for (int k = 0; k < 3; k++) {
+        plane_point[k] = number(arg[iarg + 2 + k], point_names[k]);
+        perf_normal[k] = number(arg[iarg + 5 + k], normal_names[k]);
+      }
+      const double norm = sqrt(dot3(perf_normal, perf_normal));
+      if (!(norm > 0.0) || !std::isfinite(norm))
+        error->all(FLERR,
+                   "Illegal fix pd/projectile command: perforation plane normal ({} {} {}) must "
+                   "be a nonzero vector",
+                   arg[iarg + 5], arg[iarg + 6], arg[iarg + 7]);
+      for (int k = 0; k < 3; k++) perf_normal[k] /= norm;
+      plane_given = true;
+      iarg += 8;
     } else if (strcmp(kw, "perforation") == 0) {
-      need(1, "a distance beyond the target's back face");
-      perf_offset = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      need(1, "a distance beyond the target's back face, or 'plane x y z nx ny nz'");
+      perf_offset = number(arg[iarg + 1], "perforation distance D");
       if (perf_offset < 0.0)
         error->all(FLERR, "Illegal fix pd/projectile command: perforation distance {} must be >= 0",
                    arg[iarg + 1]);
@@ -148,6 +208,12 @@ FixPDProjectile::FixPDProjectile(LAMMPS *lmp, int narg, char **arg) :
   if (!have_mass)
     error->all(FLERR, "Illegal fix pd/projectile command: the projectile needs 'mass M' or "
                       "'density rho'");
+  // R^3 rho and 1/2 M v^2 may overflow although each number is finite
+  if (!std::isfinite(0.5 * mass * dot3(vc, vc) * force->mvv2e))
+    error->all(FLERR,
+               "Fix pd/projectile: the kinetic energy 1/2 M v^2 of mass {} at speed {} is not a "
+               "finite number",
+               mass, sqrt(dot3(vc, vc)));
 
   vector_flag = 1;
   size_vector = kVectorSize;
@@ -181,6 +247,40 @@ void FixPDProjectile::init()
                id, xc[2], vc[2]);
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "Fix pd/projectile does not support run_style respa");
+  // only for a run: minimize, write_data and the like init the fixes too
+  if (update->whichflag == 1) check_time_integration();
+}
+
+// the projection moves nodes and changes their velocity; only a time integrator makes them
+// move by themselves. Without one the sphere bounces off a rigid wall of nodes.
+void FixPDProjectile::check_time_integration()
+{
+  int integrated = 0;    // group bits of every time-integrating fix
+  for (int i = 0; i < modify->nfix; i++)
+    if (modify->fix[i]->time_integrate) integrated |= modify->fix[i]->groupbit;
+  const int *mask = atom->mask;
+  bigint counts[2] = {0, 0}, all[2];    // target nodes, of them not integrated
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    counts[0]++;
+    if (!(mask[i] & integrated)) counts[1]++;
+  }
+  MPI_Allreduce(counts, all, 2, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (all[0] == 0) return;    // an empty group is reported at setup
+  if (all[1] == all[0])
+    error->all(FLERR,
+               "Fix pd/projectile {}: no time integrator acts on the {} nodes of target group "
+               "{}: a time integrator (fix nve) must act on the target group, or its nodes never "
+               "move and the sphere bounces off a rigid wall",
+               id, all[0], group->names[igroup]);
+  if (all[1] > 0 && !warned_unintegrated && comm->me == 0)
+    error->warning(FLERR,
+                   "Fix pd/projectile {}: {} of the {} nodes of target group {} are not moved by "
+                   "any time integrator (fix nve): the sphere pushes them, but they never move "
+                   "by themselves; leave them out of the target group if the sphere can reach "
+                   "them",
+                   id, all[1], all[0], group->names[igroup]);
+  if (all[1] > 0) warned_unintegrated = true;
 }
 
 void FixPDProjectile::reset_dt()
@@ -197,13 +297,32 @@ void FixPDProjectile::setup_pre_exchange()
 
 void FixPDProjectile::setup(int /*vflag*/)
 {
-  const double speed = sqrt(dot3(vc, vc));
-  if (comm->me == 0 && speed * update->dt > 0.5 * radius)
-    error->warning(FLERR,
-                   "Fix pd/projectile: the projectile moves {:.3g} radii per step; nodes may be "
-                   "passed over (reduce the time step)",
-                   speed * update->dt / radius);
+  const double moves = sqrt(dot3(vc, vc)) * update->dt / radius;
+  if (comm->me == 0 && moves > kSubstepFraction)
+    utils::logmesg(lmp,
+                   "fix pd/projectile {}: the sphere moves {:.3g} radii per step: its contact is "
+                   "done in sub-steps of at most {} R of relative motion ({} at the start)\n",
+                   id, moves, kSubstepFraction, substeps(sqrt(dot3(vc, vc))));
   if (penalty) penalty_forces();
+}
+
+// the number of contact sub-steps for the largest speed of a node relative to the sphere
+int FixPDProjectile::substeps(double relative_speed) const
+{
+  if (!std::isfinite(relative_speed))
+    error->all(FLERR,
+               "Fix pd/projectile {}: at step {} a node near the sphere has a non-finite "
+               "velocity",
+               id, update->ntimestep);
+  const double moves = relative_speed * dtv / radius;
+  if (!(moves <= kSubstepFraction * kMaxSubsteps))
+    error->all(FLERR,
+               "Fix pd/projectile {}: at step {} sphere and target nodes approach at {:.6g} "
+               "(velocity units), {:.4g} radii per time step of {:.6g}: more than {} contact "
+               "sub-steps of {} R; the largest time step that works is {:.6g}",
+               id, update->ntimestep, relative_speed, moves, dtv, kMaxSubsteps, kSubstepFraction,
+               kMaxSubsteps * kSubstepFraction * radius / relative_speed);
+  return std::max(1, static_cast<int>(ceil(moves / kSubstepFraction)));
 }
 
 // once, at the first run (before the neighbour lists and forces): the exit plane for
@@ -212,10 +331,14 @@ void FixPDProjectile::setup(int /*vflag*/)
 void FixPDProjectile::measure_exit_plane_and_overlap()
 {
   const double speed = sqrt(dot3(vc, vc));
-  for (int k = 0; k < 3; k++) flight_dir[k] = speed > 0.0 ? vc[k] / speed : 0.0;
+  double flight[3];
+  for (int k = 0; k < 3; k++) flight[k] = speed > 0.0 ? vc[k] / speed : 0.0;
   double **x = atom->x;
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
+  // the back face near the impact: the farthest node along the flight line among the nodes
+  // the sphere sweeps (within R of the line through the initial centre). The target's whole
+  // extent would put the back face of an oblique plate far beyond the exit point.
   double far = -HUGE_VAL;
   bigint inside = 0;
   for (int i = 0; i < nlocal; i++) {
@@ -225,7 +348,9 @@ void FixPDProjectile::measure_exit_plane_and_overlap()
       for (int k = 0; k < 3; k++) x[i][k] -= moved[k];    // left in place for the ERROR
       inside++;
     }
-    far = std::max(far, dot3(x[i], flight_dir));
+    const double r[3] = {x[i][0] - xc[0], x[i][1] - xc[1], x[i][2] - xc[2]};
+    const double along = dot3(r, flight);
+    if (dot3(r, r) - along * along <= radius * radius) far = std::max(far, dot3(x[i], flight));
   }
   bigint count = 0, count_all = 0;
   for (int i = 0; i < nlocal; i++)
@@ -243,9 +368,21 @@ void FixPDProjectile::measure_exit_plane_and_overlap()
                "Fix pd/projectile: {} nodes of group {} lie inside the sphere at the start "
                "(move the sphere, or use 'overlap yes' to push them onto its surface)",
                inside_all, group->names[igroup]);
-  back_plane = far_all;
   impact_speed = speed;
-  plane_set = speed > 0.0 && far_all > -HUGE_VAL;
+  if (plane_given) {
+    back_plane = dot3(plane_point, perf_normal);
+    plane_set = speed > 0.0;
+    return;
+  }
+  for (int k = 0; k < 3; k++) perf_normal[k] = flight[k];
+  back_plane = far_all;
+  plane_set = speed > 0.0 && far_all > -HUGE_VAL &&
+      !pdfrac::sphere_beyond_plane(xc, radius, flight, far_all + perf_offset);
+  if (speed > 0.0 && !plane_set && comm->me == 0)
+    error->warning(FLERR,
+                   "Fix pd/projectile {}: no node of group {} lies ahead of the sphere within R "
+                   "of its flight line: perforation will not be detected",
+                   id, group->names[igroup]);
 }
 
 void FixPDProjectile::initial_integrate(int /*vflag*/)
@@ -258,36 +395,69 @@ void FixPDProjectile::initial_integrate(int /*vflag*/)
 }
 
 // Nodes inside the sphere are pushed onto its surface, and the sphere takes the opposite
-// momentum before its own drift, as the nodes do (their velocity changes by the push over dt):
-// the sphere's drifted centre X_pred moves back to X = X_pred - sum m_i d_i(X) / M, where
-// d_i(X) is node i's push onto the sphere at X. This fixed point is solved by a relaxed
+// momentum before its own drift, as the nodes do (their velocity changes by the push over the
+// sub-step): the sphere's drifted centre X_pred moves back to X = X_pred - sum m_i d_i(X) / M,
+// where d_i(X) is node i's push onto the sphere at X. This fixed point is solved by a relaxed
 // iteration (one Allreduce each, on the few nodes near the sphere); then the nodes are pushed
 // onto the sphere at X itself, so none ends the step inside it.
+//
+// Sub-steps: velocity Verlet's drift is free flight, so the drift of sphere and nodes is
+// split into nsub sub-steps of length h = dt/nsub, with the projection at the end of each.
+// The stored x of a node (and xc of the sphere) is its position at the end of the step if
+// nothing pushes it any more; its position at the end of sub-step k is x - (nsub - k) h v.
+// With one sub-step (|relative velocity| dt <= R/20) this is the single projection per step.
 void FixPDProjectile::post_integrate()
 {
   double **x = atom->x;
   double **v = atom->v;
+  double **f = atom->f;
   const double *rmass = atom->rmass;
   const double *vfrac = atom->vfrac;
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
+  const double mvv2e = force->mvv2e;
 
-  const double xpred[3] = {xc[0], xc[1], xc[2]};
-  double margin = 2.0 * dtv * sqrt(dot3(vc, vc)) + 1.0e-6 * radius;
-  auto collect = [&]() {
+  // candidates: nodes whose path relative to the sphere's over the rest of the step comes
+  // within R + margin of its centre; the margin covers the sphere's own change of course,
+  // and the straight path of the collection is kept to measure it
+  double margin = 1.0e-6 * radius + 0.5 * dtv * sqrt(dot3(vc, vc));
+  double line_x[3], line_v[3];
+  auto collect = [&](double rem) {
     near.clear();
+    for (int k = 0; k < 3; k++) {
+      line_x[k] = xc[k];
+      line_v[k] = vc[k];
+    }
     const double reach2 = (radius + margin) * (radius + margin);
+    double relmax = 0.0;
     for (int i = 0; i < nlocal; i++) {
       if (!(mask[i] & groupbit)) continue;
-      const double r[3] = {x[i][0] - xpred[0], x[i][1] - xpred[1], x[i][2] - xpred[2]};
-      if (dot3(r, r) < reach2) near.push_back(i);
+      const double w[3] = {v[i][0] - vc[0], v[i][1] - vc[1], v[i][2] - vc[2]};
+      const double r1[3] = {x[i][0] - xc[0], x[i][1] - xc[1], x[i][2] - xc[2]};
+      const double r0[3] = {r1[0] - rem * w[0], r1[1] - rem * w[1], r1[2] - rem * w[2]};
+      if (segment_distance2(r0, r1) < reach2) {
+        near.push_back(i);
+        relmax = std::max(relmax, sqrt(dot3(w, w)));
+      }
     }
+    return relmax;
+  };
+  // deviation of the centre c at time rem before the step's end from the collection's path
+  auto deviation = [&](const double c[3], double rem) {
+    const double d[3] = {c[0] - (line_x[0] - rem * line_v[0]), c[1] - (line_x[1] - rem * line_v[1]),
+                         c[2] - (line_x[2] - rem * line_v[2])};
+    return sqrt(dot3(d, d));
+  };
+  // a node's position at time rem before the step's end
+  auto position = [&](int i, double rem, double p[3]) {
+    for (int k = 0; k < 3; k++) p[k] = rem == 0.0 ? x[i][k] : x[i][k] - rem * v[i][k];
   };
   // sums over the pushes onto the sphere at centre c: sum m_i d_i (3), nodes, their mass
-  auto pushes = [&](const double c[3], double all[5]) {
+  auto pushes = [&](const double c[3], double rem, double all[5]) {
     double mine[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
     for (const int i : near) {
-      double xi[3] = {x[i][0], x[i][1], x[i][2]}, d[3];
+      double xi[3], d[3];
+      position(i, rem, xi);
       if (!pdfrac::project_onto_sphere(c, radius, vc, xi, d)) continue;
       const double node_mass = rmass[i] * vfrac[i];
       for (int k = 0; k < 3; k++) mine[k] += node_mass * d[k];
@@ -297,11 +467,30 @@ void FixPDProjectile::post_integrate()
     MPI_Allreduce(mine, all, 5, MPI_DOUBLE, MPI_SUM, world);
   };
 
-  collect();
-  double sums[5];
-  pushes(xc, sums);
-  bool converged = false;
-  if (sums[3] > 0.0) {
+  const double relmax = collect(dtv);
+  double relmax_all;
+  MPI_Allreduce(&relmax, &relmax_all, 1, MPI_DOUBLE, MPI_MAX, world);
+  const int nsub = substeps(relmax_all);
+  const double h = dtv / nsub;
+
+  double momentum[4] = {0.0, 0.0, 0.0, 0.0};    // given to the nodes; largest contact count
+  double energy = 0.0;                          // given to the nodes (projection_energy)
+  const double ke_before = kinetic_energy();
+  for (int sub = 1; sub <= nsub; sub++) {
+    const double rem = (nsub - sub) * h;    // time from this sub-step's end to the step's end
+    double xpred[3];
+    for (int k = 0; k < 3; k++) xpred[k] = rem == 0.0 ? xc[k] : xc[k] - rem * vc[k];
+    // earlier sub-steps' pushes may have turned the sphere off the collection's path
+    const double off = deviation(xpred, rem);
+    if (off > 0.5 * margin) {
+      margin = 4.0 * off + margin;
+      collect(rem);
+    }
+    double c[3] = {xpred[0], xpred[1], xpred[2]};
+    double sums[5];
+    pushes(c, rem, sums);
+    if (sums[3] == 0.0) continue;
+    bool converged = false;
     const double tol = 1.0e-13 * radius;
     for (int iter = 0; iter < kMaxContactIterations; iter++) {
       // relaxation M / (M + contact mass): the exact step when the pushes are parallel
@@ -309,16 +498,16 @@ void FixPDProjectile::post_integrate()
       double step2 = 0.0;
       for (int k = 0; k < 3; k++) {
         const double target = xpred[k] - sums[k] / mass;
-        const double dxk = relax * (target - xc[k]);
-        xc[k] += dxk;
+        const double dxk = relax * (target - c[k]);
+        c[k] += dxk;
         step2 += dxk * dxk;
       }
-      const double moved[3] = {xc[0] - xpred[0], xc[1] - xpred[1], xc[2] - xpred[2]};
-      if (sqrt(dot3(moved, moved)) > 0.5 * margin) {
-        margin = 4.0 * sqrt(dot3(moved, moved)) + margin;
-        collect();
+      const double dev = deviation(c, rem);
+      if (dev > 0.5 * margin) {
+        margin = 4.0 * dev + margin;
+        collect(rem);
       }
-      pushes(xc, sums);
+      pushes(c, rem, sums);
       if (sqrt(step2) <= tol) {
         converged = true;
         break;
@@ -332,30 +521,45 @@ void FixPDProjectile::post_integrate()
                      id, kMaxContactIterations, update->ntimestep, sums[3]);
     }
     if (!converged) warned_unconverged = true;
-  }
 
-  // the pushes onto the final sphere, applied; the sphere takes their momentum
-  double mine[4] = {0.0, 0.0, 0.0, 0.0}, all[4];
-  for (const int i : near) {
-    double d[3];
-    if (!pdfrac::project_onto_sphere(xc, radius, vc, x[i], d)) continue;
-    const double node_mass = rmass[i] * vfrac[i];
-    for (int k = 0; k < 3; k++) {
-      const double dv = d[k] / dtv;
-      v[i][k] += dv;
-      mine[k] += node_mass * dv;
+    // the pushes onto the final sphere, applied; the sphere takes their momentum. The energy
+    // given to the node: its kinetic energy change, and the work against its force F (from
+    // the last step) of the move of its position beyond the drift of the velocity change
+    // over half the step (the second half kick counts the rest, see projection_energy())
+    double mine[5] = {0.0, 0.0, 0.0, 0.0, 0.0}, all[5];
+    for (const int i : near) {
+      double p[3], d[3];
+      position(i, rem, p);
+      if (!pdfrac::project_onto_sphere(c, radius, vc, p, d)) continue;
+      const double node_mass = rmass[i] * vfrac[i];
+      double v2old = 0.0, v2new = 0.0, work = 0.0;
+      for (int k = 0; k < 3; k++) {
+        const double dv = d[k] / h;
+        v2old += v[i][k] * v[i][k];
+        v[i][k] += dv;
+        v2new += v[i][k] * v[i][k];
+        const double xnew = rem == 0.0 ? p[k] : p[k] + rem * v[i][k];
+        work -= f[i][k] * vfrac[i] * ((xnew - x[i][k]) - 0.5 * dtv * dv);
+        x[i][k] = xnew;
+        mine[k] += node_mass * dv;
+      }
+      mine[3] += 1.0;
+      mine[4] += 0.5 * mvv2e * node_mass * (v2new - v2old) + work;
     }
-    mine[3] += 1.0;
+    MPI_Allreduce(mine, all, 5, MPI_DOUBLE, MPI_SUM, world);
+    for (int k = 0; k < 3; k++) {
+      vc[k] -= all[k] / mass;
+      momentum[k] += all[k];
+      xc[k] = rem == 0.0 ? c[k] : c[k] + rem * vc[k];
+    }
+    momentum[3] = std::max(momentum[3], all[3]);
+    energy += all[4];
   }
-  if (sums[3] > 0.0)
-    MPI_Allreduce(mine, all, 4, MPI_DOUBLE, MPI_SUM, world);
-  else
-    all[0] = all[1] = all[2] = all[3] = 0.0;
-  for (int k = 0; k < 3; k++) {
-    vc[k] -= all[k] / mass;
-    fproject[k] = -all[k] / dtv;
-  }
-  nproject = all[3];
+  for (int k = 0; k < 3; k++) fproject[k] = -momentum[k] / dtv;
+  nproject = momentum[3];
+  eproject += energy;
+  // the sphere's loss at the projection beyond what the nodes got: never negative
+  dproject += (ke_before - kinetic_energy()) - energy;
 }
 
 void FixPDProjectile::post_force(int /*vflag*/)
@@ -375,6 +579,8 @@ void FixPDProjectile::penalty_forces()
   // sums: force on the nodes (3), nodes in the shell, penalty energy
   double mine[5] = {0.0, 0.0, 0.0, 0.0, 0.0}, all[5];
   const double reach2 = (radius + hpenalty) * (radius + hpenalty);
+  pen_nodes.clear();
+  pen_forces.clear();
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const double r[3] = {x[i][0] - xc[0], x[i][1] - xc[1], x[i][2] - xc[2]};
@@ -386,8 +592,10 @@ void FixPDProjectile::penalty_forces()
     for (int k = 0; k < 3; k++) {
       const double fk = fmag * r[k] / d;
       f[i][k] += fk / vfrac[i];
+      pen_forces.push_back(fk / vfrac[i]);
       mine[k] += fk;
     }
+    pen_nodes.push_back(i);
     mine[3] += 1.0;
     mine[4] += pdfrac::shell_penalty_energy(d, radius, hpenalty, kpenalty);
   }
@@ -409,8 +617,8 @@ void FixPDProjectile::final_integrate()
 void FixPDProjectile::check_perforation()
 {
   if (perforated || !plane_set) return;
-  if (dot3(vc, flight_dir) <= 0.0) return;
-  if (!pdfrac::sphere_beyond_plane(xc, radius, flight_dir, back_plane + perf_offset)) return;
+  if (dot3(vc, perf_normal) <= 0.0) return;
+  if (!pdfrac::sphere_beyond_plane(xc, radius, perf_normal, back_plane + perf_offset)) return;
   perforated = true;
   residual_speed = sqrt(dot3(vc, vc));
   perforation_time = update->atime + (update->ntimestep - update->atimestep) * update->dt;
@@ -451,6 +659,10 @@ double FixPDProjectile::compute_vector(int n)
     return perforation_time;
   case 15:
     return epenalty;
+  case 16:
+    return eproject;
+  case 17:
+    return dproject;
   default:
     return 0.0;
   }
@@ -466,7 +678,7 @@ void FixPDProjectile::write_restart(FILE *fp)
   for (int k = 0; k < 3; k++) list[n++] = vc[k];
   for (int k = 0; k < 3; k++) list[n++] = fproject[k];
   for (int k = 0; k < 3; k++) list[n++] = fpenalty[k];
-  for (int k = 0; k < 3; k++) list[n++] = flight_dir[k];
+  for (int k = 0; k < 3; k++) list[n++] = perf_normal[k];
   list[n++] = nproject;
   list[n++] = npenalty;
   list[n++] = epenalty;
@@ -477,6 +689,8 @@ void FixPDProjectile::write_restart(FILE *fp)
   list[n++] = perforation_time;
   list[n++] = impact_speed;
   list[n++] = mass;
+  list[n++] = eproject;
+  list[n++] = dproject;
   if (comm->me == 0) {
     int size = n * sizeof(double);
     fwrite(&size, sizeof(int), 1, fp);
@@ -488,16 +702,17 @@ void FixPDProjectile::restart(char *buf)
 {
   const auto *list = reinterpret_cast<double *>(buf);
   int n = 0;
-  if (static_cast<int>(list[n++]) != kRestartSize)
+  const int size = static_cast<int>(list[n++]);
+  if (size != kRestartSize && size != kRestartSizeV1)
     error->all(FLERR,
                "Fix pd/projectile {}: the restart file's record has {} values, this version "
-               "reads {}; write the restart file again with this version",
-               id, list[0], kRestartSize);
+               "reads {} or {}; write the restart file again with this version",
+               id, list[0], kRestartSizeV1, kRestartSize);
   for (int k = 0; k < 3; k++) xc[k] = list[n++];
   for (int k = 0; k < 3; k++) vc[k] = list[n++];
   for (int k = 0; k < 3; k++) fproject[k] = list[n++];
   for (int k = 0; k < 3; k++) fpenalty[k] = list[n++];
-  for (int k = 0; k < 3; k++) flight_dir[k] = list[n++];
+  for (int k = 0; k < 3; k++) perf_normal[k] = list[n++];
   nproject = list[n++];
   npenalty = list[n++];
   epenalty = list[n++];
@@ -514,4 +729,21 @@ void FixPDProjectile::restart(char *buf)
                    "Fix pd/projectile {}: mass {} differs from the restart file's {}; "
                    "the state (position, velocity) is taken from the restart file",
                    id, mass, saved_mass);
+  eproject = size == kRestartSize ? list[n++] : 0.0;
+  dproject = size == kRestartSize ? list[n++] : 0.0;
+}
+
+double FixPDProjectile::kinetic_energy() const
+{
+  return 0.5 * mass * dot3(vc, vc) * force->mvv2e;
+}
+
+double FixPDProjectile::penalty_energy() const
+{
+  return penalty ? epenalty : 0.0;
+}
+
+double FixPDProjectile::projection_energy() const
+{
+  return eproject;
 }

@@ -35,6 +35,21 @@ class FixPDProjectile : public Fix {
   void restart(char *) override;
   void reset_dt() override;
 
+  // the energy ledger (compute pd/energy/ledger); energy units, identical on every rank
+  double kinetic_energy() const;       // 1/2 M |v|^2 mvv2e of the sphere now
+  double penalty_energy() const;       // potential energy of the penalty shell now (0 without)
+  // energy the projection contact gave the target nodes so far, summed over ranks: the
+  // sum over steps and pushed nodes of the change of their kinetic energy at the
+  // projection plus the work of moving them, -F.(dx - dt dv/2), with F the node's force
+  // (force density x volume) before the move, dx the change of its position and dv of its
+  // velocity; without sub-steps dx = dt dv, so the work is -F.dx/2: velocity Verlet's
+  // second half kick already counts the other half of F.dx (doc/fix_pd_projectile.rst)
+  double projection_energy() const;
+  // this step's penalty force densities on owned nodes (as added to atom->f in post_force),
+  // valid from post_force to the end of the step: local indices and 3 components per node
+  const std::vector<int> &penalty_nodes() const { return pen_nodes; }
+  const std::vector<double> &penalty_node_forces() const { return pen_forces; }
+
  private:
   double radius, mass;
   double xc[3], vc[3];    // centre and velocity, identical on every rank
@@ -47,20 +62,28 @@ class FixPDProjectile : public Fix {
   double kpenalty, hpenalty;
   bool allow_overlap;
   double perf_offset;
-  // exit plane: the target's farthest node along the initial flight direction
-  bool plane_set;
-  double flight_dir[3], back_plane;
+  // exit plane: perforated when perf_normal.X - R > back_plane + perf_offset; measured at the
+  // first run (the farthest node along the flight direction within R of the flight line) or
+  // given (perforation plane)
+  bool plane_set, plane_given;
+  double perf_normal[3], plane_point[3], back_plane;
   bool perforated;
   double residual_speed, perforation_time;
   double dtv, dtf;
   double impact_speed;
   bool started;    // the first run's setup has been done (or restored from a restart)
-  bool warned_unconverged;
-  std::vector<int> near;    // owned target nodes near the sphere this step
+  bool warned_unconverged, warned_unintegrated;
+  std::vector<int> near;    // owned target nodes that may touch the sphere this step
+  double eproject;          // projection_energy(), all ranks
+  double dproject;          // the sphere's energy loss at the projection minus eproject
+  std::vector<int> pen_nodes;
+  std::vector<double> pen_forces;
 
+  void check_time_integration();
   void measure_exit_plane_and_overlap();
   void penalty_forces();
   void check_perforation();
+  int substeps(double relative_speed) const;
 };
 
 }    // namespace LAMMPS_NS

@@ -59,6 +59,10 @@ static const char cite_pdfrac[] =
     "{229--244}\n}\n\n";
 
 static constexpr const char *kFamilyId = "PD_FAMILY";
+static constexpr const char *kLedgerId = "PD_LEDGER";
+// a raw critical stretch above this is warned about
+static constexpr double kLargeCriticalStretch = 0.1;
+
 // a contact candidate node's slack covers this many steps at its last speed
 static constexpr double kContactLookahead = 16.0;
 
@@ -69,7 +73,8 @@ PairPDBond::PairPDBond(LAMMPS *lmp) :
     volume_rule(pdfrac::VolumeRule::HHB), thickness(1.0), compat_pmb(false), model_set(false),
     volume_set(false), thickness_set(false), contact_set(false), contact(CONTACT_NONE),
     contact_cut(0.0), dt_stable(0.0), surface(false), storage(STORAGE_AUTO), damage_beta(0.0),
-    damage_phic(0.0), unstable_warn(false), energy_broken(0.0), c0(nullptr), s00(nullptr), alpha(nullptr), delta(nullptr), youngs(nullptr),
+    damage_phic(0.0), unstable_warn(false), energy_broken(0.0),
+    families_were_built(false), c0(nullptr), s00(nullptr), alpha(nullptr), delta(nullptr), youngs(nullptr),
     g0(nullptr), cfiber(nullptr), s0fiber(nullptr), any_lamina(false), lamina_logged(false),
     cut_global(0.0), max_spacing(0.0), family(nullptr), s0_new(nullptr), stiffness(nullptr),
     node_damage(nullptr), intact_now(nullptr), nmax(0), nmax_stiffness(0), nmax_damage(0),
@@ -117,8 +122,10 @@ void PairPDBond::allocate()
   allocated = 1;
   const int n = atom->ntypes;
   memory->create(setflag, n + 1, n + 1, "pair:setflag");
+  // the diagonal pairs count as set for LAMMPS's Pair::init, so that init_style can name a
+  // missing one (delta = 0 marks it)
   for (int i = 1; i <= n; i++)
-    for (int j = i; j <= n; j++) setflag[i][j] = 0;
+    for (int j = i; j <= n; j++) setflag[i][j] = i == j ? 1 : 0;
   memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
   memory->create(c0, n + 1, n + 1, "pair:c0");
   memory->create(s00, n + 1, n + 1, "pair:s00");
@@ -129,7 +136,7 @@ void PairPDBond::allocate()
   memory->create(cfiber, n + 1, n + 1, "pair:cfiber");
   memory->create(s0fiber, n + 1, n + 1, "pair:s0fiber");
   for (int i = 0; i <= n; i++)
-    for (int j = 0; j <= n; j++) cfiber[i][j] = s0fiber[i][j] = 0.0;
+    for (int j = 0; j <= n; j++) cfiber[i][j] = s0fiber[i][j] = delta[i][j] = 0.0;
   lamina.assign(n + 1, Lamina{false, 0, 0, 0, 0, 0, 0.5, nullptr, pdfrac::LaminaConstants{}});
   pair_kernel.assign((n + 1) * (n + 1), nullptr);
   any_lamina = false;
@@ -161,16 +168,18 @@ void PairPDBond::settings(int narg, char **arg)
   surface = false;
   storage = STORAGE_AUTO;
   damage_beta = damage_phic = 0.0;
+  unstable_warn = false;
+  const std::string cmd = "Pair style pd/bond";
 
   int iarg = 0;
   while (iarg < narg) {
     const std::string key = arg[iarg];
     if (key != "model" && key != "thickness" && key != "volume" && key != "kernel" &&
         key != "compat" && key != "contact" && key != "surface" && key != "damage" &&
-        key != "storage")
+        key != "storage" && key != "unstable")
       error->all(FLERR,
                  "Pair style pd/bond: unknown keyword '{}', expected model, thickness, "
-                 "volume, kernel, contact, surface, damage, storage or compat",
+                 "volume, kernel, contact, surface, damage, storage, unstable or compat",
                  key);
     if (iarg + 2 > narg) error->all(FLERR, "Pair style pd/bond: keyword '{}' needs a value", key);
     const std::string val = arg[iarg + 1];
@@ -188,7 +197,7 @@ void PairPDBond::settings(int narg, char **arg)
                    val);
       model_set = true;
     } else if (key == "thickness") {
-      thickness = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      thickness = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "thickness");
       if (!(thickness > 0.0))
         error->all(FLERR, "Pair style pd/bond: thickness must be > 0, got {}", val);
       thickness_set = true;
@@ -228,14 +237,22 @@ void PairPDBond::settings(int narg, char **arg)
     } else if (key == "damage") {
       if (iarg + 3 > narg)
         error->all(FLERR, "Pair style pd/bond: keyword 'damage' needs 2 values: beta phi_c");
-      damage_beta = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      damage_phic = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      damage_beta = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "damage beta");
+      damage_phic = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 2], lmp, cmd, "damage phi_c");
       if (!(damage_beta >= 0.0))
         error->all(FLERR, "Pair style pd/bond: damage beta must be >= 0, got {}", arg[iarg + 1]);
       if (!(damage_phic >= 0.0 && damage_phic < 1.0))
         error->all(FLERR, "Pair style pd/bond: damage phi_c must be in [0,1), got {}",
                    arg[iarg + 2]);
       iarg += 1;
+    } else if (key == "unstable") {
+      if (val == "error")
+        unstable_warn = false;
+      else if (val == "warn")
+        unstable_warn = true;
+      else
+        error->all(FLERR, "Pair style pd/bond: unknown unstable action '{}', expected error or warn",
+                   val);
     } else if (key == "contact") {
       if (val == "pmb")
         contact = CONTACT_PMB;
@@ -285,6 +302,11 @@ void PairPDBond::settings(int narg, char **arg)
 
   // the families exist from now on, so thermo and variables can refer to PD_FAMILY
   // (before a box exists, init_style creates it)
+  if (!existing && families_were_built && comm->me == 0)
+    utils::logmesg(lmp, "pd/bond: fix {} was removed: new bond families will be built from the "
+                        "positions at the next run\n",
+                   kFamilyId);
+  if (!existing) families_were_built = false;
   if (domain->box_exist && !PDFRAC_COMPAT::fix_by_id(modify, kFamilyId))
     modify->add_fix(fmt::format("{} all PD_FAMILY", kFamilyId));
 }
@@ -318,23 +340,34 @@ void PairPDBond::coeff(int narg, char **arg)
                  "Pair coeff pd/bond raw: expected 'I J raw c delta s0 [alpha]', got {} "
                  "arguments",
                  narg);
-    c_one = utils::numeric(FLERR, arg[3], false, lmp);
-    delta_one = utils::numeric(FLERR, arg[4], false, lmp);
-    s0_one = utils::numeric(FLERR, arg[5], false, lmp);
-    if (narg == 7) alpha_one = utils::numeric(FLERR, arg[6], false, lmp);
+    const std::string cmd = "Pair coeff pd/bond raw";
+    c_one = PDFRAC_NS::finite_numeric(FLERR, arg[3], lmp, cmd, "c");
+    delta_one = PDFRAC_NS::finite_numeric(FLERR, arg[4], lmp, cmd, "horizon delta");
+    s0_one = PDFRAC_NS::finite_numeric(FLERR, arg[5], lmp, cmd, "s0");
+    if (narg == 7) alpha_one = PDFRAC_NS::finite_numeric(FLERR, arg[6], lmp, cmd, "alpha");
     if (!(c_one > 0.0)) error->all(FLERR, "Pair coeff pd/bond raw: c must be > 0, got {}", arg[3]);
     if (!(s0_one > 0.0))
       error->all(FLERR, "Pair coeff pd/bond raw: s0 must be > 0, got {}", arg[5]);
     if (alpha_one != 0.0 && !compat_pmb)
       error->all(FLERR, "Pair coeff pd/bond raw: alpha = {} needs pair_style pd/bond compat pmb",
                  arg[6]);
+    // linear bonds far beyond the strains of brittle solids (1e-4 to 1e-2)
+    if (s0_one > kLargeCriticalStretch && comm->me == 0)
+      error->warning(FLERR,
+                     "Pair coeff pd/bond raw: critical stretch s0 = {} is above {}: a bond "
+                     "would stay linear up to {:.3g} times its length (brittle solids have s0 "
+                     "of 1e-4 to 1e-2; is s0 in the right position, 'I J raw c delta s0'?)",
+                     arg[5], kLargeCriticalStretch, 1.0 + s0_one);
   } else {
     if (narg != 5)
       error->all(FLERR, "Pair coeff pd/bond: expected 'I J E G0 delta', got {} arguments", narg);
-    const double youngs = utils::numeric(FLERR, arg[2], false, lmp);
-    const double g0_in = utils::numeric(FLERR, arg[3], false, lmp);
-    delta_one = utils::numeric(FLERR, arg[4], false, lmp);
-    if (!(youngs > 0.0))
+    const std::string cmd = "Pair coeff pd/bond";
+    const double youngs_in = PDFRAC_NS::finite_numeric(FLERR, arg[2], lmp, cmd, "Young's modulus E");
+    const double g0_in = PDFRAC_NS::finite_numeric(FLERR, arg[3], lmp, cmd, "fracture energy G0");
+    delta_one = PDFRAC_NS::finite_numeric(FLERR, arg[4], lmp, cmd, "horizon delta");
+    // E in pressure units: c0 in force/volume^2 needs it in energy/volume
+    const double youngs = youngs_in / force->nktv2p;
+    if (!(youngs_in > 0.0))
       error->all(FLERR, "Pair coeff pd/bond: Young's modulus E must be > 0, got {}", arg[2]);
     if (!(g0_in > 0.0))
       error->all(FLERR, "Pair coeff pd/bond: fracture energy G0 must be > 0, got {}", arg[3]);
@@ -408,6 +441,16 @@ void PairPDBond::init_style()
                       "hybrid/overlay");
   if (!force->newton_pair)
     error->all(FLERR, "Pair style pd/bond requires newton pair on (bonds are stored once)");
+  if (offset_flag)
+    error->all(FLERR, "Pair style pd/bond: pair_modify shift yes has no meaning for bonds (their "
+                      "energy is zero at the reference length); use pair_modify shift no");
+  // (the diagonal setflag is always 1, see allocate)
+  for (int i = 1; i <= atom->ntypes; i++)
+    if (!(delta[i][i] > 0.0))
+      error->all(FLERR,
+                 "Pair coeff pd/bond: no pair_coeff for types {} {}: every atom type needs "
+                 "'pair_coeff {} {} ...' (pairs of two types are mixed from them)",
+                 i, i, i, i);
   check_model_fits_dimension();
   // a later isotropic pair_coeff may have replaced every lamina
   any_lamina = false;
@@ -443,10 +486,33 @@ void PairPDBond::init_style()
   // whose cutoff would be the contact distance plus the whole skin
   contact_cut = contact != CONTACT_NONE ? 1.35 * max_spacing : 0.0;
 
-  if (!PDFRAC_COMPAT::fix_by_id(modify, kFamilyId))
-    modify->add_fix(fmt::format("{} all PD_FAMILY", kFamilyId));
+  Fix *holder = PDFRAC_COMPAT::fix_by_id(modify, kFamilyId);
+  if (holder && !dynamic_cast<FixPDFamily *>(holder))
+    error->all(FLERR,
+               "Pair style pd/bond: fix {} (style {}) is not the internal fix of the bond "
+               "families; the ID {} is reserved for pd/bond, give your fix another ID",
+               kFamilyId, holder->style, kFamilyId);
+  // the broken bonds went with the fix: new families would heal the damage
+  if (!holder && families_were_built)
+    error->all(FLERR,
+               "Pair style pd/bond: fix {} was removed (unfix) after its bond families were "
+               "built, with their broken bonds; give the pair_style command again to build new "
+               "families from the current positions, or read a restart",
+               kFamilyId);
+  if (!holder) modify->add_fix(fmt::format("{} all PD_FAMILY", kFamilyId));
   family = dynamic_cast<FixPDFamily *>(PDFRAC_COMPAT::fix_by_id(modify, kFamilyId));
   if (!family) error->all(FLERR, "Pair style pd/bond: internal fix {} is missing", kFamilyId);
+  // a fix command with its ID replaces the fix (LAMMPS deletes the old one first)
+  if (families_were_built && !family->built())
+    error->all(FLERR,
+               "Pair style pd/bond: fix {} was replaced by a new fix command after its bond "
+               "families were built, with their broken bonds; the ID {} is reserved for "
+               "pd/bond (give the pair_style command again to build new families)",
+               kFamilyId, kFamilyId);
+  // the energy ledger: idle unless a compute pd/energy/ledger asks or the time step exceeds
+  // the stable bound (then it stops a run that goes unstable)
+  if (!PDFRAC_COMPAT::fix_by_id(modify, kLedgerId))
+    modify->add_fix(fmt::format("{} all PD_LEDGER", kLedgerId));
 }
 
 double PairPDBond::init_one(int i, int j)
@@ -898,21 +964,26 @@ template <int EVFLAG> void PairPDBond::contact_eval(int kfrom, int kto, LoopOutp
     const double r = sqrt(rsq);
     const double dr = r - d;
     const int itype = type[i], jtype = type[j];
-    const double rk = (15.0 * c0[itype][jtype] * vfrac[j]) * (dr / delta[itype][jtype]);
+    // force densities on i and j: each from the other's volume, so that the forces V_i f_i
+    // and V_j f_j are opposite (peri/pmb takes V_j for both)
+    const double spring = 15.0 * c0[itype][jtype] * (dr / delta[itype][jtype]);
+    const double rk = spring * vfrac[j];
+    const double rk_j = compat_pmb ? rk : spring * vfrac[i];
     const double fpair = r > 0.0 ? -(rk / r) : 0.0;
+    const double fpair_j = r > 0.0 ? -(rk_j / r) : 0.0;
     f[i][0] += delx * fpair;
     f[i][1] += dely * fpair;
     f[i][2] += delz * fpair;
-    f[j][0] -= delx * fpair;
-    f[j][1] -= dely * fpair;
-    f[j][2] -= delz * fpair;
+    f[j][0] -= delx * fpair_j;
+    f[j][1] -= dely * fpair_j;
+    f[j][2] -= delz * fpair_j;
     if (EVFLAG) {
-      // as peri/pmb tallies it: energy rk dr / 2, virial of fpair V_i
-      const double evdwl = 0.5 * rk * dr;
-      if (eflag_global) out.eng += evdwl;
+      // as peri/pmb tallies it: energy rk dr / 2 (with equal volumes), half on each node
+      const double evdwl_i = 0.25 * rk * dr, evdwl_j = 0.25 * rk_j * dr;
+      if (eflag_global) out.eng += evdwl_i + evdwl_j;
       if (eflag_atom) {
-        out.eatom[i] += 0.5 * evdwl;
-        out.eatom[j] += 0.5 * evdwl;
+        out.eatom[i] += evdwl_i;
+        out.eatom[j] += evdwl_j;
       }
       if (vflag_either) {
         const double fv = fpair * vfrac[i];
@@ -973,6 +1044,17 @@ void PairPDBond::setup()
   // the node s0 of a restart or of the previous run are used until a step recomputes them
   s0_track_next = true;
   s0_from_bonds = false;
+  if (family->built()) families_were_built = true;
+  // a pair_coeff, set density or set volume between runs changes the bound: the one of the
+  // families as built is kept only while its inputs are the same
+  const std::vector<double> inputs = stable_bound_inputs();
+  if (!bound_inputs.empty() && inputs != bound_inputs && family->dt_reference > 0.0) {
+    family->dt_reference = 0.0;
+    if (comm->me == 0)
+      utils::logmesg(lmp, "pd/bond: pair coefficients, node densities or volumes changed: stable "
+                          "time step computed again from the intact bonds\n");
+  }
+  bound_inputs = inputs;
   dt_stable = stable_timestep(false);
   family->dt_stable = dt_stable;
   log_lamina_scaling();
@@ -981,13 +1063,19 @@ void PairPDBond::setup()
                    pdfrac::chunk_kernel_isa());
     kernel_logged = true;
   }
+  if (update->whichflag == 1 && update->nsteps > 0 && !(update->dt > 0.0))
+    error->all(FLERR,
+               "Pair style pd/bond: timestep must be > 0 for a run, got {} (stable bound {:.6g}: "
+               "timestep $(0.8*f_PD_FAMILY[3]))",
+               update->dt, dt_stable);
   if (comm->me != 0 || update->whichflag != 1 || dt_stable <= 0.0) return;
   const double ratio = update->dt / dt_stable;
   utils::logmesg(lmp,
                  "pd/bond: stable time step (Silling-Askari) {:.6g}, timestep {:.6g} = {:.3g} "
                  "of it\n",
                  dt_stable, update->dt, ratio);
-  if (ratio > 1.0)
+  // (a run 0 that only measures the bound takes no step)
+  if (ratio > 1.0 && update->nsteps > 0)
     error->warning(FLERR,
                    "Pair style pd/bond: timestep {:.6g} exceeds the stable bound {:.6g} by a "
                    "factor {:.3g}; the run may become unstable",
@@ -1022,6 +1110,41 @@ void PairPDBond::check_fiber_bonds_have_a_lamina()
                bad_all);
 }
 
+// every input of the stable bound but the bonds: micromoduli, densities, volumes
+std::vector<double> PairPDBond::stable_bound_inputs()
+{
+  std::vector<double> in;
+  const int n = atom->ntypes;
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) {
+      in.push_back(c0[i][j]);
+      in.push_back(cfiber[i][j]);
+    }
+  // per node (ID, density, volume), combined by XOR: exact and independent of the order of
+  // the nodes over ranks
+  auto mix = [](std::uint64_t z) {
+    z += 0x9e3779b97f4a7c15ULL;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  };
+  auto bits = [](double v) {
+    std::uint64_t u;
+    memcpy(&u, &v, sizeof(u));
+    return u;
+  };
+  std::uint64_t mine = 0, all = 0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    const std::uint64_t t = mix((std::uint64_t) atom->tag[i]);
+    mine ^= mix(t ^ bits(atom->rmass[i])) ^ mix(mix(t) ^ bits(atom->vfrac[i]));
+  }
+  MPI_Allreduce(&mine, &all, 1, MPI_UINT64_T, MPI_BXOR, world);
+  in.push_back((double) (all >> 32));
+  in.push_back((double) (all & 0xffffffffULL));
+  in.push_back(force->ftm2v);
+  return in;
+}
+
 double PairPDBond::stable_timestep(bool intact_only)
 {
   if (!family || !family->built()) return 0.0;
@@ -1039,8 +1162,11 @@ double PairPDBond::stable_timestep(bool intact_only)
            family->r0(i, b);
   });
   double dtmin = DBL_MAX;
+  // a = ftm2v f / rho in the unit style
+  const double ftm2v = force->ftm2v;
   for (int i = 0; i < nlocal; i++)
-    if (stiffness[i] > 0.0) dtmin = MIN(dtmin, sqrt(2.0 * atom->rmass[i] / stiffness[i]));
+    if (stiffness[i] > 0.0)
+      dtmin = MIN(dtmin, sqrt(2.0 * atom->rmass[i] / (ftm2v * stiffness[i])));
   double all;
   MPI_Allreduce(&dtmin, &all, 1, MPI_DOUBLE, MPI_MIN, world);
   all = all == DBL_MAX ? 0.0 : all;
@@ -1589,9 +1715,9 @@ void PairPDBond::write_restart_settings(FILE *fp)
                   kernel_index, contact};
   fwrite(flags, sizeof(int), 5, fp);
   fwrite(&thickness, sizeof(double), 1, fp);
-  // storage + 16: a block of lamina types follows the type pairs
+  // storage + 16: a block of lamina types follows the type pairs; + 32: unstable warn
   const double more[4] = {surface ? 1.0 : 0.0, damage_beta, damage_phic,
-                          (double) (storage + (any_lamina ? 16 : 0))};
+                          (double) (storage + (any_lamina ? 16 : 0) + (unstable_warn ? 32 : 0))};
   fwrite(more, sizeof(double), 4, fp);
 }
 
@@ -1611,7 +1737,8 @@ void PairPDBond::read_restart_settings(FILE *fp)
   damage_beta = more[1];
   damage_phic = more[2];
   storage = static_cast<int>(more[3]) % 16;
-  any_lamina = static_cast<int>(more[3]) >= 16;
+  any_lamina = (static_cast<int>(more[3]) / 16) % 2 == 1;
+  unstable_warn = static_cast<int>(more[3]) >= 32;
   model = static_cast<pdfrac::Model>(flags[0]);
   volume_rule = static_cast<pdfrac::VolumeRule>(flags[1]);
   compat_pmb = flags[2] != 0;

@@ -98,6 +98,9 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   int storage;                        // PDBondModel::Storage
   double damage_beta, damage_phic;    // damage-raised critical stretch (beta = 0: off)
   bool unstable_warn;                 // a run gone unstable: WARNING instead of ERROR
+  bool families_were_built;           // fix PD_FAMILY held built families (unfix is an error)
+  std::vector<double> bound_inputs;    // what the stable time step was computed from
+  std::vector<double> stable_bound_inputs();
   double energy_broken;               // energy the bonds held when they broke (this rank)
 
   // per type pair

@@ -14,8 +14,10 @@
 #include "error.h"
 #include "fix_pd_family.h"
 #include "fix_pd_fiber.h"
+#include "force.h"
 #include "modify.h"
 #include "pdfrac_compat.h"
+#include "pdfrac_parse.h"
 
 #include <cmath>
 #include <cstring>
@@ -47,11 +49,14 @@ void PairPDBond::coeff_lamina(int narg, char **arg, int ilo, int ihi, int jlo, i
   // band 0.25: nearly aligned fiber bonds (0.5, the nearest node of every column, is far too
   // stiff in shear off the grid axes; identical at 0, 45 and 90 degrees)
   Lamina l{true, 0, 0, 0, 0, 0.0, 0.25, pdfrac::find_kernel("conical"), pdfrac::LaminaConstants{}};
-  l.e11 = utils::numeric(FLERR, arg[3], false, lmp);
-  l.e22 = utils::numeric(FLERR, arg[4], false, lmp);
-  l.gm = utils::numeric(FLERR, arg[5], false, lmp);
-  l.gf = utils::numeric(FLERR, arg[6], false, lmp);
-  const double horizon = utils::numeric(FLERR, arg[7], false, lmp);
+  const std::string cmd = "Pair coeff pd/bond lamina";
+  // moduli in pressure units, kept in energy/volume (see coeff())
+  const double p_unit = force->nktv2p;
+  l.e11 = PDFRAC_NS::finite_numeric(FLERR, arg[3], lmp, cmd, "E11") / p_unit;
+  l.e22 = PDFRAC_NS::finite_numeric(FLERR, arg[4], lmp, cmd, "E22") / p_unit;
+  l.gm = PDFRAC_NS::finite_numeric(FLERR, arg[5], lmp, cmd, "Gm");
+  l.gf = PDFRAC_NS::finite_numeric(FLERR, arg[6], lmp, cmd, "Gf");
+  const double horizon = PDFRAC_NS::finite_numeric(FLERR, arg[7], lmp, cmd, "horizon delta");
   const char *problem = pdfrac::lamina_input_problem(l.e11, l.e22, l.gm, l.gf);
   if (problem)
     error->all(FLERR, "Pair coeff pd/bond lamina: {} (E11 {} E22 {} Gm {} Gf {})", problem, arg[3],
@@ -64,9 +69,9 @@ void PairPDBond::coeff_lamina(int narg, char **arg, int ilo, int ihi, int jlo, i
     if (iarg + 1 >= narg)
       error->all(FLERR, "Pair coeff pd/bond lamina: keyword '{}' needs a value", key);
     if (key == "angle")
-      l.angle = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      l.angle = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "angle");
     else if (key == "band") {
-      l.band = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      l.band = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "band");
       if (!(l.band > 0.0 && l.band <= 1.0))
         error->all(FLERR, "Pair coeff pd/bond lamina: band must be in (0,1] node spacings, got {}",
                    arg[iarg + 1]);
@@ -75,12 +80,12 @@ void PairPDBond::coeff_lamina(int narg, char **arg, int ilo, int ihi, int jlo, i
       if (!l.kernel)
         error->all(FLERR, "Pair coeff pd/bond lamina: unknown kernel '{}'", arg[iarg + 1]);
     } else if (key == "nu12") {
-      nu12_asked = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      nu12_asked = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "nu12");
       if (!(nu12_asked > 0.0 && nu12_asked < 1.0))
         error->all(FLERR, "Pair coeff pd/bond lamina: nu12 must be in (0,1), got {}",
                    arg[iarg + 1]);
     } else if (key == "G12") {
-      g12_asked = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      g12_asked = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "G12") / p_unit;
       if (!(g12_asked > 0.0))
         error->all(FLERR, "Pair coeff pd/bond lamina: G12 must be > 0, got {}", arg[iarg + 1]);
     } else
@@ -110,8 +115,9 @@ void PairPDBond::coeff_lamina(int narg, char **arg, int ilo, int ihi, int jlo, i
                    "s0 = {:.8g} (Gm = {:.6g}); fiber bonds: Q11 - Q22 = {:.6g}, c0 A = {:.8g}, "
                    "s0 = {:.8g} (Gf - Gm = {:.6g}); {} kernel, fiber angle {:.6g} deg, band "
                    "{:.3g} spacing\n",
-                   arg[0], l.e11, l.e22, lc.q11, lc.q22, lc.g12, lc.matrix_youngs, lc.c_matrix,
-                   lc.s0_matrix, l.gm, lc.q_fiber, lc.c_fiber_line, lc.s0_fiber, lc.g_fiber_bonds,
+                   arg[0], l.e11 * p_unit, l.e22 * p_unit, lc.q11 * p_unit, lc.q22 * p_unit,
+                   lc.g12 * p_unit, lc.matrix_youngs * p_unit, lc.c_matrix, lc.s0_matrix, l.gm,
+                   lc.q_fiber * p_unit, lc.c_fiber_line, lc.s0_fiber, lc.g_fiber_bonds,
                    l.kernel->name, l.angle, l.band);
   // what the model cannot give is used as forced, and said so
   if (nu12_asked > 0.0 && std::fabs(nu12_asked - lc.nu12) > 1.0e-3 * lc.nu12 && comm->me == 0)
@@ -123,7 +129,7 @@ void PairPDBond::coeff_lamina(int narg, char **arg, int ilo, int ihi, int jlo, i
     error->warning(FLERR,
                    "Pair coeff pd/bond lamina: G12 = {:.6g} cannot be modelled by bond-based "
                    "peridynamics; the model has G12 = Q22/3 = {:.6g} ({:+.1f}%)",
-                   g12_asked, lc.g12, 100.0 * (lc.g12 / g12_asked - 1.0));
+                   g12_asked * p_unit, lc.g12 * p_unit, 100.0 * (lc.g12 / g12_asked - 1.0));
 }
 
 // the matrix bonds as pair coefficients of the type: c0 and s0, and E and G for mixing

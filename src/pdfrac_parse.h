@@ -7,6 +7,7 @@
 #include "utils.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <string>
 
 namespace PDFRAC_NS {
@@ -16,7 +17,12 @@ inline double finite_numeric(const char *file, int line, const std::string &str,
                              LAMMPS_NS::LAMMPS *lmp, const std::string &command,
                              const std::string &what)
 {
-  const double value = LAMMPS_NS::utils::numeric(file, line, str, false, lmp);
+  // LAMMPS from 2023 rejects "1e400" and "inf" itself, but without naming the argument
+  char *end = nullptr;
+  const double raw = strtod(str.c_str(), &end);
+  if (end != str.c_str() && *end == '\0' && !std::isfinite(raw))
+    lmp->error->all(file, line, "{}: {} must be a finite number, got {}", command, what, str);
+  const double value = LAMMPS_NS::utils::numeric(file, line, str.c_str(), false, lmp);
   if (!std::isfinite(value))
     lmp->error->all(file, line, "{}: {} must be a finite number, got {}", command, what, str);
   return value;

@@ -78,3 +78,12 @@ add_test(NAME python.module_drives_pd_bond COMMAND ${PYTHON_PROGRAM}
   ${CMAKE_CURRENT_SOURCE_DIR}/python/test_python_module.py)
 set_tests_properties(python.module_drives_pd_bond PROPERTIES TIMEOUT 120
   ENVIRONMENT "${PDFRAC_TEST_ENV};PYTHONPATH=${LAMMPS_SOURCE_DIR}/python;LD_LIBRARY_PATH=$<TARGET_FILE_DIR:lammps>")
+
+# the misuse table (lammps/test_misuse_table.cpp) reads lammps/misuse/*.cases at run time; an
+# edited or new .cases file relinks it, so that gtest_discover_tests lists its cases again
+if(TARGET test_misuse_table)
+  file(GLOB PDFRAC_MISUSE_CASES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lammps/misuse/*.cases)
+  target_compile_definitions(test_misuse_table PRIVATE
+    PDFRAC_MISUSE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/lammps/misuse")
+  set_property(TARGET test_misuse_table APPEND PROPERTY LINK_DEPENDS ${PDFRAC_MISUSE_CASES})
+endif()

@@ -235,7 +235,7 @@ TEST(PairStyle, UnknownKeyword)
   const std::string msg = l.err(k3D + "pair_style pd/bond bogus 1");
   EXPECT_NE(msg.find("unknown keyword 'bogus'"), std::string::npos) << msg;
   EXPECT_TRUE(
-      has(msg, "model, thickness, volume, kernel, contact, surface, damage, storage or compat"))
+      has(msg, "model, thickness, volume, kernel, contact, surface, damage, storage, unstable or compat"))
       << msg;
 }
 
@@ -613,10 +613,10 @@ TEST(PairCoeff, CrossPairNotSetIsMixed)
 TEST(PairCoeff, DiagonalPairNotSetAtRun)
 {
   Lmp l;
-  // LAMMPS' own check (Pair::init) for I I pairs
+  // named by the pair style (LAMMPS's own check says only "All pair coeffs are not set")
   const std::string msg =
       l.err(k3DTwoTypes + "pair_style pd/bond\npair_coeff 1 1 1.0 1.0 1.5\nrun 0");
-  EXPECT_NE(msg.find("All pair coeffs are not set"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("no pair_coeff for types 2 2"), std::string::npos) << msg;
 }
 
 TEST(PairCoeff, NoPairCoeffAtRun)

@@ -204,7 +204,10 @@ TEST(StableTimestep, NonFiniteForceEndsTheRunWithPairError)
   LAMMPS *lmp = pdtest::open_lammps();
   run(lmp, kPlate);
   const double bound = evaluate(lmp, "f_PD_FAMILY[3]");
-  run(lmp, format("timestep %.17g\nneigh_modify delay 0 every 100000 check no\n"
+  // the energy ledger would stop the run first: its WARNING instead, so that the run goes
+  // on to the non-finite forces
+  run(lmp, format("pair_style pd/bond unstable warn\npair_coeff * * 72.0e9 1.0e6 0.003\n"
+                  "timestep %.17g\nneigh_modify delay 0 every 100000 check no\n"
                   "atom_modify sort 0 0.0",
                   2.0 * bound));
   std::string message;
@@ -493,9 +496,7 @@ TEST(Mixing, MissingDiagonalCoefficientIsAnError)
   const std::string msg = error_of(lmp, two_types("pair_coeff 1 1 72.0e9 3.8 3.0e-3\n"));
   pdtest::close_lammps(lmp);
   report("missing pair_coeff 2 2: " + msg);
-  EXPECT_TRUE(msg.find("All pair coeffs are not set") != std::string::npos ||
-              msg.find("cannot be mixed") != std::string::npos)
-      << msg;
+  EXPECT_NE(msg.find("no pair_coeff for types 2 2"), std::string::npos) << msg;
 }
 
 /* ----------------------------------------------------------------------

@@ -2,19 +2,28 @@
    Conservation of the total momentum every step (oblique impact, both contact laws); a slow
    impact on an unbreakable plate rebounds with a restitution coefficient <= 1 and the total
    energy does not grow; a 1 km/s impact perforates without NaN and with no node inside the
-   sphere at the end of any step; restart and several runs continue the same trajectory;
-   malformed commands stop with an ERROR. */
+   sphere at the end of any step; at 1e5 m/s (2 and 2.9 radii per step, sub-stepped contact)
+   and at ordinary speeds the sphere's energy plus what it gave the target never exceeds the
+   impact energy, and what the projection gave is what the target received; the perforation
+   time is the exit at the flight line, at the step the recorded trajectory crosses it, for
+   oblique and normal strikes and a given plane; restart and several runs continue the same
+   trajectory; malformed commands (non-finite numbers, no time integrator) stop with an
+   ERROR. */
 
 #include "lmp_fixture.h"
 #include "projectile_scene.h"
 
+#include "atom.h"
+#include "fix_pd_projectile.h"
 #include "lammps.h"
+#include "modify.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -58,15 +67,22 @@ compute pe all pe
 )";
 }
 
-// columns of the per-step record (fix ave/time every step)
-enum Col { STEP, PX, PY, PZ, VX, VY, VZ, KEP, KE, PE, DMIN, NCONTACT, PERF, VRES, UPEN, NCOL };
+// columns of the per-step record (fix ave/time every step): target momentum, sphere centre,
+// velocity and kinetic energy, target ke and pe (energy densities summed), closest node,
+// nodes in contact, perforated, residual speed, perforation time, penalty energy, energy the
+// projection gave the target and its dissipation
+enum Col {
+  STEP, PX, PY, PZ, SX, SY, SZ, VX, VY, VZ, KEP, KE, PE, DMIN, NCONTACT, PERF, VRES, TPERF,
+  UPEN, EPROJ, DPROJ, NCOL
+};
 
 // run nsteps with a record of every step; returns one row per step
 std::vector<std::vector<double>> record(LAMMPS *lmp, int nsteps, const std::string &name)
 {
   const std::string file = "pdfrac_test_projectile_" + name + ".txt";
-  run(lmp, "fix rec all ave/time 1 1 1 c_P[1] c_P[2] c_P[3] f_p[4] f_p[5] f_p[6] f_p[12] "
-           "c_ke c_pe c_dmin f_p[10] f_p[13] f_p[14] f_p[16] format \" %.17g\" file " +
+  run(lmp, "fix rec all ave/time 1 1 1 c_P[1] c_P[2] c_P[3] f_p[1] f_p[2] f_p[3] f_p[4] f_p[5] "
+           "f_p[6] f_p[12] c_ke c_pe c_dmin f_p[10] f_p[13] f_p[14] f_p[15] f_p[16] f_p[17] "
+           "f_p[18] format \" %.17g\" file " +
                file + "\nrun " + std::to_string(nsteps) + "\nunfix rec\n");
   std::vector<std::vector<double>> rows;
   std::ifstream in(file);
@@ -432,4 +448,396 @@ TEST(Projectile, PerforationIsReportedOnceAcrossRuns)
   EXPECT_NE(reported.find(format("residual speed %.8g", residual)), std::string::npos) << reported;
   EXPECT_GT(when, 0.0);
   EXPECT_LT(when, 700 * 2.0e-8);
+}
+
+/* ---------------------------------------------------------------------- */
+/* energy: the sphere's kinetic energy plus the energy the projection gave the target
+   (f_p[17]) never exceeds the impact energy; the dissipation f_p[18] (the sphere's loss minus
+   what the target got) is not negative beyond velocity Verlet's O(dt^2) */
+
+namespace {
+
+struct EnergyFigures {
+  double e0, ke_end, delivered, dissipation, worst_excess, worst_dissipation, worst_ledger;
+  int contact_steps;
+};
+
+// e0: the impact energy; ledger: compare f_p[17] with the target's own energy change
+// (kinetic + elastic, thermo ke and pe times the node volume), for an unbreakable target
+EnergyFigures energy_figures(const std::vector<std::vector<double>> &rows, double e0)
+{
+  EnergyFigures e{e0, rows.back()[KEP], rows.back()[EPROJ], rows.back()[DPROJ], -HUGE_VAL,
+                  HUGE_VAL, 0.0, 0};
+  const double target0 = kVolume * (rows.front()[KE] + rows.front()[PE]);
+  for (const auto &row : rows) {
+    e.worst_excess = std::max(e.worst_excess, (row[KEP] + row[EPROJ] + row[UPEN] - e0) / e0);
+    e.worst_dissipation = std::min(e.worst_dissipation, row[DPROJ] / e0);
+    const double target = kVolume * (row[KE] + row[PE]) - target0;
+    e.worst_ledger = std::max(e.worst_ledger, std::fabs(target - row[EPROJ]) / e0);
+    e.contact_steps += row[NCONTACT] > 0.0;
+  }
+  return e;
+}
+
+std::string describe(const EnergyFigures &e)
+{
+  return format("impact energy %.8g J, final sphere KE %.8g J, delivered by the projection "
+                "%.8g J, dissipated %.6g J (%.3g of the impact energy); ",
+                e.e0, e.ke_end, e.delivered, e.dissipation, e.dissipation / e.e0) +
+      format("largest excess of KE + delivered over the impact energy %.3g, lowest "
+             "dissipation %.3g (relative), %.0f contact steps",
+             e.worst_excess, e.worst_dissipation, e.contact_steps);
+}
+
+}    // namespace
+
+// 1e5 m/s: 2 and 2.9 radii per step. The sphere used to pass over the nodes (2.9: no contact
+// at all) or push the ones it had passed backwards, gaining energy (2: 101038 m/s out); the
+// contact is now sub-stepped, and the residual speed does not depend on the time step
+TEST(Projectile, HypervelocityImpactNeverGainsEnergy)
+{
+  const double v0 = 1.0e5, e0 = 0.5 * kSphereMass * v0 * v0;
+  std::vector<double> residual;
+  for (const double dt : {5.0e-8, 7.33e-8, 5.0e-9}) {
+    LAMMPS *lmp = pdtest::open_lammps();
+    run(lmp, plate(3.8) + projectile(0.0, 0.00502, 0.0, -v0) + format("timestep %.9g\nrun 0\n", dt));
+    const int nsteps = static_cast<int>(std::ceil(1.6e-7 / dt));
+    const auto rows = record(lmp, nsteps, "hypervelocity");
+    ASSERT_EQ(rows.size(), static_cast<size_t>(nsteps + 1));
+    const EnergyFigures e = energy_figures(rows, e0);
+    const double p0[3] = {0.0, 0.0, -kSphereMass * v0};
+    const double drift = momentum_drift(rows, p0);
+    report(format("1e5 m/s, dt %.3g s (%.3g radii per step): ", dt, v0 * dt / kRadius) +
+           describe(e) +
+           format("; residual speed %.8g m/s, momentum drift %.3g", rows.back()[VRES], drift));
+    EXPECT_GT(e.contact_steps, 0) << "the sphere must not pass over the plate";
+    EXPECT_LE(e.worst_excess, 1.0e-12) << "the sphere gained energy";
+    EXPECT_GE(e.worst_dissipation, -1.0e-6);
+    EXPECT_LT(rows.back()[KEP], 0.95 * e0) << "the plate must slow the sphere down";
+    EXPECT_EQ(rows.back()[PERF], 1.0);
+    EXPECT_LT(rows.back()[VRES], v0);
+    EXPECT_LT(drift, 1.0e-13);
+    residual.push_back(rows.back()[VRES]);
+    pdtest::close_lammps(lmp);
+  }
+  // sub-steps of R/20: the same residual speed at 2, 2.9 and 0.2 radii per step
+  EXPECT_NEAR(residual[0], residual[2], 0.002 * v0);
+  EXPECT_NEAR(residual[1], residual[2], 0.002 * v0);
+}
+
+// 200 m/s on a breakable and an unbreakable plate, 170 m/s oblique, and the penalty shell:
+// the energy never grows; on the unbreakable plate f_p[17] is the target's own energy change
+// (thermo ke and pe), to velocity Verlet's accuracy
+TEST(Projectile, OrdinaryImpactsEnergyBalance)
+{
+  struct Scene {
+    const char *name;
+    double G0, x0, z0, vx, vz;
+    const char *extra;
+    int steps;
+  };
+  const Scene scenes[] = {
+      {"200 m/s, unbreakable", 1.0e9, 0.0, 0.00502, 0.0, -200.0, "", 800},
+      {"200 m/s, G0 3.8", 3.8, 0.0, 0.00502, 0.0, -200.0, "", 800},
+      {"170 m/s oblique, G0 3.8", 3.8, -0.002, 0.00502, 80.0, -150.0, "", 600},
+      {"200 m/s, penalty shell, unbreakable", 1.0e9, 0.0, 0.00525, 0.0, -200.0,
+       "contact penalty 1.0e10 5.0e-5", 800},
+  };
+  for (const Scene &sc : scenes) {
+    LAMMPS *lmp = pdtest::open_lammps();
+    run(lmp, plate(sc.G0) + projectile(sc.x0, sc.z0, sc.vx, sc.vz, sc.extra) +
+                 "timestep 2.0e-8\nrun 0\n");
+    const auto rows = record(lmp, sc.steps, "ordinary");
+    const double e0 = 0.5 * kSphereMass * (sc.vx * sc.vx + sc.vz * sc.vz);
+    const EnergyFigures e = energy_figures(rows, e0);
+    // the total: sphere, shell, target (kinetic + elastic) and the projection's dissipation
+    double worst_total = 0.0;
+    for (const auto &row : rows)
+      worst_total = std::max(worst_total, std::fabs(total_energy(row) + row[DPROJ] - e0) / e0);
+    report(std::string(sc.name) + ": " + describe(e) +
+           format("; target energy - delivered: %.3g, total energy drift %.3g (relative)",
+                  e.worst_ledger, worst_total));
+    EXPECT_GT(e.contact_steps, 50);
+    EXPECT_LE(e.worst_excess, 1.0e-12) << "the sphere gained energy";
+    EXPECT_GE(e.worst_dissipation, -1.0e-5);
+    EXPECT_GT(e.dissipation, 0.0);
+    // (with the shell, the target also receives the penalty forces' work)
+    if (sc.G0 > 1.0e6 && std::string(sc.extra).empty())
+      EXPECT_LT(e.worst_ledger, 1.0e-3) << "f_p[17] is not what the target received";
+    if (sc.G0 > 1.0e6) EXPECT_LT(worst_total, 1.0e-3);
+    pdtest::close_lammps(lmp);
+  }
+}
+
+// the energy ledger's interface equals the output vector, and the penalty force densities
+// handed out are those added to the nodes: their sum times the node volume is the opposite of
+// the shell's force on the sphere (f_p[7..9] while no node is projected)
+TEST(Projectile, EnergyLedgerInterface)
+{
+  LAMMPS *lmp = pdtest::open_lammps();
+  run(lmp, plate(1.0e9) + projectile(0.0005, 0.00506, 0.0, -10.0, "contact penalty 1.0e10 5.0e-5") +
+               "timestep 5.0e-8\nrun 0\n");
+  const int ifix = lmp->modify->find_fix("p");
+  ASSERT_GE(ifix, 0);
+  auto *fix = dynamic_cast<LAMMPS_NS::FixPDProjectile *>(lmp->modify->fix[ifix]);
+  ASSERT_NE(fix, nullptr);
+  int shell_only = 0, checked_projection = 0;
+  for (int step = 0; step < 300; step++) {
+    run(lmp, "run 1 pre no post no\n");
+    EXPECT_DOUBLE_EQ(fix->kinetic_energy(), evaluate(lmp, "f_p[12]"));
+    EXPECT_DOUBLE_EQ(fix->penalty_energy(), evaluate(lmp, "f_p[16]"));
+    EXPECT_DOUBLE_EQ(fix->projection_energy(), evaluate(lmp, "f_p[17]"));
+    const auto &nodes = fix->penalty_nodes();
+    const auto &fpen = fix->penalty_node_forces();
+    ASSERT_EQ(fpen.size(), 3 * nodes.size());
+    double sum[3] = {0.0, 0.0, 0.0};
+    for (size_t n = 0; n < nodes.size(); n++)
+      for (int k = 0; k < 3; k++) sum[k] += fpen[3 * n + k] * lmp->atom->vfrac[nodes[n]];
+    if (evaluate(lmp, "f_p[17]") == 0.0 && !nodes.empty()) {
+      // nothing projected yet: f_p[7..9] is the shell's force alone
+      EXPECT_EQ(static_cast<double>(nodes.size()), evaluate(lmp, "f_p[10]"));
+      for (int k = 0; k < 3; k++)
+        EXPECT_NEAR(sum[k], -evaluate(lmp, "f_p[" + std::to_string(7 + k) + "]"),
+                    1.0e-12 * std::fabs(sum[2]));
+      shell_only++;
+    }
+    checked_projection += fix->projection_energy() > 0.0;
+  }
+  report(format("ledger interface: %.0f steps with the shell alone, %.0f after projections; "
+                "projection energy %.6g J, penalty energy %.6g J at the end",
+                shell_only, checked_projection, fix->projection_energy(), fix->penalty_energy()));
+  EXPECT_GT(shell_only, 5);
+  EXPECT_GT(checked_projection, 5) << "the projection must act as a backstop";
+  pdtest::close_lammps(lmp);
+}
+
+/* ---------------------------------------------------------------------- */
+/* perforation: the back face is the farthest node along the flight direction among those
+   within R of the flight line (the nodes in the sphere's path), not of the whole target */
+
+namespace {
+
+// the first recorded step at which the sphere moves forward along n and its trailing point
+// has passed the plane n.x = back + D; -1 if none
+int crossing_step(const std::vector<std::vector<double>> &rows, const double n[3], double back)
+{
+  for (size_t s = 0; s < rows.size(); s++) {
+    const auto &r = rows[s];
+    const double along = r[SX] * n[0] + r[SY] * n[1] + r[SZ] * n[2];
+    const double forward = r[VX] * n[0] + r[VY] * n[1] + r[VZ] * n[2];
+    if (forward > 0.0 && along - kRadius > back) return static_cast<int>(s);
+  }
+  return -1;
+}
+
+// the time the trailing point crosses the plane, interpolated between the recorded steps
+double crossing_time(const std::vector<std::vector<double>> &rows, const double n[3], double back,
+                     double dt)
+{
+  const int s = crossing_step(rows, n, back);
+  if (s <= 0) return -1.0;
+  auto gap = [&](const std::vector<double> &r) {
+    return r[SX] * n[0] + r[SY] * n[1] + r[SZ] * n[2] - kRadius - back;
+  };
+  const double g0 = gap(rows[s - 1]), g1 = gap(rows[s]);
+  return (s - 1 + g0 / (g0 - g1)) * dt;
+}
+
+struct BackFaces {
+  double near_line, whole;    // the farthest node along n: within R of the line, of all nodes
+};
+
+BackFaces back_faces(LAMMPS *lmp, const double c0[3], const double n[3])
+{
+  BackFaces b{-HUGE_VAL, -HUGE_VAL};
+  for (const auto &kv : pdtest::positions(lmp)) {
+    const double *x = kv.second.data();
+    const double r[3] = {x[0] - c0[0], x[1] - c0[1], x[2] - c0[2]};
+    const double along = r[0] * n[0] + r[1] * n[1] + r[2] * n[2];
+    const double lateral2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2] - along * along;
+    const double nx = x[0] * n[0] + x[1] * n[1] + x[2] * n[2];
+    b.whole = std::max(b.whole, nx);
+    if (lateral2 <= kRadius * kRadius) b.near_line = std::max(b.near_line, nx);
+  }
+  return b;
+}
+
+}    // namespace
+
+// 30 degrees from the normal on a 24 mm wide, 4 mm thick plate, flight line through the
+// plate's centre: the whole plate's extent along the path puts the back face 4.9 mm beyond
+// the exit point at the flight line
+TEST(Projectile, ObliquePerforationTimeIsTheExitAtTheFlightLine)
+{
+  const double dt = 2.0e-8, speed = 1500.0, angle = 30.0 * pdtest::kPi / 180.0;
+  const double n[3] = {std::sin(angle), 0.0, -std::cos(angle)};
+  const double z0 = 0.0035 + kRadius + 1.0e-4;    // 0.1 mm above the top node layer
+  const double s0 = (z0 - 0.002) / std::cos(angle);
+  const double c0[3] = {-s0 * n[0], 0.0, 0.002 - s0 * n[2]};
+  for (const double offset : {0.0, 5.0e-4}) {
+    LAMMPS *lmp = pdtest::open_lammps();
+    run(lmp, pdtest::projectile_plate(3.8, 12, 6, 4) +
+                 projectile(c0[0], c0[2], speed * n[0], speed * n[2],
+                            format("perforation %.9g", offset)) +
+                 format("timestep %.9g\nrun 0\n", dt));
+    const BackFaces b = back_faces(lmp, c0, n);
+    const auto rows = record(lmp, 700, "oblique");
+    const int s = crossing_step(rows, n, b.near_line + offset);
+    const int s_whole = crossing_step(rows, n, b.whole + offset);
+    const double t_exact = crossing_time(rows, n, b.near_line + offset, dt);
+    report(format("30 degree strike at 1500 m/s, D = %.3g mm: back face %.4g mm (near the "
+                  "flight line) and %.4g mm (whole plate) along the path; ",
+                  offset * 1e3, b.near_line * 1e3, b.whole * 1e3) +
+           format("perforation reported at %.6g us, trajectory crosses at step %.0f (%.6g us, "
+                  "interpolated %.6g us); the whole plate's face at step %.0f",
+                  rows.back()[TPERF] * 1e6, s, s * dt * 1e6, t_exact * 1e6, s_whole));
+    EXPECT_GT(b.whole - b.near_line, 0.0035) << "the test must tell the two faces apart";
+    ASSERT_GT(s, 0) << "the sphere must perforate the plate";
+    EXPECT_EQ(rows.back()[PERF], 1.0);
+    EXPECT_NEAR(rows.back()[TPERF], s * dt, 0.01 * dt) << "not the step the trajectory crosses";
+    EXPECT_NEAR(rows.back()[TPERF], t_exact, dt);
+    EXPECT_NEAR(rows.back()[VRES],
+                std::sqrt(rows[s][VX] * rows[s][VX] + rows[s][VY] * rows[s][VY] +
+                          rows[s][VZ] * rows[s][VZ]),
+                1.0e-9 * speed);
+    EXPECT_TRUE(s_whole < 0 || s_whole > s + 10);
+    pdtest::close_lammps(lmp);
+  }
+}
+
+// a normal strike: the perforation is reported at the very step the recorded trajectory
+// crosses the back face (an off-by-one-step report fails), with that step's speed; and with
+// 'perforation plane' a given plane (here the back face's, 0.2 mm lower) is used instead
+TEST(Projectile, NormalPerforationIsReportedAtTheCrossingStep)
+{
+  const double dt = 2.0e-8;
+  const double n[3] = {0.0, 0.0, -1.0};
+  for (const std::string extra : {"", "perforation plane 0 0 3.0e-4 0 0 -1"}) {
+    LAMMPS *lmp = pdtest::open_lammps();
+    run(lmp, plate(3.8) + projectile(0.0, 0.00502, 0.0, -1000.0, extra) +
+                 format("timestep %.9g\nrun 0\n", dt));
+    const double c0[3] = {0.0, 0.0, 0.00502};
+    const double back = extra.empty() ? back_faces(lmp, c0, n).near_line : -3.0e-4;
+    const auto rows = record(lmp, 700, "normal");
+    const int s = crossing_step(rows, n, back);
+    report(format("normal strike at 1000 m/s: back face at z = %.4g mm, crossed at step %.0f; "
+                  "perforation reported at step %.6g, residual speed %.8g m/s",
+                  -back * 1e3, s, rows.back()[TPERF] / dt, rows.back()[VRES]) +
+           (extra.empty() ? "" : " (" + extra + ")"));
+    ASSERT_GT(s, 0);
+    EXPECT_NEAR(rows.back()[TPERF], s * dt, 1.0e-3 * dt);
+    EXPECT_EQ(rows[s][PERF], 1.0);
+    EXPECT_EQ(rows[s - 1][PERF], 0.0);
+    EXPECT_DOUBLE_EQ(rows.back()[VRES], std::fabs(rows[s][VZ]));
+    if (extra.empty()) EXPECT_DOUBLE_EQ(back, -0.0005);
+    pdtest::close_lammps(lmp);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+// utils::numeric of 29 Sep 2021 returns inf for 1e400 (vz -1e400 ran to z = -inf); every
+// number is checked, and the message names it
+TEST(ProjectileErrors, NonFiniteNumbersAreNamed)
+{
+  struct Row {
+    std::string args, what;
+  };
+  const std::string m = " mass 5.0e-4";
+  const Row rows[] = {
+      {"1e400 0 0 0.01 0 0 -100" + m, "radius R must be a finite number, got 1e400"},
+      {"0.0025 nan 0 0.01 0 0 -100" + m, "centre x must be a finite number, got nan"},
+      {"0.0025 0 -inf 0.01 0 0 -100" + m, "centre y must be a finite number, got -inf"},
+      {"0.0025 0 0 1e999 0 0 -100" + m, "centre z must be a finite number, got 1e999"},
+      {"0.0025 0 0 0.01 inf 0 -100" + m, "velocity vx must be a finite number, got inf"},
+      {"0.0025 0 0 0.01 0 1e309 -100" + m, "velocity vy must be a finite number, got 1e309"},
+      {"0.0025 0 0 0.01 0 0 -1e400" + m, "velocity vz must be a finite number, got -1e400"},
+      {kGood + "mass 1e400", "mass M must be a finite number, got 1e400"},
+      {kGood + "density nan", "density rho must be a finite number, got nan"},
+      {kGood + "mass 1 contact penalty 1e400 1e-4",
+       "contact penalty stiffness K must be a finite number, got 1e400"},
+      {kGood + "mass 1 contact penalty 1e9 inf",
+       "contact penalty shell thickness h must be a finite number, got inf"},
+      {kGood + "mass 1 perforation 1e400", "perforation distance D must be a finite number"},
+      {kGood + "mass 1 perforation plane 0 0 nan 0 0 -1",
+       "perforation plane z must be a finite number, got nan"},
+      {kGood + "mass 1 perforation plane 0 0 0 0 0 -1e400",
+       "perforation plane nz must be a finite number"},
+      // finite numbers whose products overflow
+      {"1e200 0 0 1e201 0 0 -100 density 7850", "is not a finite number"},
+      {"0.0025 0 0 0.01 0 0 -1e200" + m, "kinetic energy 1/2 M v^2"},
+  };
+  for (const Row &row : rows) {
+    const std::string msg = error_for(row.args);
+    EXPECT_NE(msg.find(row.what), std::string::npos) << row.args << "\n  -> " << msg;
+    EXPECT_NE(msg.find("Fix pd/projectile"), std::string::npos) << msg;
+  }
+  EXPECT_NE(error_for(kGood + "mass 1 perforation plane 0 0 0 0 0 0")
+                .find("perforation plane normal (0 0 0) must be a nonzero vector"),
+            std::string::npos);
+  EXPECT_NE(error_for(kGood + "mass 1 perforation plane 0 0 0 0 0").find("'plane x y z nx ny nz'"),
+            std::string::npos);
+}
+
+// without a time integrator on the target the nodes never move: the sphere bounced off a
+// rigid wall. All of the target unintegrated is an ERROR (no fix nve, or one on another
+// group); a part of it (a clamped frame) a WARNING
+TEST(ProjectileErrors, TargetWithoutTimeIntegration)
+{
+  const std::string sphere = "fix p all pd/projectile " + kGood + "mass 5.0e-4\nrun 0\n";
+  for (const std::string integrator :
+       {std::string(""), std::string("region far block 20 30 20 30 20 30 units box\n"
+                                     "group far region far\nfix nve far nve"),
+        std::string("fix nve all nve\nunfix nve")}) {
+    LAMMPS *lmp = pdtest::open_lammps();
+    const std::string msg =
+        error_of(lmp, pdtest::projectile_plate(3.8, 10, 10, 3, integrator) + sphere);
+    EXPECT_NE(msg.find("no time integrator acts on the 1200 nodes of target group all"),
+              std::string::npos)
+        << msg;
+    EXPECT_NE(msg.find("a time integrator (fix nve) must act on the target group"),
+              std::string::npos);
+    pdtest::close_lammps(lmp);
+  }
+  // the integrator defined after the fix counts, and one of another style (nve/limit) too
+  LAMMPS *lmp = pdtest::open_lammps();
+  EXPECT_EQ(error_of(lmp, pdtest::projectile_plate(3.8, 10, 10, 3, "") +
+                              "fix p all pd/projectile " + kGood +
+                              "mass 5.0e-4\nfix lim all nve/limit 1e-4\nrun 0\n"),
+            "");
+  pdtest::close_lammps(lmp);
+  // a part of the target not integrated
+  const std::string logfile = "pdfrac_test_projectile_unintegrated.log";
+  lmp = pdtest::open_lammps_logged(logfile);
+  run(lmp, pdtest::projectile_plate(3.8, 10, 10, 3,
+                                    "region inner block -9 9 -9 9 INF INF\ngroup inner region "
+                                    "inner\nfix nve inner nve") +
+               sphere + "run 0\n");
+  pdtest::close_lammps(lmp);
+  std::ifstream in(logfile);
+  std::string line;
+  int warnings = 0;
+  while (std::getline(in, line))
+    if (line.find("WARNING: Fix pd/projectile p: 228 of the 1200 nodes of target group all are "
+                  "not moved by any time integrator") != std::string::npos)
+      warnings++;
+  std::remove(logfile.c_str());
+  EXPECT_EQ(warnings, 1) << "the partial integration must be reported, once";
+}
+
+// a flight line that misses the target: no perforation can be detected, said at setup
+TEST(ProjectileErrors, FlightLineMissingTheTargetIsReported)
+{
+  const std::string logfile = "pdfrac_test_projectile_miss.log";
+  LAMMPS *lmp = pdtest::open_lammps_logged(logfile);
+  run(lmp, plate(3.8) + "fix p all pd/projectile 0.0025 0.02 0 0.01 0 0 -100 mass 5e-4\nrun 0\n");
+  pdtest::close_lammps(lmp);
+  std::ifstream in(logfile);
+  std::string line;
+  bool warned = false;
+  while (std::getline(in, line))
+    warned |= line.find("no node of group all lies ahead of the sphere within R of its flight "
+                        "line: perforation will not be detected") != std::string::npos;
+  std::remove(logfile.c_str());
+  EXPECT_TRUE(warned);
 }
