@@ -82,10 +82,9 @@ double segment_distance2(const double a[3], const double b[3])
 FixPDProjectile::FixPDProjectile(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), radius(0.0), mass(0.0), nproject(0.0), npenalty(0.0), epenalty(0.0),
     penalty(false), kpenalty(0.0), hpenalty(0.0), allow_overlap(false), perf_offset(0.0),
-    plane_set(false), plane_given(false), back_plane(0.0), perforated(false),
-    residual_speed(0.0), perforation_time(0.0), dtv(0.0), dtf(0.0), impact_speed(0.0),
-    started(false), warned_unconverged(false), warned_unintegrated(false),
-    eproject(0.0), dproject(0.0)
+    plane_set(false), plane_given(false), back_plane(0.0), perforated(false), residual_speed(0.0),
+    perforation_time(0.0), dtv(0.0), dtf(0.0), impact_speed(0.0), started(false),
+    warned_unconverged(false), warned_unintegrated(false), eproject(0.0), dproject(0.0)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pd_projectile);
   if (narg < 10)
@@ -273,12 +272,13 @@ void FixPDProjectile::check_time_integration()
                "{}: a time integrator (fix nve) must act on the target group, or its nodes never "
                "move and the sphere bounces off a rigid wall",
                id, all[0], group->names[igroup]);
+  // a clamp (nodes held in place) is a legitimate scene: said in the log, not warned
   if (all[1] > 0 && !warned_unintegrated && comm->me == 0)
-    error->warning(FLERR,
+    utils::logmesg(lmp,
                    "Fix pd/projectile {}: {} of the {} nodes of target group {} are not moved by "
-                   "any time integrator (fix nve): the sphere pushes them, but they never move "
-                   "by themselves; leave them out of the target group if the sphere can reach "
-                   "them",
+                   "any time integrator (fix nve): the sphere pushes them, but they stay in "
+                   "place, as a clamp does; leave them out of the target group if that is not "
+                   "meant\n",
                    id, all[1], all[0], group->names[igroup]);
   if (all[1] > 0) warned_unintegrated = true;
 }
@@ -377,7 +377,7 @@ void FixPDProjectile::measure_exit_plane_and_overlap()
   for (int k = 0; k < 3; k++) perf_normal[k] = flight[k];
   back_plane = far_all;
   plane_set = speed > 0.0 && far_all > -HUGE_VAL &&
-      !pdfrac::sphere_beyond_plane(xc, radius, flight, far_all + perf_offset);
+              !pdfrac::sphere_beyond_plane(xc, radius, flight, far_all + perf_offset);
   if (speed > 0.0 && !plane_set && comm->me == 0)
     error->warning(FLERR,
                    "Fix pd/projectile {}: no node of group {} lies ahead of the sphere within R "

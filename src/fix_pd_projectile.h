@@ -36,8 +36,8 @@ class FixPDProjectile : public Fix {
   void reset_dt() override;
 
   // the energy ledger (compute pd/energy/ledger); energy units, identical on every rank
-  double kinetic_energy() const;       // 1/2 M |v|^2 mvv2e of the sphere now
-  double penalty_energy() const;       // potential energy of the penalty shell now (0 without)
+  double kinetic_energy() const;    // 1/2 M |v|^2 mvv2e of the sphere now
+  double penalty_energy() const;    // potential energy of the penalty shell now (0 without)
   // energy the projection contact gave the target nodes so far, summed over ranks: the
   // sum over steps and pushed nodes of the change of their kinetic energy at the
   // projection plus the work of moving them, -F.(dx - dt dv/2), with F the node's force

@@ -31,8 +31,8 @@ set group all volume 1.0e-9
 pair_style pd/bond
 )",
                 -hx, hx, -hy, hy, static_cast<double>(layers)) +
-      format("pair_coeff * * 72.0e9 %.9g 0.003\n", G0) +
-      "neighbor 0.001 bin\nneigh_modify every 1 delay 0 check yes\n" + integrator + "\n";
+         format("pair_coeff * * 72.0e9 %.9g 0.003\n", G0) +
+         "neighbor 0.001 bin\nneigh_modify every 1 delay 0 check yes\n" + integrator + "\n";
 }
 
 inline std::string projectile_plate(double G0)

@@ -71,10 +71,12 @@ compute pe all pe
 // velocity and kinetic energy, target ke and pe (energy densities summed), closest node,
 // nodes in contact, perforated, residual speed, perforation time, penalty energy, energy the
 // projection gave the target and its dissipation
+// clang-format off
 enum Col {
   STEP, PX, PY, PZ, SX, SY, SZ, VX, VY, VZ, KEP, KE, PE, DMIN, NCONTACT, PERF, VRES, TPERF,
   UPEN, EPROJ, DPROJ, NCOL
 };
+// clang-format on
 
 // run nsteps with a record of every step; returns one row per step
 std::vector<std::vector<double>> record(LAMMPS *lmp, int nsteps, const std::string &name)
@@ -466,8 +468,8 @@ struct EnergyFigures {
 // (kinetic + elastic, thermo ke and pe times the node volume), for an unbreakable target
 EnergyFigures energy_figures(const std::vector<std::vector<double>> &rows, double e0)
 {
-  EnergyFigures e{e0, rows.back()[KEP], rows.back()[EPROJ], rows.back()[DPROJ], -HUGE_VAL,
-                  HUGE_VAL, 0.0, 0};
+  EnergyFigures e{
+      e0, rows.back()[KEP], rows.back()[EPROJ], rows.back()[DPROJ], -HUGE_VAL, HUGE_VAL, 0.0, 0};
   const double target0 = kVolume * (rows.front()[KE] + rows.front()[PE]);
   for (const auto &row : rows) {
     e.worst_excess = std::max(e.worst_excess, (row[KEP] + row[EPROJ] + row[UPEN] - e0) / e0);
@@ -484,9 +486,9 @@ std::string describe(const EnergyFigures &e)
   return format("impact energy %.8g J, final sphere KE %.8g J, delivered by the projection "
                 "%.8g J, dissipated %.6g J (%.3g of the impact energy); ",
                 e.e0, e.ke_end, e.delivered, e.dissipation, e.dissipation / e.e0) +
-      format("largest excess of KE + delivered over the impact energy %.3g, lowest "
-             "dissipation %.3g (relative), %.0f contact steps",
-             e.worst_excess, e.worst_dissipation, e.contact_steps);
+         format("largest excess of KE + delivered over the impact energy %.3g, lowest "
+                "dissipation %.3g (relative), %.0f contact steps",
+                e.worst_excess, e.worst_dissipation, e.contact_steps);
 }
 
 }    // namespace
@@ -500,7 +502,8 @@ TEST(Projectile, HypervelocityImpactNeverGainsEnergy)
   std::vector<double> residual;
   for (const double dt : {5.0e-8, 7.33e-8, 5.0e-9}) {
     LAMMPS *lmp = pdtest::open_lammps();
-    run(lmp, plate(3.8) + projectile(0.0, 0.00502, 0.0, -v0) + format("timestep %.9g\nrun 0\n", dt));
+    run(lmp,
+        plate(3.8) + projectile(0.0, 0.00502, 0.0, -v0) + format("timestep %.9g\nrun 0\n", dt));
     const int nsteps = static_cast<int>(std::ceil(1.6e-7 / dt));
     const auto rows = record(lmp, nsteps, "hypervelocity");
     ASSERT_EQ(rows.size(), static_cast<size_t>(nsteps + 1));
@@ -785,10 +788,10 @@ TEST(ProjectileErrors, NonFiniteNumbersAreNamed)
 TEST(ProjectileErrors, TargetWithoutTimeIntegration)
 {
   const std::string sphere = "fix p all pd/projectile " + kGood + "mass 5.0e-4\nrun 0\n";
-  for (const std::string integrator :
-       {std::string(""), std::string("region far block 20 30 20 30 20 30 units box\n"
-                                     "group far region far\nfix nve far nve"),
-        std::string("fix nve all nve\nunfix nve")}) {
+  for (const std::string integrator : {std::string(""),
+                                       std::string("region far block 20 30 20 30 20 30 units box\n"
+                                                   "group far region far\nfix nve far nve"),
+                                       std::string("fix nve all nve\nunfix nve")}) {
     LAMMPS *lmp = pdtest::open_lammps();
     const std::string msg =
         error_of(lmp, pdtest::projectile_plate(3.8, 10, 10, 3, integrator) + sphere);
@@ -818,11 +821,11 @@ TEST(ProjectileErrors, TargetWithoutTimeIntegration)
   std::string line;
   int warnings = 0;
   while (std::getline(in, line))
-    if (line.find("WARNING: Fix pd/projectile p: 228 of the 1200 nodes of target group all are "
+    if (line.find("Fix pd/projectile p: 228 of the 1200 nodes of target group all are "
                   "not moved by any time integrator") != std::string::npos)
-      warnings++;
+      warnings += line.find("WARNING") == std::string::npos ? 1 : 100;
   std::remove(logfile.c_str());
-  EXPECT_EQ(warnings, 1) << "the partial integration must be reported, once";
+  EXPECT_EQ(warnings, 1) << "the partial integration (a clamp) must be logged, once, no WARNING";
 }
 
 // a flight line that misses the target: no perforation can be detected, said at setup

@@ -96,14 +96,14 @@ void compare_ranks(const std::string &contact)
       worst_e = std::max(worst_e, std::fabs(one.rows[s][k] - two.rows[s][k]));
   }
   const double slowdown = v0 - one.rows.back()[3];
-  pdtest::report(contact +
-                 pdtest::format(", 1 vs 2 ranks: %.0f contact steps, speed %.6g -> %.6g m/s, "
-                                "max speed difference %.3g m/s, ",
-                                contact_steps, v0, one.rows.back()[3], worst_v) +
-                 pdtest::format("max force difference %.3g of %.3g N; broken bonds %.0f and %.0f; ",
-                                worst_f, max_f, one.broken, two.broken) +
-                 pdtest::format("projection energy %.8g J, difference %.3g J",
-                                one.rows.back()[8], worst_e));
+  pdtest::report(
+      contact +
+      pdtest::format(", 1 vs 2 ranks: %.0f contact steps, speed %.6g -> %.6g m/s, "
+                     "max speed difference %.3g m/s, ",
+                     contact_steps, v0, one.rows.back()[3], worst_v) +
+      pdtest::format("max force difference %.3g of %.3g N; broken bonds %.0f and %.0f; ", worst_f,
+                     max_f, one.broken, two.broken) +
+      pdtest::format("projection energy %.8g J, difference %.3g J", one.rows.back()[8], worst_e));
   EXPECT_GT(contact_steps, 100);
   EXPECT_GT(slowdown, 10.0) << "the projectile must slow down for the test to mean something";
   EXPECT_LT(worst_v, 1.0e-10 * v0);
