@@ -55,6 +55,7 @@ constexpr double FixPDLedger::kUnstableResidual;
 
 FixPDLedger::FixPDLedger(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), active(false), monitor(false), clients(0), ratio(0.0), dt_bound(0.0),
+    broken_kick(0.0),
     warned(false), setup_open(false), missed_run(false), integrated(0), moved(0), forced(0),
     run_start(0), ext_forces(true), fpair_valid(false), fpair_nlocal(-1), moved_state(nullptr), moved_nmax(0),
     unstable(kUnstableResidual), unstable_fast(kUnstableResidual)
@@ -200,6 +201,7 @@ void FixPDLedger::setup_pre_reverse(int, int)
   ratio = dt_bound > 0.0 ? update->dt / dt_bound : 0.0;
   monitor = ratio > 1.0;
   active = clients > 0 || monitor;
+  model->track_broken_forces(active);
   // (the setup's copy also serves the setup's first half kick, whatever fixes add later)
   if (active) snapshot_pair_forces();
 }
@@ -316,6 +318,7 @@ void FixPDLedger::end_of_step()
 {
   if (!active) return;
   pdfrac::StepWork w = step_work(atom->v);
+  broken_kick += broken_bond_kicks();
   double mine[2], all[2];
   moved_work(mine[0], mine[1]);
   if (moved) {
@@ -336,6 +339,37 @@ void FixPDLedger::post_run()
 {
   // the target's energy at the run's end: a command before the next run may change it
   if (active && update->whichflag == 1) ledger.end_run(measure(groupbit));
+}
+
+// a bond that breaks before its force (the default law) misses the half kick that ends its
+// step: the work it would have done goes with its energy; in peri/pmb's order its last force
+// acts once more, in the next step's first half kick, which is taken back. With it, a crack
+// run closes to the shadow term as a run without breaking does. All ranks.
+double FixPDLedger::broken_bond_kicks()
+{
+  auto model = dynamic_cast<PDFRAC_NS::PDBondModel *>(force->pair);
+  const double *fb = model ? model->broken_forces() : nullptr;
+  if (!fb) return 0.0;
+  const bool before = model->breaks_before_force();
+  const double dt = update->dt, dtf = 0.5 * dt * force->ftm2v;
+  double **f = atom->f, **v = atom->v;
+  const double *rmass = atom->rmass, *vfrac = atom->vfrac;
+  const int *mask = atom->mask;
+  double mine = 0.0, all = 0.0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & integrated) || (mask[i] & moved)) continue;
+    const double vi = vfrac[i], kick = dtf / rmass[i];
+    const double F[3] = {fb[3 * i] * vi, fb[3 * i + 1] * vi, fb[3 * i + 2] * vi};
+    const double dv[3] = {kick * f[i][0], kick * f[i][1], kick * f[i][2]};
+    const pdfrac::KickWork k = pdfrac::kick_work(dt, F, v[i], dv);
+    mine += before ? k.second : -k.first;
+    // and the share of the shadow term (element 15) its force had, which left with it
+    const double a = force->ftm2v / rmass[i];
+    const double accel[3] = {a * f[i][0], a * f[i][1], a * f[i][2]};
+    mine -= vi * pdfrac::shadow_term(dt, fb + 3 * i, accel);
+  }
+  MPI_Allreduce(&mine, &all, 1, MPI_DOUBLE, MPI_SUM, world);
+  return all;
 }
 
 // half-kick work of F_ext and of the penalty forces around this step's end, all ranks.
@@ -439,7 +473,7 @@ pdfrac::LedgerState FixPDLedger::measure(int groupbit_kinetic)
   s.kinetic_group = all[1];
   s.elastic = all[2];
   s.contact = all[3];
-  s.broken = all[4];
+  s.broken = all[4] + broken_kick;
   s.shadow = all[5];
   // the projectiles' values are the same on every rank
   for (auto p : projectiles(modify)) {

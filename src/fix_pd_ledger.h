@@ -67,6 +67,10 @@ class FixPDLedger : public Fix {
   bool monitor;     // the time step exceeds the stable bound
   int clients;      // computes pd/energy/ledger
   double ratio, dt_bound;
+  // the half kicks the breaking bonds' forces missed (or got once too often), cumulative, as
+  // part of the energy the broken bonds carried away
+  double broken_kick;
+  double broken_bond_kicks();
   bool warned;
   bool setup_open;    // the run's first half kick is still to be booked
   bool missed_run;    // a run went by unwatched after the ledger started

@@ -73,7 +73,8 @@ PairPDBond::PairPDBond(LAMMPS *lmp) :
     volume_rule(pdfrac::VolumeRule::HHB), thickness(1.0), compat_pmb(false), model_set(false),
     volume_set(false), thickness_set(false), contact_set(false), contact(CONTACT_NONE),
     contact_cut(0.0), dt_stable(0.0), surface(false), storage(STORAGE_AUTO), damage_beta(0.0),
-    damage_phic(0.0), unstable_warn(false), energy_broken(0.0),
+    damage_phic(0.0), unstable_warn(false), energy_broken(0.0), track_broken(false), broke_now(false),
+    reverse_broken(false),
     families_were_built(false), c0(nullptr), s00(nullptr), alpha(nullptr), delta(nullptr), youngs(nullptr),
     g0(nullptr), cfiber(nullptr), s0fiber(nullptr), any_lamina(false), lamina_logged(false),
     cut_global(0.0), max_spacing(0.0), family(nullptr), s0_new(nullptr), stiffness(nullptr),
@@ -89,7 +90,7 @@ PairPDBond::PairPDBond(LAMMPS *lmp) :
   restartinfo = 1;
   manybody_flag = 1;    // bond forces are not pairwise over a neighbour list
   no_virial_fdotr_compute = 1;
-  comm_reverse = 1;
+  comm_reverse = 3;    // 1: compat pmb's s0; 3: the ledger's broken-bond forces
   model = domain->dimension == 2 ? pdfrac::Model::PlaneStress : pdfrac::Model::ThreeD;
 }
 
@@ -648,6 +649,7 @@ PairPDBond::LoopOutput PairPDBond::serial_output()
   for (double &v : out.virial) v = 0.0;
   out.nbreak = 0;
   out.eng_broken = 0.0;
+  out.broken_events = track_broken ? &broken_events : nullptr;
   out.nonfinite = 0;
   return out;
 }
@@ -708,6 +710,7 @@ void PairPDBond::end_step(const LoopOutput &total)
   bigint mine[2] = {(bigint) total.nonfinite, total.nbreak > 0 ? 1 : 0}, any[2] = {0, 0};
   MPI_Allreduce(mine, any, 2, MPI_LMP_BIGINT, MPI_MAX, world);
   const bigint bad_any = any[0];
+  if (track_broken) gather_broken_forces(any[1] > 0);
   // an unstable run ends here with a reason, not as a silent NaN run
   if (bad_any)
     error->all(FLERR,
@@ -966,9 +969,10 @@ template <int EVFLAG> void PairPDBond::contact_eval(int kfrom, int kto, LoopOutp
     const int itype = type[i], jtype = type[j];
     // force densities on i and j: each from the other's volume, so that the forces V_i f_i
     // and V_j f_j are opposite (peri/pmb takes V_j for both)
-    const double spring = 15.0 * c0[itype][jtype] * (dr / delta[itype][jtype]);
-    const double rk = spring * vfrac[j];
-    const double rk_j = compat_pmb ? rk : spring * vfrac[i];
+    // (in peri/pmb's order of the products: round-off as in peri/pmb)
+    const double stretch = dr / delta[itype][jtype];
+    const double rk = (15.0 * c0[itype][jtype] * vfrac[j]) * stretch;
+    const double rk_j = compat_pmb ? rk : (15.0 * c0[itype][jtype] * vfrac[i]) * stretch;
     const double fpair = r > 0.0 ? -(rk / r) : 0.0;
     const double fpair_j = r > 0.0 ? -(rk_j / r) : 0.0;
     f[i][0] += delx * fpair;
@@ -1552,6 +1556,17 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
           if (over) {
             gone_bonds[ngone++] = b;
             eng_broken += 0.5 * e.coef * s * s * e.r0 * vi * vjq;
+            if (out.broken_events) {
+              // force densities c w s V e_ij on i, the opposite with V_i on j, e_ij toward j
+              const double *xj = x + 3 * j;
+              const double d[3] = {xj[0] - xi, xj[1] - yi, DIM == 3 ? xj[2] - zi : 0.0};
+              const double r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+              const double a = r > 0.0 ? e.coef * s / r : 0.0;
+              const double ev[8] = {(double) i,       (double) j,     a * vjq * d[0],
+                                    a * vjq * d[1],   a * vjq * d[2], -a * vi * d[0],
+                                    -a * vi * d[1],   -a * vi * d[2]};
+              out.broken_events->insert(out.broken_events->end(), ev, ev + 8);
+            }
           }
           const bool gone = Law::breaks_before_force && over;    // carries no force
           if (Law::uses_damage && !gone) {
@@ -1651,13 +1666,47 @@ void PairPDBond::finish_node_damage()
 int PairPDBond::pack_reverse_comm(int n, int first, double *buf)
 {
   int m = 0;
+  if (reverse_broken) {
+    for (int i = first; i < first + n; i++)
+      for (int k = 0; k < 3; k++) buf[m++] = broken_f[3 * (size_t) i + k];
+    return m;
+  }
   for (int i = first; i < first + n; i++) buf[m++] = s0_new[i];
   return m;
 }
 
 void PairPDBond::unpack_reverse_comm(int n, int *list, double *buf)
 {
+  if (reverse_broken) {
+    for (int k = 0; k < n; k++)
+      for (int c = 0; c < 3; c++) broken_f[3 * (size_t) list[k] + c] += buf[3 * k + c];
+    return;
+  }
   for (int k = 0; k < n; k++) s0_new[list[k]] = MAX(s0_new[list[k]], buf[k]);
+}
+
+// the force densities of the bonds that broke in this step, summed onto their owned nodes
+// (any_broke: on some rank, the same on all)
+void PairPDBond::gather_broken_forces(bool any_broke)
+{
+  broke_now = any_broke;
+  if (!any_broke) {
+    broken_events.clear();
+    return;
+  }
+  const size_t nall = (size_t) atom->nlocal + atom->nghost;
+  broken_f.assign(3 * MAX(nall, (size_t) atom->nmax), 0.0);
+  for (size_t e = 0; e + 8 <= broken_events.size(); e += 8) {
+    const size_t i = (size_t) broken_events[e], j = (size_t) broken_events[e + 1];
+    for (int k = 0; k < 3; k++) {
+      broken_f[3 * i + k] += broken_events[e + 2 + k];
+      broken_f[3 * j + k] += broken_events[e + 5 + k];
+    }
+  }
+  broken_events.clear();
+  reverse_broken = true;
+  PDFRAC_COMPAT::reverse_comm(comm, this);
+  reverse_broken = false;
 }
 
 void *PairPDBond::extract(const char *str, int &dim)

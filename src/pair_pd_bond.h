@@ -72,6 +72,12 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   double contact_energy() override;
   double broken_bond_energy() const override { return energy_broken; }
   bool unstable_is_error() const override { return !unstable_warn; }
+  void track_broken_forces(bool on) override { track_broken = on; }
+  const double *broken_forces() const override
+  {
+    return track_broken && broke_now ? broken_f.data() : nullptr;
+  }
+  bool breaks_before_force() const override { return !compat_pmb; }
 
   // is the type a lamina (pair_coeff I I lamina ...)
   bool is_lamina(int itype) const
@@ -101,7 +107,13 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   bool families_were_built;           // fix PD_FAMILY held built families (unfix is an error)
   std::vector<double> bound_inputs;    // what the stable time step was computed from
   std::vector<double> stable_bound_inputs();
+  void gather_broken_forces(bool any_broke);
+  std::vector<std::vector<double>> broken_events_thread;    // threaded variant: per thread
   double energy_broken;               // energy the bonds held when they broke (this rank)
+  bool track_broken, broke_now;       // the ledger's broken-bond forces (broken_forces())
+  std::vector<double> broken_f;       // 3 per node (local + ghost)
+  std::vector<double> broken_events;    // i, j, f_i, f_j of each bond that broke (serial)
+  bool reverse_broken;                  // pack_reverse_comm sends broken_f
 
   // per type pair
   double **c0, **s00, **alpha, **delta;
@@ -159,6 +171,8 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
     double *partner;    // rows of four per node: the partners' sums (see scatter_chunk)
     double eng, virial[6];
     double eng_broken;    // energy of the bonds that broke, V_i V_j c w s^2 r0 / 2
+    // with the ledger's tracking: i, j, f_i (3), f_j (3) of each bond that broke
+    std::vector<double> *broken_events = nullptr;
     bigint nbreak;
     tagint nonfinite;    // ID of a node with a non-finite force (0: none)
     // a thread's share may be part of each row: its bonds [first_of[i], end_of[i])

@@ -69,6 +69,14 @@ class PDBondModel {
   virtual double broken_bond_energy() const = 0;
   // a run that went unstable: an ERROR (true, the default) or a WARNING
   virtual bool unstable_is_error() const { return true; }
+  // the ledger books the half kick a breaking bond's force misses (it breaks before its force,
+  // the default) or gets once too often (peri/pmb's order: its last force acts in the next
+  // step's first half kick). When tracked, broken_forces() holds after each compute the force
+  // densities the bonds that broke in it had then, 3 per owned node with the ghosts' shares
+  // summed in, or nullptr when no bond broke (the same on every rank)
+  virtual void track_broken_forces(bool) {}
+  virtual const double *broken_forces() const { return nullptr; }
+  virtual bool breaks_before_force() const { return true; }
 
   // how bond geometries are stored: a shared table when they fit (AUTO), always per bond,
   // or a table or an error

@@ -69,6 +69,9 @@ void PairPDBondOMP::compute(int eflag, int vflag)
   }
 
   grow_partner_rows(nthreads);
+  // the ledger's broken-bond forces: a list per thread, joined after the loops
+  if (track_broken && (int) broken_events_thread.size() < nthreads)
+    broken_events_thread.resize(nthreads);
   LoopOutput total = serial_output();
   bigint nbreak = 0;
   double eng_broken = 0.0;
@@ -100,6 +103,7 @@ void PairPDBondOMP::compute(int eflag, int vflag)
 
     LoopOutput out = serial_output();
     out.f = thr->get_f();
+    if (track_broken) out.broken_events = &broken_events_thread[tid];
     out.partner = partner_rows(tid);
     out.eatom = eflag_atom ? eatom + (bigint) tid * nall : nullptr;
     out.vatom = vflag_atom ? vatom + (bigint) tid * nall : nullptr;
@@ -246,6 +250,11 @@ void PairPDBondOMP::compute(int eflag, int vflag)
   if (!ghosts_on_first && nbreak > 0) rows_ordered = false;
   total.nbreak = nbreak;
   total.eng_broken = eng_broken;
+  if (track_broken)
+    for (auto &events : broken_events_thread) {
+      broken_events.insert(broken_events.end(), events.begin(), events.end());
+      events.clear();
+    }
   total.nonfinite = nonfinite;
   bonds_changed = nbreak > 0;
   end_step(total);

@@ -195,10 +195,11 @@ TEST(EnergyLedger, ElasticVibrationClosesToTheShadowTermAndSecondOrder)
 
 TEST(EnergyLedger, CrackRunBooksTheBrokenBondsEnergy)
 {
-  // a bond breaks before it carries force in the step its stretch passes s0: its force
-  // stopped half a step before the energy it is booked with, an O(dt) share of its last
-  // step's energy change, which the residual shows (at most that bond's energy)
-  double share[2];
+  // a bond breaks before it carries force in the step its stretch passes s0: the ledger books
+  // with its energy the half kick its force missed (and the share of the shadow term it had),
+  // so that the crack run closes to velocity Verlet's shadow term, second order in dt, as a
+  // run without breaking does
+  double worst[2];
   const double fracs[2] = {0.5, 0.25};
   for (int k = 0; k < 2; k++) {
     LAMMPS *lmp = pdtest::open_lammps();
@@ -208,24 +209,23 @@ TEST(EnergyLedger, CrackRunBooksTheBrokenBondsEnergy)
     run(lmp, "run " + std::to_string((int) (1000 / fracs[k])));
     const auto l = ledger(lmp);
     const double nbroken = evaluate(lmp, "f_PD_FAMILY[2]") - broken0;
-    share[k] = l[RESIDUAL] / l[BROKEN];
+    worst[k] = std::fabs(l[REL]);
     report(format("crack run, dt = %.2f x bound: %.0f bonds broke holding %.4g J (%.3g of the "
                   "energy in); ",
                   fracs[k], nbroken, l[BROKEN], l[BROKEN] / l[EIN]) +
-           format("residual %.3g of the energy in, %.3g of the broken bonds' energy, shadow "
-                  "term %.3g",
-                  l[REL], share[k], l[SHADOW] / l[EIN]));
+           format("residual %.3g of the energy in (beyond the shadow term %.3g: %.2g)", l[REL],
+                  l[SHADOW] / l[EIN], (l[RESIDUAL] - l[SHADOW]) / l[EIN]));
     EXPECT_GT(nbroken, 300.0);
     EXPECT_GT(l[BROKEN], 0.1 * l[EIN]);
     EXPECT_DOUBLE_EQ(l[TARGET], l[KE] + l[ELASTIC] + l[CONTACT] + l[BROKEN]);
-    EXPECT_LT(std::fabs(l[SHADOW]), 3e-3 * l[EIN]);
-    // bounded by the broken bonds' energy, and far below it
-    EXPECT_GT(share[k], 0.0);
-    EXPECT_LT(share[k], 0.3);
+    // the residual is the shadow term (1.1e-3 of the energy in at 0.5 x the bound), to
+    // 2.5e-8 measured
+    EXPECT_LT(std::fabs(l[RESIDUAL] - l[SHADOW]), 1e-6 * l[EIN]);
+    EXPECT_LT(worst[k], 1.5e-3);
     pdtest::close_lammps(lmp);
   }
-  // first order: it shrinks with the time step
-  EXPECT_LT(share[1], 0.75 * share[0]);
+  // second order: half the step, a quarter of the residual
+  EXPECT_NEAR(worst[0] / worst[1], 4.0, 1.0);
 }
 
 TEST(EnergyLedger, CrackPulledByAddforceClosesBelowOnePerMille)

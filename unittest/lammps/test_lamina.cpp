@@ -1,6 +1,7 @@
 /* pair pd/bond lamina types (Hu, Ha & Bobaru 2012) through LAMMPS: homogeneous strains on
    periodic square grids give back E11, E22 and the forced G12 from the strain energy
-   density, for m = 3..8 and fiber angles 0, 90, 45, 25 degrees; the fiber bonds per bulk
+   density, for m = 3..8 and fiber angles 0, 90, 45, 25 degrees, against the lamina's
+   constants and a lattice sum written here; the fiber bonds per bulk
    node; the energy along the fibers for every angle; fiber and matrix bonds break at
    their own critical stretch; damage split by bond kind; per-region angles (fix
    pd/fiber); per-bond storage; restart; input errors and warnings. */
@@ -16,11 +17,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
 using LAMMPS_NS::LAMMPS;
 using pdtest::evaluate;
@@ -116,6 +119,65 @@ struct Case {
   double phi, band;
 };
 
+// The scaled bulk node of a periodic square grid written out here from the doc page, not
+// from core/lamina.h: HHB weights w (cells of the spacing) times the conical shape
+// 1 - r/delta; matrix bonds to every node of the horizon, weighted by 1 + beta cos 4 theta
+// with beta such that the matrix has Q1111 = 3 Q1122 (isotropic, nu = 1/3), scaled so
+// that sum K = 16 Q22 / 3 (W = (4/3) Q22 eps^2 under isotropic strain); fiber bonds to the
+// nodes within band spacings of the fiber line, scaled so that sum K cos^4 = 2 (Q11 - Q22)
+// (W = Qf eps^2 / 2 along the fibers); Q11 = E11 / (1 - r/9), Q22 = E22 / (1 - r/9),
+// r = E22 / E11. Then C_abcd = 1/2 sum_j K_j n_a n_b n_c n_d (W = 1/2 eps : C : eps) in
+// the material axes, with K_j = c w |xi| V_j of each bond.
+Moduli lattice_moduli(int m, double phi_deg, double band)
+{
+  const double denom = 1.0 - kE22 / (9.0 * kE11);
+  const double q11 = kE11 / denom, q22 = kE22 / denom;
+  const double phi = phi_deg * kPi / 180.0, cp = std::cos(phi), sp = std::sin(phi);
+  struct B {
+    double w, r, c, s;    // weight, length (spacings), direction to x
+    bool fiber;
+  };
+  std::vector<B> bonds;
+  for (int k = -m - 1; k <= m + 1; ++k)
+    for (int n = -m - 1; n <= m + 1; ++n) {
+      if (!k && !n) continue;
+      const double r = std::sqrt(double(k * k + n * n));
+      const double w = pdtest::hhb_fraction(r, m, 1.0) * (r < m ? 1.0 - r / m : 0.0);
+      if (!(w > 1e-12)) continue;
+      const bool fiber = std::fabs(k * sp - n * cp) <= band * (1.0 + 1e-9);
+      bonds.push_back({w, r, k / r, n / r, fiber});
+    }
+  // beta: sum w r (1 + beta cos 4 theta) (c^4 - 3 c^2 s^2) = 0
+  double a = 0.0, b = 0.0;
+  for (const auto &q : bonds) {
+    const double g = std::pow(q.c, 4) - 3.0 * q.c * q.c * q.s * q.s;
+    const double cos4 = std::cos(4.0 * std::atan2(q.s, q.c));
+    a += q.w * q.r * g;
+    b += q.w * q.r * g * cos4;
+  }
+  const double beta = -a / b;
+  double sum_m = 0.0, sum_f = 0.0;
+  for (const auto &q : bonds) {
+    sum_m += q.w * q.r * (1.0 + beta * std::cos(4.0 * std::atan2(q.s, q.c)));
+    if (q.fiber) sum_f += q.w * q.r * std::pow(q.c * cp + q.s * sp, 4);
+  }
+  Moduli out{0, 0, 0, 0, 0, 0, 0};
+  for (const auto &q : bonds) {
+    double k = 16.0 * q22 / 3.0 * q.w * q.r * (1.0 + beta * std::cos(4.0 * std::atan2(q.s, q.c))) /
+               sum_m;
+    if (q.fiber) k += 2.0 * (q11 - q22) * q.w * q.r / sum_f;    // the fiber bond, also there
+    const double n1 = q.c * cp + q.s * sp, n2 = -q.c * sp + q.s * cp;
+    out.q11 += 0.5 * k * std::pow(n1, 4);
+    out.q22 += 0.5 * k * std::pow(n2, 4);
+    out.q12 += 0.5 * k * n1 * n1 * n2 * n2;
+  }
+  out.q66 = out.q12;    // bond-based: the Cauchy relation
+  out.e11 = out.q11 - out.q12 * out.q12 / out.q22;
+  out.e22 = out.q22 - out.q12 * out.q12 / out.q11;
+  out.g12 = out.q66;
+  return out;
+}
+
 std::string name_of(const ::testing::TestParamInfo<Case> &info)
 {
   return "m" + std::to_string(info.param.m) + "_phi" + std::to_string((int) info.param.phi);
@@ -136,25 +198,37 @@ TEST_P(LaminaModuli, EnergyDensityGivesBackE11E22AndForcedG12)
   run(lmp, lamina_grid({k.m, k.phi, k.band}));
   const Moduli q = measure(lmp, k.phi);
   pdtest::close_lammps(lmp);
-  const auto lc = constants(k.m * kDx);
-  const double de11 = q.e11 / kE11 - 1.0, de22 = q.e22 / kE22 - 1.0, dg12 = q.g12 / lc.g12 - 1.0;
-  pdtest::report(format("lamina m=%g phi=%g band=%g: E11 %+.3f%%  E22 %+.3f%%  G12 %+.3f%%", k.m,
+  // the model's forced G12 = Q22 / 3 = 3 E11 E22 / (9 E11 - E22) (doc page)
+  const double g12 = 3.0 * kE11 * kE22 / (9.0 * kE11 - kE22);
+  const double de11 = q.e11 / kE11 - 1.0, de22 = q.e22 / kE22 - 1.0, dg12 = q.g12 / g12 - 1.0;
+  // the lattice sum done here: the same numbers up to the finite strain 1e-5 of the
+  // energies (measured 3.6e-7 ... 3e-6 of Q11; bound 1e-5)
+  const Moduli d = lattice_moduli(k.m, k.phi, k.band);
+  const double dq = std::max({std::fabs(q.q11 - d.q11), std::fabs(q.q22 - d.q22),
+                              std::fabs(q.q12 - d.q12), std::fabs(q.q66 - d.q66)}) / d.q11;
+  pdtest::report(format("lamina m=%g phi=%g band=%g: E11 %+.4f%%  E22 %+.4f%%  G12 %+.4f%%", k.m,
                         k.phi, k.band, 100 * de11, 100 * de22, 100 * dg12) +
-                 format("  nu12 %.4f", q.q12 / q.q22));
-  EXPECT_NEAR(de11, 0.0, 0.02);
-  EXPECT_NEAR(de22, 0.0, 0.02);
-  // the matrix bonds' 1 + beta cos 4 theta weights remove the square grid's cubic
-  // anisotropy (without them G12 is 4.8 % off at m = 3)
-  EXPECT_NEAR(dg12, 0.0, 0.02);
-
-  // and the same numbers as the core's lattice sum for the scaled bulk node
-  const auto d =
-      pdfrac::square_grid_moduli(*pdfrac::find_kernel("conical"), pdfrac::VolumeRule::HHB, k.m,
-                                 k.phi, k.band, lc, k.m * kDx, 1.0);
-  EXPECT_NEAR(q.q11, d.q11, 1e-4 * d.q11);
-  EXPECT_NEAR(q.q22, d.q22, 1e-4 * d.q11);
-  EXPECT_NEAR(q.q12, d.q12, 1e-4 * d.q11);
-  EXPECT_NEAR(q.q66, d.q66, 1e-4 * d.q11);
+                 format("  nu12 %.4f; against the lattice sum here %.2g of Q11 (its G12 %+.4f%%)",
+                        q.q12 / q.q22, dq, 100 * (d.g12 / g12 - 1.0)));
+  EXPECT_LT(dq, 1e-5);
+  if (k.phi == 25.0) {
+    // the fiber bonds lie along (2, 1) (and, from m = 8, (7, 3)), 1.6 degrees off: their
+    // shear stiffness Qf tan^2 1.6 deg = +0.82 % of G12, and E11, E22 -0.04 % (measured
+    // -0.040 %, +0.821 ... +0.839 %); bounds 0.1 % and 1.0 %
+    EXPECT_NEAR(de11, 0.0, 1e-3);
+    EXPECT_NEAR(de22, 0.0, 1e-3);
+    EXPECT_GT(dg12, 0.0);
+    EXPECT_LT(dg12, 0.01);
+  } else {
+    // on the grid lines and the diagonal the isotropic matrix and the fiber scaling make
+    // the bulk model exact: what remains is the finite strain 1e-5 (measured <= 0.0007 %;
+    // bound 0.003 %)
+    EXPECT_NEAR(de11, 0.0, 3e-5);
+    EXPECT_NEAR(de22, 0.0, 3e-5);
+    // the matrix bonds' 1 + beta cos 4 theta weights remove the square grid's cubic
+    // anisotropy (without them G12 is 4.8 % off at m = 3)
+    EXPECT_NEAR(dg12, 0.0, 3e-5);
+  }
 }
 
 namespace {
@@ -194,11 +268,13 @@ TEST(LaminaModuliWide, HalfSpacingBandOffAxisIsWarnedAbout)
   EXPECT_NE(text.find("forces nu12 = 1/3 and G12 = Q22/3"), std::string::npos);
 }
 
-// along the fibers W = Q11 eps^2 / 2 whatever the angle to the grid
+// along the fibers W = Q11 eps^2 / 2 whatever the angle to the grid (Q11 = E11 / (1 - r/9),
+// doc page): the fiber scaling makes it exact on every grid, up to the finite strain 1e-5
+// (measured within 3e-6; bound 2e-5)
 TEST(LaminaFiberEnergy, IndependentOfTheFiberAngle)
 {
+  const double q11 = kE11 / (1.0 - kE22 / (9.0 * kE11));
   for (int m : {3, 5}) {
-    const auto lc = constants(m * kDx);
     double lo = 1e300, hi = 0.0;
     for (const Case k : {Case{m, 0.0, 0.5}, Case{m, 90.0, 0.5}, Case{m, 45.0, 0.5},
                          Case{m, 25.0, 0.25}, Case{m, 60.0, 0.25}}) {
@@ -206,14 +282,14 @@ TEST(LaminaFiberEnergy, IndependentOfTheFiberAngle)
       run(lmp, lamina_grid({k.m, k.phi, k.band}));
       const double w = energy_density(lmp, k.phi, kStrain, 0, 0);
       pdtest::close_lammps(lmp);
-      const double ratio = w / (0.5 * lc.q11 * kStrain * kStrain);
+      const double ratio = w / (0.5 * q11 * kStrain * kStrain);
       pdtest::report(
-          format("lamina m=%g phi=%g: W along fibers / (Q11 eps^2/2) = %.5f", m, k.phi, ratio));
+          format("lamina m=%g phi=%g: W along fibers / (Q11 eps^2/2) = %.7f", m, k.phi, ratio));
       lo = std::min(lo, ratio);
       hi = std::max(hi, ratio);
-      EXPECT_NEAR(ratio, 1.0, 0.02) << "m=" << m << " phi=" << k.phi;
+      EXPECT_NEAR(ratio, 1.0, 2e-5) << "m=" << m << " phi=" << k.phi;
     }
-    EXPECT_LT(hi - lo, 0.01) << m;
+    EXPECT_LT(hi - lo, 2e-5) << m;
   }
 }
 

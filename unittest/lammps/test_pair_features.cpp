@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <tuple>
 
 using LAMMPS_NS::LAMMPS;
 using pdtest::error_of;
@@ -176,10 +177,13 @@ TEST(StableTimestep, BelowBoundConservesEnergy)
 
 // Above the bound. The Silling-Askari bound is conservative: with this plate Verlet is
 // still stable at 1.5 x the bound (measured: |E - E0|/E0 ~ 1.4e-2 after 3000 steps) and
-// unstable at 1.7 x. At 2 x the highest mode grows ~16x per step; the run must stop with an
-// ERROR within 400 steps instead of going on. With the default neighbour settings the
-// nodes fly off before any force is non-finite, so the ERROR comes from LAMMPS (sort bins)
-// or PD_FAMILY (lost partners); any LAMMPS ERROR is accepted here.
+// unstable at 1.7 x. At 2 x the highest mode grows ~16x per step (its energy ~250x), so the
+// run's energy soon exceeds what was put in: the energy ledger ends the run with its ERROR
+// (measured: at step 10, its first check), which names the step, the timestep and the
+// bound. Without it the nodes fly off and the run ends with an unrelated ERROR (LAMMPS's
+// sort bins, PD_FAMILY's lost partners), which fails here; so does a run that goes on for
+// 50 steps (the seeded mode would have grown by 16^40 more than at step 10). The pair's
+// non-finite-force ERROR is the other end it may take.
 TEST(StableTimestep, TwiceTheBoundStopsWithAnError)
 {
   LAMMPS *lmp = pdtest::open_lammps();
@@ -188,11 +192,25 @@ TEST(StableTimestep, TwiceTheBoundStopsWithAnError)
   run(lmp, format("timestep %.17g", 2.0 * bound));
   std::string message;
   int steps = 0;
-  for (; steps < 400 && message.empty(); steps += 10) message = error_of(lmp, "run 10 post no");
+  for (; steps < 50 && message.empty(); steps += 10) message = error_of(lmp, "run 10 post no");
   report("2 x bound, default neighbour lists: stopped after <= " + std::to_string(steps) +
          " steps: " + message);
-  EXPECT_FALSE(message.empty()) << "an unstable run went on for 400 steps";
   pdtest::close_lammps(lmp);
+  ASSERT_FALSE(message.empty()) << "an unstable run went on for 50 steps";
+  const std::string ledger = "ERROR: Pair style pd/bond: the run is unstable at step ";
+  const std::string pair = "ERROR: Pair style pd/bond: non-finite force on atom ";
+  const bool by_ledger = message.compare(0, ledger.size(), ledger) == 0;
+  EXPECT_TRUE(by_ledger || message.compare(0, pair.size(), pair) == 0) << message;
+  if (by_ledger) {
+    // the step of the message lies within the steps run (the ERROR ends the run there)
+    const long step = std::stol(message.substr(ledger.size()));
+    EXPECT_GT(step, 0) << message;
+    EXPECT_LE(step, steps) << message;
+  }
+  // both name the time step and the bound of this run
+  EXPECT_NE(message.find(format("(timestep %.6g, stable bound %.6g)", 2.0 * bound, bound)),
+            std::string::npos)
+      << message;
 }
 
 // the same run without reneighbouring (nodes are never re-sorted, nothing but the bond loop
@@ -361,6 +379,103 @@ TEST(SurfaceCorrection, EnergyMethodEvensOutTheSkinEffect)
     worst = std::max(worst, std::fabs(fixed.ratio.at(kv.first) - kv.second));
   report(format("surface energy vs lattice: max |difference| %.3g", worst));
   EXPECT_LT(worst, 1e-9);
+}
+
+/* ----------------------------------------------------------------------
+   3D pre-crack rectangles (fix pd/precrack rect): exactly the bonds whose segment crosses
+   the rectangle are broken, counted by hand from the lattice
+------------------------------------------------------------------------- */
+
+namespace {
+struct Rect3 {
+  double o[3], a[3], b[3];    // origin and two perpendicular edges (distance units)
+};
+
+// bonds of a free n^3 simple cubic block (spacing dx, HHB: |xi| < delta + dx/2) whose
+// segment crosses one of the rectangles (all bonds if none): the nodes on strictly opposite
+// sides of its plane,
+// and the crossing point within both edges (perpendicular edges: u = w.a/|a|^2, v = w.b/|b|^2)
+long hand_count_cut_bonds(int n, double dx, double delta, const std::vector<Rect3> &rects)
+{
+  auto dot = [](const double *u, const double *v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; };
+  const int reach = (int) std::ceil(delta / dx + 0.5);
+  long count = 0;
+  for (int i = 0; i < n * n * n; i++) {
+    const double p[3] = {(i / (n * n) + 0.5) * dx, (i / n % n + 0.5) * dx, (i % n + 0.5) * dx};
+    for (int di = -reach; di <= reach; di++)
+      for (int dj = -reach; dj <= reach; dj++)
+        for (int dk = -reach; dk <= reach; dk++) {
+          const double q[3] = {p[0] + di * dx, p[1] + dj * dx, p[2] + dk * dx};
+          // each pair once, inside the block, within the horizon
+          if (std::make_tuple(di, dj, dk) <= std::make_tuple(0, 0, 0)) continue;
+          bool in = true;
+          for (double c : q) in = in && c > 0.0 && c < n * dx;
+          if (!in || std::sqrt(double(di * di + dj * dj + dk * dk)) * dx >= delta + 0.5 * dx)
+            continue;
+          bool cut = rects.empty();    // no rectangle: count every bond
+          for (const auto &r : rects) {
+            const double nrm[3] = {r.a[1] * r.b[2] - r.a[2] * r.b[1],
+                                   r.a[2] * r.b[0] - r.a[0] * r.b[2],
+                                   r.a[0] * r.b[1] - r.a[1] * r.b[0]};
+            const double po[3] = {p[0] - r.o[0], p[1] - r.o[1], p[2] - r.o[2]};
+            const double qo[3] = {q[0] - r.o[0], q[1] - r.o[1], q[2] - r.o[2]};
+            const double sp = dot(nrm, po), sq = dot(nrm, qo);
+            if (!(sp * sq < 0.0)) continue;
+            const double t = sp / (sp - sq);
+            const double w[3] = {po[0] + t * (qo[0] - po[0]), po[1] + t * (qo[1] - po[1]),
+                                 po[2] + t * (qo[2] - po[2])};
+            const double u = dot(w, r.a) / dot(r.a, r.a), v = dot(w, r.b) / dot(r.b, r.b);
+            if (u >= 0.0 && u <= 1.0 && v >= 0.0 && v <= 1.0) cut = true;
+          }
+          if (cut) count++;
+        }
+  }
+  return count;
+}
+
+std::string rect_args(const Rect3 &r)
+{
+  return format(" rect %.17g %.17g %.17g", r.o[0], r.o[1], r.o[2]) +
+         format(" %.17g %.17g %.17g", r.a[0], r.a[1], r.a[2]) +
+         format(" %.17g %.17g %.17g", r.b[0], r.b[1], r.b[2]);
+}
+}    // namespace
+
+// a 10^3 block, m = 3: a rectangle in the plane x = 4 dx (between node planes) covering
+// part of the cross-section, with edges off the node lines; a tilted one (normal at 30
+// degrees to x, edges not along the axes); both together (a bond cut by both counts once).
+// The counts are exact integers: every bond crossing a rectangle is broken, no other
+TEST(Precrack3D, RectanglesBreakExactlyTheBondsThatCrossThem)
+{
+  const int n = 10;
+  const double dx = 1.0e-3, delta = 3.0e-3;
+  const double th = 30.0 * kPi / 180.0;
+  const Rect3 straight = {{4.0e-3, -1.0e-3, 2.3e-3}, {0.0, 6.3e-3, 0.0}, {0.0, 0.0, 5.4e-3}};
+  const Rect3 tilted = {{6.2e-3, 1.1e-3, 3.7e-3},
+                        {-std::sin(th) * 7.0e-3, std::cos(th) * 7.0e-3, 0.0},
+                        {0.0, 0.0, 4.6e-3}};
+  const std::vector<std::vector<Rect3>> cases = {{straight}, {tilted}, {straight, tilted}};
+  for (const auto &rects : cases) {
+    LAMMPS *lmp = pdtest::open_lammps();
+    std::string fix = "fix crack all pd/precrack";
+    for (const auto &r : rects) fix += rect_args(r);
+    run(lmp, "units si\nboundary s s s\natom_style peri\natom_modify map array\n" +
+                 format("lattice sc %.17g origin 0.5 0.5 0.5\n", dx) +
+                 format("region box block 0 %g 0 %g 0 %g\n", n, n, n) +
+                 "create_box 1 box\ncreate_atoms 1 box\n" +
+                 format("set group all volume %.17g\nset group all density 2440\n", dx * dx * dx) +
+                 "pair_style pd/bond volume hhb\n" +
+                 format("pair_coeff * * 72.0e9 3.8 %.17g\n", delta) + fix + "\nrun 0\n");
+    const double bonds = evaluate(lmp, "f_PD_FAMILY[1]"), broken = evaluate(lmp, "f_PD_FAMILY[2]");
+    pdtest::close_lammps(lmp);
+    const long expected = hand_count_cut_bonds(n, dx, delta, rects);
+    const long all = hand_count_cut_bonds(n, dx, delta, {});
+    report(format("3D pre-crack, %g rectangle(s): %g of %g bonds broken, hand count %g of %g",
+                  rects.size(), broken, bonds, expected, all));
+    EXPECT_EQ(bonds, (double) all) << "the hand count must see the same bonds";
+    EXPECT_GT(expected, 100);
+    EXPECT_EQ(broken, (double) expected);
+  }
 }
 
 /* ----------------------------------------------------------------------
