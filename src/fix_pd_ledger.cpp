@@ -55,10 +55,10 @@ constexpr double FixPDLedger::kUnstableResidual;
 
 FixPDLedger::FixPDLedger(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), active(false), monitor(false), clients(0), ratio(0.0), dt_bound(0.0),
-    broken_kick(0.0),
-    warned(false), setup_open(false), missed_run(false), integrated(0), moved(0), forced(0),
-    run_start(0), ext_forces(true), fpair_valid(false), fpair_nlocal(-1), moved_state(nullptr), moved_nmax(0),
-    unstable(kUnstableResidual), unstable_fast(kUnstableResidual)
+    broken_kick(0.0), warned(false), setup_open(false), missed_run(false), integrated(0), moved(0),
+    forced(0), run_start(0), ext_forces(true), fpair_valid(false), fpair_nlocal(-1),
+    moved_state(nullptr), moved_nmax(0), unstable(kUnstableResidual),
+    unstable_fast(kUnstableResidual)
 {
   if (narg != 3)
     error->all(FLERR,
@@ -144,6 +144,13 @@ int FixPDLedger::unpack_exchange(int nlocal, double *buf)
   return kMovedValues;
 }
 
+namespace {
+inline double speed2(const double *v)
+{
+  return v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+}
+}    // namespace
+
 // the moved nodes' unwrapped positions, pair forces and kinetic energies now
 void FixPDLedger::store_moved_state()
 {
@@ -158,8 +165,7 @@ void FixPDLedger::store_moved_state()
     double *s = moved_state[i];
     domain->unmap(x[i], image[i], s);
     for (int k = 0; k < 3; k++) s[3 + k] = fp[3 * i + k] * vfrac[i];
-    s[6] = 0.5 * force->mvv2e * rmass[i] * vfrac[i] *
-        (v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
+    s[6] = 0.5 * force->mvv2e * rmass[i] * vfrac[i] * speed2(v[i]);
   }
 }
 
@@ -179,8 +185,7 @@ void FixPDLedger::moved_work(double &work, double &work_abs)
     const double *s = moved_state[i];
     double xu[3];
     domain->unmap(x[i], image[i], xu);
-    const double ke = 0.5 * force->mvv2e * rmass[i] * vfrac[i] *
-        (v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
+    const double ke = 0.5 * force->mvv2e * rmass[i] * vfrac[i] * speed2(v[i]);
     double w = ke - s[6];
     for (int k = 0; k < 3; k++) w -= 0.5 * (s[3 + k] + fp[3 * i + k] * vfrac[i]) * (xu[k] - s[k]);
     work += w;
@@ -454,7 +459,7 @@ pdfrac::LedgerState FixPDLedger::measure(int groupbit_kinetic)
   const int nlocal = atom->nlocal;
   double mine[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   for (int i = 0; i < nlocal; i++) {
-    const double e = rmass[i] * vfrac[i] * (v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
+    const double e = rmass[i] * vfrac[i] * speed2(v[i]);
     mine[0] += e;
     if (mask[i] & groupbit_kinetic) mine[1] += e;
   }
@@ -527,8 +532,7 @@ void FixPDLedger::check_stability(bool full)
     double **v = atom->v;
     const double *rmass = atom->rmass, *vfrac = atom->vfrac;
     double mine = 0.0, ke = 0.0;
-    for (int i = 0; i < atom->nlocal; i++)
-      mine += rmass[i] * vfrac[i] * (v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2]);
+    for (int i = 0; i < atom->nlocal; i++) mine += rmass[i] * vfrac[i] * speed2(v[i]);
     mine *= 0.5 * force->mvv2e;
     MPI_Allreduce(&mine, &ke, 1, MPI_DOUBLE, MPI_SUM, world);
     double projection = 0.0;
@@ -553,5 +557,5 @@ void FixPDLedger::check_stability(bool full)
 double FixPDLedger::memory_usage()
 {
   return (double) (fpair.capacity() + vsetup.capacity()) * sizeof(double) +
-      (moved_state ? (double) moved_nmax * kMovedValues * sizeof(double) : 0.0);
+         (moved_state ? (double) moved_nmax * kMovedValues * sizeof(double) : 0.0);
 }

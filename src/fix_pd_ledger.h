@@ -63,9 +63,9 @@ class FixPDLedger : public Fix {
   static constexpr double kUnstableResidual = 0.1;
 
  private:
-  bool active;      // this run: a compute asks, or the monitor is on
-  bool monitor;     // the time step exceeds the stable bound
-  int clients;      // computes pd/energy/ledger
+  bool active;     // this run: a compute asks, or the monitor is on
+  bool monitor;    // the time step exceeds the stable bound
+  int clients;     // computes pd/energy/ledger
   double ratio, dt_bound;
   // the half kicks the breaking bonds' forces missed (or got once too often), cumulative, as
   // part of the energy the broken bonds carried away
@@ -79,11 +79,11 @@ class FixPDLedger : public Fix {
   int forced;         // group bits of the fixes that may add forces
   bigint run_start;
 
-  bool ext_forces;                 // a fix may add forces: f_pair is copied every step
-  std::vector<double> fpair;       // the pair's force densities (local nodes, 3 each)
-  bool fpair_valid;                // fpair is this step's
-  int fpair_nlocal;                // nlocal when fpair was taken
-  std::vector<double> vsetup;      // velocities at the setup (local, 3 each)
+  bool ext_forces;               // a fix may add forces: f_pair is copied every step
+  std::vector<double> fpair;     // the pair's force densities (local nodes, 3 each)
+  bool fpair_valid;              // fpair is this step's
+  int fpair_nlocal;              // nlocal when fpair was taken
+  std::vector<double> vsetup;    // velocities at the setup (local, 3 each)
   // per moved node: unwrapped position, pair force (true force), kinetic energy at the last
   // step's end (allocated only while a fix move exists)
   static constexpr int kMovedValues = 7;

@@ -73,17 +73,16 @@ PairPDBond::PairPDBond(LAMMPS *lmp) :
     volume_rule(pdfrac::VolumeRule::HHB), thickness(1.0), compat_pmb(false), model_set(false),
     volume_set(false), thickness_set(false), contact_set(false), contact(CONTACT_NONE),
     contact_cut(0.0), dt_stable(0.0), surface(false), storage(STORAGE_AUTO), damage_beta(0.0),
-    damage_phic(0.0), unstable_warn(false), energy_broken(0.0), track_broken(false), broke_now(false),
-    reverse_broken(false),
-    families_were_built(false), c0(nullptr), s00(nullptr), alpha(nullptr), delta(nullptr), youngs(nullptr),
-    g0(nullptr), cfiber(nullptr), s0fiber(nullptr), any_lamina(false), lamina_logged(false),
-    cut_global(0.0), max_spacing(0.0), family(nullptr), s0_new(nullptr), stiffness(nullptr),
-    node_damage(nullptr), intact_now(nullptr), nmax(0), nmax_stiffness(0), nmax_damage(0),
-    coef_version(-1), pmb_tracking(false), all_alpha_zero(false), s0_track_next(true),
-    uniform_s00(false), s0_from_bonds(false), threshold_is_s00(false), uniform_pmb_alpha(false),
-    pmb_per_bond(false), pmb_s00_min(0.0), pmb_alpha_max(0.0), track_min_stretch(false),
-    uniform_volume(false), uniform_v(1.0), kernel_logged(false), contact_found_now(false),
-    contact_box_fixed(false), contact_counted_ghosts_count(0.0)
+    damage_phic(0.0), unstable_warn(false), energy_broken(0.0), track_broken(false),
+    broke_now(false), reverse_broken(false), families_were_built(false), c0(nullptr), s00(nullptr),
+    alpha(nullptr), delta(nullptr), youngs(nullptr), g0(nullptr), cfiber(nullptr), s0fiber(nullptr),
+    any_lamina(false), lamina_logged(false), cut_global(0.0), max_spacing(0.0), family(nullptr),
+    s0_new(nullptr), stiffness(nullptr), node_damage(nullptr), intact_now(nullptr), nmax(0),
+    nmax_stiffness(0), nmax_damage(0), coef_version(-1), pmb_tracking(false), all_alpha_zero(false),
+    s0_track_next(true), uniform_s00(false), s0_from_bonds(false), threshold_is_s00(false),
+    uniform_pmb_alpha(false), pmb_per_bond(false), pmb_s00_min(0.0), pmb_alpha_max(0.0),
+    track_min_stretch(false), uniform_volume(false), uniform_v(1.0), kernel_logged(false),
+    contact_found_now(false), contact_box_fixed(false), contact_counted_ghosts_count(0.0)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pdfrac);
   single_enable = 0;
@@ -252,8 +251,8 @@ void PairPDBond::settings(int narg, char **arg)
       else if (val == "warn")
         unstable_warn = true;
       else
-        error->all(FLERR, "Pair style pd/bond: unknown unstable action '{}', expected error or warn",
-                   val);
+        error->all(FLERR,
+                   "Pair style pd/bond: unknown unstable action '{}', expected error or warn", val);
     } else if (key == "contact") {
       if (val == "pmb")
         contact = CONTACT_PMB;
@@ -304,8 +303,9 @@ void PairPDBond::settings(int narg, char **arg)
   // the families exist from now on, so thermo and variables can refer to PD_FAMILY
   // (before a box exists, init_style creates it)
   if (!existing && families_were_built && comm->me == 0)
-    utils::logmesg(lmp, "pd/bond: fix {} was removed: new bond families will be built from the "
-                        "positions at the next run\n",
+    utils::logmesg(lmp,
+                   "pd/bond: fix {} was removed: new bond families will be built from the "
+                   "positions at the next run\n",
                    kFamilyId);
   if (!existing) families_were_built = false;
   if (domain->box_exist && !PDFRAC_COMPAT::fix_by_id(modify, kFamilyId))
@@ -363,7 +363,8 @@ void PairPDBond::coeff(int narg, char **arg)
     if (narg != 5)
       error->all(FLERR, "Pair coeff pd/bond: expected 'I J E G0 delta', got {} arguments", narg);
     const std::string cmd = "Pair coeff pd/bond";
-    const double youngs_in = PDFRAC_NS::finite_numeric(FLERR, arg[2], lmp, cmd, "Young's modulus E");
+    const double youngs_in =
+        PDFRAC_NS::finite_numeric(FLERR, arg[2], lmp, cmd, "Young's modulus E");
     const double g0_in = PDFRAC_NS::finite_numeric(FLERR, arg[3], lmp, cmd, "fracture energy G0");
     delta_one = PDFRAC_NS::finite_numeric(FLERR, arg[4], lmp, cmd, "horizon delta");
     // E in pressure units: c0 in force/volume^2 needs it in energy/volume
@@ -1169,8 +1170,7 @@ double PairPDBond::stable_timestep(bool intact_only)
   // a = ftm2v f / rho in the unit style
   const double ftm2v = force->ftm2v;
   for (int i = 0; i < nlocal; i++)
-    if (stiffness[i] > 0.0)
-      dtmin = MIN(dtmin, sqrt(2.0 * atom->rmass[i] / (ftm2v * stiffness[i])));
+    if (stiffness[i] > 0.0) dtmin = MIN(dtmin, sqrt(2.0 * atom->rmass[i] / (ftm2v * stiffness[i])));
   double all;
   MPI_Allreduce(&dtmin, &all, 1, MPI_DOUBLE, MPI_MIN, world);
   all = all == DBL_MAX ? 0.0 : all;
@@ -1208,13 +1208,12 @@ double PairPDBond::contact_energy()
   const int *type = atom->type;
   double sum = 0.0;
   for (const auto &p : contact_pairs) {
-    const double dx = x[p.i][0] - x[p.j][0], dy = x[p.i][1] - x[p.j][1],
-                 dz = x[p.i][2] - x[p.j][2];
+    const double dx = x[p.i][0] - x[p.j][0], dy = x[p.i][1] - x[p.j][1], dz = x[p.i][2] - x[p.j][2];
     const double r = sqrt(dx * dx + dy * dy + dz * dz);
     if (r >= p.d) continue;
     const int it = type[p.i], jt = type[p.j];
-    sum += 0.5 * 15.0 * c0[it][jt] * vfrac[p.i] * vfrac[p.j] * (r - p.d) * (r - p.d) /
-           delta[it][jt];
+    sum +=
+        0.5 * 15.0 * c0[it][jt] * vfrac[p.i] * vfrac[p.j] * (r - p.d) * (r - p.d) / delta[it][jt];
   }
   return sum;
 }
@@ -1562,9 +1561,8 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
               const double d[3] = {xj[0] - xi, xj[1] - yi, DIM == 3 ? xj[2] - zi : 0.0};
               const double r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
               const double a = r > 0.0 ? e.coef * s / r : 0.0;
-              const double ev[8] = {(double) i,       (double) j,     a * vjq * d[0],
-                                    a * vjq * d[1],   a * vjq * d[2], -a * vi * d[0],
-                                    -a * vi * d[1],   -a * vi * d[2]};
+              const double ev[8] = {(double) i,     (double) j,     a * vjq * d[0], a * vjq * d[1],
+                                    a * vjq * d[2], -a * vi * d[0], -a * vi * d[1], -a * vi * d[2]};
               out.broken_events->insert(out.broken_events->end(), ev, ev + 8);
             }
           }

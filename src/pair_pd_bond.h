@@ -100,18 +100,18 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   int contact;
   double contact_cut;    // largest contact distance (1.35 x node spacing, as peri/pmb)
   double dt_stable;
-  bool surface;                       // energy-based surface correction at build time
-  int storage;                        // PDBondModel::Storage
-  double damage_beta, damage_phic;    // damage-raised critical stretch (beta = 0: off)
-  bool unstable_warn;                 // a run gone unstable: WARNING instead of ERROR
-  bool families_were_built;           // fix PD_FAMILY held built families (unfix is an error)
+  bool surface;                        // energy-based surface correction at build time
+  int storage;                         // PDBondModel::Storage
+  double damage_beta, damage_phic;     // damage-raised critical stretch (beta = 0: off)
+  bool unstable_warn;                  // a run gone unstable: WARNING instead of ERROR
+  bool families_were_built;            // fix PD_FAMILY held built families (unfix is an error)
   std::vector<double> bound_inputs;    // what the stable time step was computed from
   std::vector<double> stable_bound_inputs();
   void gather_broken_forces(bool any_broke);
   std::vector<std::vector<double>> broken_events_thread;    // threaded variant: per thread
-  double energy_broken;               // energy the bonds held when they broke (this rank)
-  bool track_broken, broke_now;       // the ledger's broken-bond forces (broken_forces())
-  std::vector<double> broken_f;       // 3 per node (local + ghost)
+  double energy_broken;                 // energy the bonds held when they broke (this rank)
+  bool track_broken, broke_now;         // the ledger's broken-bond forces (broken_forces())
+  std::vector<double> broken_f;         // 3 per node (local + ghost)
   std::vector<double> broken_events;    // i, j, f_i, f_j of each bond that broke (serial)
   bool reverse_broken;                  // pack_reverse_comm sends broken_f
 

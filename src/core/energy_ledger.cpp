@@ -85,7 +85,7 @@ double EnergyLedger::energy_in() const
 {
   if (!started_) return 0.0;
   return std::fabs(target_start) + w_ext_abs + w_move_abs + between_abs +
-      std::fabs(projectile_start);
+         std::fabs(projectile_start);
 }
 
 double EnergyLedger::relative_residual(const LedgerState &now) const

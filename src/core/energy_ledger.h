@@ -37,8 +37,7 @@ inline KickWork kick_work(double dt, const double F[3], const double v[3], const
 // one node's share of the shadow term, dt^2/8 F_pair . F_total / m (accel = F_total/m)
 inline double shadow_term(double dt, const double fpair[3], const double accel[3])
 {
-  return 0.125 * dt * dt *
-      (fpair[0] * accel[0] + fpair[1] * accel[1] + fpair[2] * accel[2]);
+  return 0.125 * dt * dt * (fpair[0] * accel[0] + fpair[1] * accel[1] + fpair[2] * accel[2]);
 }
 
 // half-kick work summed over the nodes (and ranks) for one step's end: the external forces'
@@ -133,12 +132,12 @@ class EnergyLedger {
 
  private:
   bool started_;
-  bool setup_open;    // between begin_run and finish_setup
-  bool first_run;     // the ledger's first run, until finish_setup
-  double w_ext, w_ext_abs, w_pen;                          // booked
+  bool setup_open;                   // between begin_run and finish_setup
+  bool first_run;                    // the ledger's first run, until finish_setup
+  double w_ext, w_ext_abs, w_pen;    // booked
   double w_move, w_move_abs;
-  double pending_ext, pending_ext_abs, pending_pen;        // next step's first half kick
-  double target_start, projectile_start, projection_start; // at the ledger's start
+  double pending_ext, pending_ext_abs, pending_pen;           // next step's first half kick
+  double target_start, projectile_start, projection_start;    // at the ledger's start
   double broken_start, body_start;    // broken bonds' energy, and the rest, at the start
   double penalty_at_begin;
   double shadow_start;

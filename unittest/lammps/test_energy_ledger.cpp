@@ -118,10 +118,12 @@ fix nve all nve
          "thermo_style custom step pe ke f_PD_FAMILY[2]\nthermo_modify norm no\nrun 0\n";
 }
 
-// set the time step to a multiple of the families' stable bound
+// set the time step to a multiple of the families' stable bound; the runs that follow skip
+// their setup ('pre no'), so a setup here (LAMMPS before 2023 gives the fixes a new time step
+// only in init)
 void timestep_of_bound(LAMMPS *lmp, double frac)
 {
-  run(lmp, format("timestep %.17g", frac * evaluate(lmp, "f_PD_FAMILY[3]")));
+  run(lmp, format("timestep %.17g\nrun 0 post no", frac * evaluate(lmp, "f_PD_FAMILY[3]")));
 }
 
 // max |residual| and max |residual - shadow| over a run of nsteps, sampled every 'every'

@@ -35,12 +35,12 @@ constexpr double kE = 72.0e9;       // Pa
 constexpr double kSigma = 1.0e6;    // remote tension, Pa
 
 struct Plate {
-  double h = 0.001;        // node spacing
-  double m = 3.0;          // horizon / spacing
-  double width = 0.04;     // x from 0
-  double height = 0.08;    // y from -height/2
-  double crack = 0.016;    // from the left edge along y = 0 (0: no crack)
-  double thickness = 1.0;  // pair_style pd/bond thickness; node volumes h^2 x thickness
+  double h = 0.001;          // node spacing
+  double m = 3.0;            // horizon / spacing
+  double width = 0.04;       // x from 0
+  double height = 0.08;      // y from -height/2
+  double crack = 0.016;      // from the left edge along y = 0 (0: no crack)
+  double thickness = 1.0;    // pair_style pd/bond thickness; node volumes h^2 x thickness
 };
 
 // a SENT plate pulled by kSigma on its top and bottom rows (body force sigma / h on one
@@ -52,8 +52,7 @@ std::string sent(const Plate &p)
   s += format("lattice sq %.17g origin 0.5 0.5 0\n", p.h);
   s += format("region plate block 0 %.0f %.0f %.0f -0.5 0.5\n", nx, -ny / 2, ny / 2);
   s += "create_box 1 plate\ncreate_atoms 1 region plate\n";
-  s += format("set group all volume %.17g\nset group all density 2440\n",
-              p.h * p.h * p.thickness);
+  s += format("set group all volume %.17g\nset group all density 2440\n", p.h * p.h * p.thickness);
   s += format("pair_style pd/bond thickness %.17g\n", p.thickness);
   s += format("pair_coeff * * %.17g 1.0e12 %.17g\n", kE, p.m * p.h);
   if (p.crack > 0.0) s += format("fix crack all pd/precrack segment -0.001 0 %.17g 0\n", p.crack);
@@ -219,8 +218,8 @@ std::vector<JTerms> discrete_j(const std::vector<Node> &n, const std::vector<JBo
         d2[k] += du[1] / xi[0];
         nd[k] += 1.0;
       }
-    const double m[7] = {xi[0] * xi[0], xi[0] * xi[1], xi[1] * xi[1],
-                         du[0] * xi[0], du[0] * xi[1], du[1] * xi[0], du[1] * xi[1]};
+    const double m[7] = {xi[0] * xi[0], xi[0] * xi[1], xi[1] * xi[1], du[0] * xi[0],
+                         du[0] * xi[1], du[1] * xi[0], du[1] * xi[1]};
     for (int k = 0; k < 7; k++) {
       K[b.i][k] += b.w * m[k] * q.v;
       K[b.j][k] += b.w * m[k] * p.v;
@@ -257,7 +256,8 @@ std::vector<JTerms> discrete_j(const std::vector<Node> &n, const std::vector<JBo
       if (inside(n[b.i]) == inside(n[b.j])) continue;
       const int in = inside(n[b.i]) ? b.i : b.j, out_ = in == b.i ? b.j : b.i;
       const Node &p = n[in], &q = n[out_];
-      const double d[2] = {q.x0[0] + q.u[0] - p.x0[0] - p.u[0], q.x0[1] + q.u[1] - p.x0[1] - p.u[1]};
+      const double d[2] = {q.x0[0] + q.u[0] - p.x0[0] - p.u[0],
+                           q.x0[1] + q.u[1] - p.x0[1] - p.u[1]};
       const double r = std::hypot(d[0], d[1]);
       const double fs = c0 * b.w * (r - b.r0) / (b.r0 * r);    // force density on in from out
       dt += -0.5 * p.v * q.v * fs * (d[0] * (g1[in] + g1[out_]) + d[1] * (g2[in] + g2[out_]));
@@ -403,10 +403,10 @@ TEST(JIntegral, PathIndependentAndEqualToTheEnergyReleaseRate)
     pdtest::close_lammps(lmp);
   }
   for (int k = 0; k < 2; k++)
-    report(format("[%.4g, %.4g] mm: -dPi/da = %.5g J/m^2, mean J of the ends %.5g (%+.3g %%)",
-                  a[k] * 1e3, a[k + 1] * 1e3, -(pi[k + 1] - pi[k]) / p.h,
-                  0.5 * (j_mean[k] + j_mean[k + 1]),
-                  100.0 * (0.5 * (j_mean[k] + j_mean[k + 1]) / (-(pi[k + 1] - pi[k]) / p.h) - 1.0)));
+    report(format(
+        "[%.4g, %.4g] mm: -dPi/da = %.5g J/m^2, mean J of the ends %.5g (%+.3g %%)", a[k] * 1e3,
+        a[k + 1] * 1e3, -(pi[k + 1] - pi[k]) / p.h, 0.5 * (j_mean[k] + j_mean[k + 1]),
+        100.0 * (0.5 * (j_mean[k] + j_mean[k + 1]) / (-(pi[k + 1] - pi[k]) / p.h) - 1.0)));
   const double g = -(pi[2] - pi[0]) / (2.0 * p.h);
   const double simpson = (j_mean[0] + 4.0 * j_mean[1] + j_mean[2]) / 6.0;
   report(format("[16, 18] mm: -dPi/da = %.5g J/m^2, Simpson's rule of J %.5g (%+.3g %%)", g,
@@ -496,7 +496,8 @@ GradedPlate graded_plate(double h)
   std::ofstream out;
   if (rank == 0) out.open(g.data);
   out.precision(17);
-  out << "PDFRAC graded plate\n\n" << nx * ny << " atoms\n1 atom types\n\n"
+  out << "PDFRAC graded plate\n\n"
+      << nx * ny << " atoms\n1 atom types\n\n"
       << -h << " " << g.xb.back() + h << " xlo xhi\n"
       << g.yb.front() - h << " " << g.yb.back() + h << " ylo yhi\n-0.5 0.5 zlo zhi\n\n"
       << "Atoms # peri\n\n";
@@ -703,7 +704,8 @@ TEST(JIntegral, FollowsADynamicRun)
     if (k > 0) EXPECT_GT(after, last);
     last = after;
   }
-  EXPECT_EQ((double) bonds.size(), evaluate(lmp, "f_PD_FAMILY[1]") - evaluate(lmp, "f_PD_FAMILY[2]"));
+  EXPECT_EQ((double) bonds.size(),
+            evaluate(lmp, "f_PD_FAMILY[1]") - evaluate(lmp, "f_PD_FAMILY[2]"));
   EXPECT_GT(last, 3.32);
   pdtest::close_lammps(lmp);
 }

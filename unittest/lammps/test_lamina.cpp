@@ -163,8 +163,8 @@ Moduli lattice_moduli(int m, double phi_deg, double band)
   }
   Moduli out{0, 0, 0, 0, 0, 0, 0};
   for (const auto &q : bonds) {
-    double k = 16.0 * q22 / 3.0 * q.w * q.r * (1.0 + beta * std::cos(4.0 * std::atan2(q.s, q.c))) /
-               sum_m;
+    double k =
+        16.0 * q22 / 3.0 * q.w * q.r * (1.0 + beta * std::cos(4.0 * std::atan2(q.s, q.c))) / sum_m;
     if (q.fiber) k += 2.0 * (q11 - q22) * q.w * q.r / sum_f;    // the fiber bond, also there
     const double n1 = q.c * cp + q.s * sp, n2 = -q.c * sp + q.s * cp;
     out.q11 += 0.5 * k * std::pow(n1, 4);
@@ -205,7 +205,8 @@ TEST_P(LaminaModuli, EnergyDensityGivesBackE11E22AndForcedG12)
   // energies (measured 3.6e-7 ... 3e-6 of Q11; bound 1e-5)
   const Moduli d = lattice_moduli(k.m, k.phi, k.band);
   const double dq = std::max({std::fabs(q.q11 - d.q11), std::fabs(q.q22 - d.q22),
-                              std::fabs(q.q12 - d.q12), std::fabs(q.q66 - d.q66)}) / d.q11;
+                              std::fabs(q.q12 - d.q12), std::fabs(q.q66 - d.q66)}) /
+                    d.q11;
   pdtest::report(format("lamina m=%g phi=%g band=%g: E11 %+.4f%%  E22 %+.4f%%  G12 %+.4f%%", k.m,
                         k.phi, k.band, 100 * de11, 100 * de22, 100 * dg12) +
                  format("  nu12 %.4f; against the lattice sum here %.2g of Q11 (its G12 %+.4f%%)",

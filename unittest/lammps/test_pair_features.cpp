@@ -1,8 +1,9 @@
 /* pair pd/bond features beyond the basic bond law: the Silling-Askari stable time step
    (against a lattice sum, the glass reference, and what Verlet does just below and above
-   it), the energy-method surface correction, exact partial areas (volume paac), mixing of
-   type pairs, the damage-raised critical stretch, compat pmb with alpha against peri/pmb,
-   and the ERRORs of the new keywords. */
+   it), the energy-method surface correction, the bonds cut by 3D pre-crack rectangles
+   (against a hand count), exact partial areas (volume paac), mixing of type pairs, the
+   damage-raised critical stretch, compat pmb with alpha against peri/pmb, and the ERRORs
+   of the new keywords. */
 
 #include "lmp_fixture.h"
 
@@ -392,12 +393,14 @@ struct Rect3 {
 };
 
 // bonds of a free n^3 simple cubic block (spacing dx, HHB: |xi| < delta + dx/2) whose
-// segment crosses one of the rectangles (all bonds if none): the nodes on strictly opposite
-// sides of its plane,
-// and the crossing point within both edges (perpendicular edges: u = w.a/|a|^2, v = w.b/|b|^2)
+// segment crosses one of the rectangles (all bonds if none): the nodes on strictly
+// opposite sides of its plane, and the crossing point within both edges (perpendicular
+// edges: u = w.a/|a|^2, v = w.b/|b|^2)
 long hand_count_cut_bonds(int n, double dx, double delta, const std::vector<Rect3> &rects)
 {
-  auto dot = [](const double *u, const double *v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; };
+  auto dot = [](const double *u, const double *v) {
+    return u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+  };
   const int reach = (int) std::ceil(delta / dx + 0.5);
   long count = 0;
   for (int i = 0; i < n * n * n; i++) {

@@ -131,7 +131,8 @@ std::map<Index, double> lattice_energy(bool corrected, const Strain &e, bool lin
             nen += xi[a] * e[a][b] * xi[b] / (r * r);
           }
         }
-        const double s = linear ? nen : std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]) / r - 1.0;
+        const double s =
+            linear ? nen : std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]) / r - 1.0;
         offsets.push_back({i, j, k, c * w * r * v, s});
       }
   auto inside = [](int i, int j, int k) {
@@ -195,7 +196,8 @@ Summary summarize(const std::map<Index, double> &w, double w_ref)
   EXPECT_EQ(count, 8);
   out.bulk = sum / count;
   for (const auto &kv : w)
-    if (deep(kv.first)) out.bulk_spread = std::max(out.bulk_spread, std::fabs(kv.second / w_ref - out.bulk));
+    if (deep(kv.first))
+      out.bulk_spread = std::max(out.bulk_spread, std::fabs(kv.second / w_ref - out.bulk));
   out.corner = w.at({0, 0, 0}) / w_ref;
   out.edge = w.at({0, 0, kN / 2}) / w_ref;
   out.face = w.at({0, kN / 2, kN / 2}) / w_ref;
@@ -252,7 +254,8 @@ TEST(Surface3D, EnergyMethodOnAFreeBlockUnderIsotropicStrain)
   EXPECT_NEAR(f.edge, 0.8105, 0.01);
   EXPECT_NEAR(f.face, 0.8984, 0.01);
   EXPECT_LT(f.max, 1.2198 + 0.01);
-  // the correction halves the worst departure from the classical value at least
+  // the correction cuts the worst departure from the classical value to 0.35 of the
+  // uncorrected one (corner); bound 0.6
   EXPECT_LT(std::max(1.0 - f.min, f.max - 1.0), 0.6 * (1.0 - p.min));
 }
 
