@@ -492,7 +492,9 @@ GradedPlate graded_plate(double h)
   for (int l = 0; l < ny; l++) g.yb.push_back(g.yb.back() + height[l]);
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  g.data = "/tmp/pdfrac_test_jintegral_graded_" + std::to_string((long) getpid()) + ".data";
+  long pid = (long) getpid();    // rank 0's, so that all ranks read the same file
+  MPI_Bcast(&pid, 1, MPI_LONG, 0, MPI_COMM_WORLD);
+  g.data = "/tmp/pdfrac_test_jintegral_graded_" + std::to_string(pid) + ".data";
   std::ofstream out;
   if (rank == 0) out.open(g.data);
   out.precision(17);
@@ -509,6 +511,8 @@ GradedPlate graded_plate(double h)
       out << id << " 1 " << v << " 2440 " << 0.5 * (g.xb[k] + g.xb[k + 1]) << " "
           << 0.5 * (g.yb[l] + g.yb[l + 1]) << " 0\n";
     }
+  out.close();
+  MPI_Barrier(MPI_COMM_WORLD);
   return g;
 }
 
@@ -614,7 +618,10 @@ TEST(JIntegral, UnequalVolumesAgainstTheDiscreteJAndTheEnergyReleaseRate)
                 "(%+.3g %%)",
                 a[0] * 1e3, a[2] * 1e3, release, quad, 100.0 * (quad / release - 1.0)));
   EXPECT_NEAR(quad / release, 1.0, 0.01);
-  std::remove(g.data.c_str());
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Barrier(MPI_COMM_WORLD);
+  if (rank == 0) std::remove(g.data.c_str());
 }
 
 // the nonlocal (least-squares) gradient, for irregular node sets, gives the J of the
