@@ -35,7 +35,7 @@ ComputePDBonds::ComputePDBonds(LAMMPS *lmp, int narg, char **arg) :
 
 void ComputePDBonds::init()
 {
-  family = dynamic_cast<FixPDFamily *>(PDFRAC_COMPAT::fix_by_id(modify, "PD_FAMILY"));
+  family = FixPDFamily::find(modify);
   if (!family)
     error->all(FLERR, "Compute pd/bonds requires a PDFRAC pair style (pd/bond) defined "
                       "before the run");

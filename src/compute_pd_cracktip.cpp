@@ -15,7 +15,7 @@
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
-#include "pair_pd_bond.h"
+#include "pd_bond_model.h"
 #include "pdfrac_compat.h"
 #include "pdfrac_mpi.h"
 #include "pdfrac_parse.h"
@@ -134,9 +134,9 @@ ComputePDCrackTip::~ComputePDCrackTip()
 
 void ComputePDCrackTip::init()
 {
-  family = dynamic_cast<FixPDFamily *>(PDFRAC_COMPAT::fix_by_id(modify, "PD_FAMILY"));
-  auto pair = dynamic_cast<PairPDBond *>(force->pair);
-  if (!family || !pair)
+  family = FixPDFamily::find(modify);
+  auto model = dynamic_cast<PDFRAC_NS::PDBondModel *>(force->pair);
+  if (!family || !model)
     error->all(FLERR, "Compute pd/cracktip requires pair_style pd/bond defined before the run");
   if (!spacing_set) {
     // the largest node spacing of the group
@@ -146,7 +146,7 @@ void ComputePDCrackTip::init()
     MPI_Allreduce(&vmax, &all, 1, MPI_DOUBLE, MPI_MAX, world);
     if (!(all > 0.0))
       error->all(FLERR, "Compute pd/cracktip: group {} has no nodes", group->names[igroup]);
-    options.spacing = pair->node_spacing(all);
+    options.spacing = model->node_spacing(all);
   }
   if (!gap_set) options.gap = 2.0 * options.spacing;
   if (!branch_set) options.min_branch = 2.0 * options.gap;

@@ -51,7 +51,7 @@ ComputePDDamageAtom::~ComputePDDamageAtom()
 
 void ComputePDDamageAtom::init()
 {
-  family = dynamic_cast<FixPDFamily *>(PDFRAC_COMPAT::fix_by_id(modify, "PD_FAMILY"));
+  family = FixPDFamily::find(modify);
   if (!family)
     error->all(FLERR, "Compute pd/damage/atom requires a PDFRAC pair style (pd/bond) defined "
                       "before the run");

@@ -41,7 +41,7 @@ ComputePDEnergyAtom::~ComputePDEnergyAtom()
 
 void ComputePDEnergyAtom::init()
 {
-  family = dynamic_cast<FixPDFamily *>(PDFRAC_COMPAT::fix_by_id(modify, "PD_FAMILY"));
+  family = FixPDFamily::find(modify);
   if (!family || !dynamic_cast<PDFRAC_NS::PDBondModel *>(force->pair))
     error->all(FLERR, "Compute pd/energy/atom requires a PDFRAC pair style (pd/bond) defined "
                       "before the run");

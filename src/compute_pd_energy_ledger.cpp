@@ -7,6 +7,7 @@
 #include "compute_pd_energy_ledger.h"
 
 #include "error.h"
+#include "fix_pd_family.h"
 #include "fix_pd_ledger.h"
 #include "force.h"
 #include "modify.h"
@@ -36,8 +37,7 @@ ComputePDEnergyLedger::ComputePDEnergyLedger(LAMMPS *lmp, int narg, char **arg) 
 
 void ComputePDEnergyLedger::init()
 {
-  if (!dynamic_cast<PDFRAC_NS::PDBondModel *>(force->pair) ||
-      !PDFRAC_COMPAT::fix_by_id(modify, "PD_FAMILY"))
+  if (!dynamic_cast<PDFRAC_NS::PDBondModel *>(force->pair) || !FixPDFamily::find(modify))
     error->all(FLERR,
                "Compute pd/energy/ledger: requires pair style pd/bond (a PDFRAC pair style), "
                "got pair style {}",

@@ -17,7 +17,8 @@
 #include "force.h"
 #include "group.h"
 #include "memory.h"
-#include "pair_pd_bond.h"
+#include "pair.h"
+#include "pd_bond_model.h"
 #include "pd_bond_force.h"
 #include "pdfrac_compat.h"
 #include "pdfrac_parse.h"
@@ -69,7 +70,7 @@ double distance_to_contour(const pdfrac::Contour &c, double x, double y)
 ComputePDJIntegral::ComputePDJIntegral(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), direction{{1.0, 0.0}}, spacing(0.0), radius(0.0), spacing_set(false),
     radius_set(false), gradient(GRADIENT_AUTO), warned_no_gradient(false), family(nullptr),
-    pair(nullptr), thickness(1.0), node_spacing(0.0), horizon(0.0), band(0.0), nmax(0),
+    model(nullptr), thickness(1.0), node_spacing(0.0), horizon(0.0), band(0.0), nmax(0),
     sums(nullptr), grad(nullptr), near(nullptr), comm_mode(COMM_SUMS)
 {
   if (lmp->citeme) lmp->citeme->add(cite_jintegral);
@@ -165,9 +166,9 @@ ComputePDJIntegral::~ComputePDJIntegral()
 
 void ComputePDJIntegral::init()
 {
-  family = dynamic_cast<FixPDFamily *>(PDFRAC_COMPAT::fix_by_id(modify, "PD_FAMILY"));
-  pair = dynamic_cast<PairPDBond *>(force->pair);
-  if (!family || !pair)
+  family = FixPDFamily::find(modify);
+  model = dynamic_cast<PDFRAC_NS::PDBondModel *>(force->pair);
+  if (!family || !model)
     error->all(FLERR,
                "Compute pd/jintegral requires pair_style pd/bond (the bond forces of the domain "
                "term) defined before the run");
@@ -175,12 +176,10 @@ void ComputePDJIntegral::init()
     error->all(FLERR,
                "Compute pd/jintegral: the body must have free boundaries in x and y (boundary "
                "s or f), not periodic ones");
-  int dim = 0;
-  thickness = *static_cast<double *>(pair->extract("thickness", dim));
-  auto delta = static_cast<double **>(pair->extract("delta", dim));
+  thickness = model->body_thickness();
   horizon = 0.0;
   for (int i = 1; i <= atom->ntypes; i++)
-    for (int j = 1; j <= atom->ntypes; j++) horizon = std::max(horizon, delta[i][j]);
+    for (int j = 1; j <= atom->ntypes; j++) horizon = std::max(horizon, model->horizon(i, j));
 
   double vmax = 0.0, vall = 0.0;
   for (int i = 0; i < atom->nlocal; i++)
@@ -188,10 +187,10 @@ void ComputePDJIntegral::init()
   MPI_Allreduce(&vmax, &vall, 1, MPI_DOUBLE, MPI_MAX, world);
   if (!(vall > 0.0))
     error->all(FLERR, "Compute pd/jintegral: group {} has no nodes", group->names[igroup]);
-  node_spacing = pair->node_spacing(vall);
+  node_spacing = model->node_spacing(vall);
   if (!spacing_set) spacing = node_spacing;
   if (!radius_set) radius = 2.0 * node_spacing;
-  band = pair->max_bond_length() + radius;
+  band = model->max_bond_length() + radius;
   setup_contours();
   check_contours_in_body();
 }
@@ -293,7 +292,7 @@ void ComputePDJIntegral::bond_sums()
       const double r0 = family->r0(i, b);
       const double s = (r - r0) / r0;
       const double w = family->weight(i, b);
-      const double c = PDFRAC_NS::bond_coefficient(*pair, *family, type, i, j, b);
+      const double c = PDFRAC_NS::bond_coefficient(*model, *family, type, i, j, b);
       double v[NSUMS] = {0.25 * c * s * s * r0};
       const double xi1 = xi[0] * e1[0] + xi[1] * e1[1];
       const double xi2 = xi[1] * e1[0] - xi[0] * e1[1];
@@ -430,7 +429,7 @@ double ComputePDJIntegral::domain_term(int k)
       const double r = std::sqrt(d[0] * d[0] + d[1] * d[1]);
       const double r0 = family->r0(i, b);
       const double fs =
-          PDFRAC_NS::bond_coefficient(*pair, *family, type, i, j, b) * (r - r0) / (r0 * r);
+          PDFRAC_NS::bond_coefficient(*model, *family, type, i, j, b) * (r - r0) / (r0 * r);
       // force density on i from j
       const double fi[2] = {fs * d[0], fs * d[1]};
       if (inside_i)

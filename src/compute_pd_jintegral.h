@@ -17,6 +17,10 @@ ComputeStyle(pd/jintegral,ComputePDJIntegral);
 
 #include <vector>
 
+namespace PDFRAC_NS {
+class PDBondModel;
+}
+
 namespace LAMMPS_NS {
 
 class ComputePDJIntegral : public Compute {
@@ -41,7 +45,7 @@ class ComputePDJIntegral : public Compute {
   bool warned_no_gradient;
 
   class FixPDFamily *family;
-  class PairPDBond *pair;
+  PDFRAC_NS::PDBondModel *model;
   double thickness;
   double node_spacing, horizon, band;
   std::vector<std::vector<pdfrac::ContourPoint>> points;

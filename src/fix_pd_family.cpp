@@ -162,6 +162,13 @@ bool FixPDFamily::GeometryEqual::operator()(const Geometry &a, const Geometry &b
 
 /* ---------------------------------------------------------------------- */
 
+FixPDFamily *FixPDFamily::find(Modify *modify)
+{
+  return dynamic_cast<FixPDFamily *>(PDFRAC_COMPAT::fix_by_id(modify, family_id()));
+}
+
+/* ---------------------------------------------------------------------- */
+
 FixPDFamily::FixPDFamily(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), maxbond(0), nbond(nullptr), nbroken(nullptr), partner(nullptr),
     vfamily0(nullptr), vfiber0(nullptr), fresh(false), dt_stable(0.0), dt_reference(0.0),

@@ -48,6 +48,11 @@ class FixPDFamily : public Fix {
   // per-bond storage keeps the no-fail flag and the bond kind in one byte
   static constexpr unsigned char DIRECT_NOFAIL = 1, DIRECT_FIBER = 2;
 
+  // the ID pair_style pd/bond gives this fix (reserved for it), and the fix of the bond
+  // families: the fix with that ID, nullptr when there is none or it is of another style
+  static constexpr const char *family_id() { return "PD_FAMILY"; }
+  static FixPDFamily *find(Modify *);
+
   FixPDFamily(class LAMMPS *, int, char **);
   ~FixPDFamily() override;
   int setmask() override;

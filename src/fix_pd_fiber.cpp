@@ -10,7 +10,7 @@
 #include "atom.h"
 #include "force.h"
 #include "group.h"
-#include "pair_pd_bond.h"
+#include "pd_bond_model.h"
 #include "pdfrac_compat.h"
 #include "pdfrac_parse.h"
 
@@ -33,11 +33,11 @@ FixPDFiber::FixPDFiber(LAMMPS *lmp, int narg, char **arg) :
 // ERROR, not a silent no-op
 void FixPDFiber::init()
 {
-  auto pair = dynamic_cast<PairPDBond *>(force->pair);
-  if (!pair) error->all(FLERR, "Fix pd/fiber {}: needs pair_style pd/bond with a lamina type", id);
+  auto model = dynamic_cast<PDFRAC_NS::PDBondModel *>(force->pair);
+  if (!model) error->all(FLERR, "Fix pd/fiber {}: needs pair_style pd/bond with a lamina type", id);
   int mine = 0, any = 0;
   for (int i = 0; i < atom->nlocal; i++)
-    if ((atom->mask[i] & groupbit) && pair->is_lamina(atom->type[i])) mine = 1;
+    if ((atom->mask[i] & groupbit) && model->is_lamina(atom->type[i])) mine = 1;
   MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
   if (!any)
     error->all(FLERR,
@@ -46,7 +46,7 @@ void FixPDFiber::init()
                id, group->names[igroup]);
   // families that exist at the first run after this fix (an earlier run, a restart file)
   // were built without its angle
-  auto family = dynamic_cast<FixPDFamily *>(PDFRAC_COMPAT::fix_by_id(modify, "PD_FAMILY"));
+  auto family = FixPDFamily::find(modify);
   if (!checked && family && family->built() && comm->me == 0)
     error->warning(FLERR,
                    "Fix pd/fiber {}: the bond families were built before this fix (an earlier "

@@ -58,7 +58,7 @@ static const char cite_pdfrac[] =
     " journal = {International Journal of Fracture}, year = 2010, volume = 162, pages = "
     "{229--244}\n}\n\n";
 
-static constexpr const char *kFamilyId = "PD_FAMILY";
+static constexpr const char *kFamilyId = FixPDFamily::family_id();
 static constexpr const char *kLedgerId = "PD_LEDGER";
 // a raw critical stretch above this is warned about
 static constexpr double kLargeCriticalStretch = 0.1;
@@ -149,7 +149,7 @@ void PairPDBond::allocate()
 void PairPDBond::settings(int narg, char **arg)
 {
   // bonds keep the weights of the settings they were built with
-  auto existing = dynamic_cast<FixPDFamily *>(PDFRAC_COMPAT::fix_by_id(modify, kFamilyId));
+  auto existing = FixPDFamily::find(modify);
   const bool was_built = existing && existing->built();
   const auto old_model = model;
   const auto old_kernel = kernel;
@@ -502,7 +502,7 @@ void PairPDBond::init_style()
                "families from the current positions, or read a restart",
                kFamilyId);
   if (!holder) modify->add_fix(fmt::format("{} all PD_FAMILY", kFamilyId));
-  family = dynamic_cast<FixPDFamily *>(PDFRAC_COMPAT::fix_by_id(modify, kFamilyId));
+  family = FixPDFamily::find(modify);
   if (!family) error->all(FLERR, "Pair style pd/bond: internal fix {} is missing", kFamilyId);
   // a fix command with its ID replaces the fix (LAMMPS deletes the old one first)
   if (families_were_built && !family->built())

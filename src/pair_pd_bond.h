@@ -68,6 +68,7 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
     return delta[MIN(itype, jtype)][MAX(itype, jtype)];
   }
   double node_spacing(double volume) const override;
+  double body_thickness() const override { return thickness; }
   double elastic_energy() override;
   double contact_energy() override;
   double broken_bond_energy() const override { return energy_broken; }
@@ -80,7 +81,7 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   bool breaks_before_force() const override { return !compat_pmb; }
 
   // is the type a lamina (pair_coeff I I lamina ...)
-  bool is_lamina(int itype) const
+  bool is_lamina(int itype) const override
   {
     return itype > 0 && itype < (int) lamina.size() && lamina[itype].on;
   }

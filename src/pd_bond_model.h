@@ -19,6 +19,8 @@ class PDBondModel {
   virtual double horizon(int itype, int jtype) const = 0;
   // the node spacing implied by a node volume (2D: the area over the thickness)
   virtual double node_spacing(double volume) const = 0;
+  // the thickness of a 2D body (1 in 3D)
+  virtual double body_thickness() const = 0;
 
   // is the pair (itype, jtype) with reference bond vector xi (length r0) a bond, and with
   // what weight (partial-volume fraction times kernel shape)? vi, vj: node volumes
@@ -56,6 +58,8 @@ class PDBondModel {
   // weight the matrix bonds of the node's type by 1 + beta cos 4 theta so that its bulk
   // family is isotropic on a grid (see core/lamina.h, cubic_moment)
   virtual bool corrects_grid_anisotropy(int /*itype*/) const { return false; }
+  // is the type a lamina (fix pd/fiber's angle acts on its nodes)
+  virtual bool is_lamina(int /*itype*/) const { return false; }
 
   // Silling-Askari stable time step of the families (intact bonds only, or all)
   virtual double stable_timestep(bool intact_only) = 0;
