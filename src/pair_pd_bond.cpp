@@ -32,6 +32,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <iterator>
 #include <string>
 
 using namespace LAMMPS_NS;
@@ -60,6 +61,10 @@ static const char cite_pdfrac[] =
 
 static constexpr const char *kFamilyId = FixPDFamily::family_id();
 static constexpr const char *kLedgerId = "PD_LEDGER";
+// the keywords of pair_style pd/bond, in the order the unknown-keyword error lists them
+static const char *const kKeywords[] = {"model",   "thickness", "volume",  "kernel",   "contact",
+                                        "surface", "damage",    "storage", "unstable", "compat"};
+
 // a raw critical stretch above this is warned about
 static constexpr double kLargeCriticalStretch = 0.1;
 
@@ -174,13 +179,13 @@ void PairPDBond::settings(int narg, char **arg)
   int iarg = 0;
   while (iarg < narg) {
     const std::string key = arg[iarg];
-    if (key != "model" && key != "thickness" && key != "volume" && key != "kernel" &&
-        key != "compat" && key != "contact" && key != "surface" && key != "damage" &&
-        key != "storage" && key != "unstable")
-      error->all(FLERR,
-                 "Pair style pd/bond: unknown keyword '{}', expected model, thickness, "
-                 "volume, kernel, contact, surface, damage, storage, unstable or compat",
-                 key);
+    if (std::find(std::begin(kKeywords), std::end(kKeywords), key) == std::end(kKeywords)) {
+      std::string expected;
+      const int n = (int) (sizeof(kKeywords) / sizeof(kKeywords[0]));
+      for (int k = 0; k < n; k++)
+        expected += std::string(k == 0 ? "" : (k == n - 1 ? " or " : ", ")) + kKeywords[k];
+      error->all(FLERR, "Pair style pd/bond: unknown keyword '{}', expected {}", key, expected);
+    }
     if (iarg + 2 > narg) error->all(FLERR, "Pair style pd/bond: keyword '{}' needs a value", key);
     const std::string val = arg[iarg + 1];
     if (key == "model") {
