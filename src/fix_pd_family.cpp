@@ -1052,44 +1052,78 @@ void FixPDFamily::build_families(bool from_reference)
                  prd[d], axis[d], rmax);
 
   neighbor->build_one(list);
-
-  // a rebuild takes the bond vectors at the reference positions x0, of which the nodes may
-  // have moved: the list of the current positions holds every pair within the family
-  // cutoff there if no node moved more than half the skin
-  double **x = atom->x;
-  double **x0 = atom->x0;
-  const int nall = atom->nlocal + atom->nghost;
   std::vector<double> xnow;
-  if (from_reference) {
-    forward_array(x0[0], 3);
-    xnow.assign(&x[0][0], &x[0][0] + 3 * (size_t) nall);
-    double umax = 0.0, umax_all = 0.0;
-    for (int i = 0; i < nall; i++) {
-      const double d[3] = {x[i][0] - x0[i][0], x[i][1] - x0[i][1], x[i][2] - x0[i][2]};
-      double u[3] = {d[0], d[1], d[2]};
-      PDFRAC_COMPAT::minimum_image(domain, u[0], u[1], u[2]);
-      if (i < atom->nlocal) umax = MAX(umax, sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
-      // x0 of this image (a ghost's x0 is its owner's): exactly x0 without a periodic shift
-      for (int k = 0; k < 3; k++) x[i][k] = x0[i][k] + (d[k] - u[k]);
-    }
-    MPI_Allreduce(&umax, &umax_all, 1, MPI_DOUBLE, MPI_MAX, world);
-    if (2.0 * umax_all > neighbor->skin) {
-      std::copy(xnow.begin(), xnow.end(), &x[0][0]);
-      error->all(FLERR,
-                 "Fix PD_FAMILY: the {}: the families are rebuilt at the reference positions, "
-                 "but nodes moved up to {:.6g} from them, more than half the neighbor skin "
-                 "{:.6g}; give this run a larger skin ('neighbor {:.3g} bin')",
-                 horizon_changes.empty() ? std::string("horizon changed") : horizon_changes[0],
-                 umax_all, neighbor->skin, 2.5 * umax_all);
-    }
-  }
+  if (from_reference) xnow = move_to_reference_positions();
 
   model->prepare_bonds();
   fibers = model->has_fiber_bonds();
   if (fibers) grow_arrays(atom->nmax);
+  const std::vector<double> nearest = count_partners(model);
+  store_bonds(model);
 
-  // first pass: count, to size the rows, and see each node's nearest node (both ends of each
-  // pair); second pass: store
+  // the reference configuration, for pre-cracks and contact (compat pmb: as peri/pmb, the
+  // x0 LAMMPS set at creation; a rebuild keeps it)
+  double **x = atom->x;
+  double **x0 = atom->x0;
+  if (!model->keeps_atom_x0() && !from_reference) {
+    for (int i = 0; i < atom->nlocal; i++)
+      for (int d = 0; d < 3; d++) x0[i][d] = x[i][d];
+    forward_array(x0[0], 3);
+  }
+
+  correct_grid_anisotropy(model);
+  scale_bond_stiffness(model);
+  compress_geometry();
+  compute_family_volumes();
+  if (from_reference) std::copy(xnow.begin(), xnow.end(), &x[0][0]);
+  dt_reference = 0.0;
+  version++;
+  partners_renumbered();
+  record_build_horizons(model);
+  precrack_cut = 0;
+  check_families_not_empty(model, nearest);
+  log_build(model);
+}
+
+// a rebuild takes the bond vectors at the reference positions x0, of which the nodes may
+// have moved: the list of the current positions holds every pair within the family cutoff
+// there if no node moved more than half the skin. Returns the current positions (local and
+// ghost nodes), put back after the build
+std::vector<double> FixPDFamily::move_to_reference_positions()
+{
+  double **x = atom->x;
+  double **x0 = atom->x0;
+  const int nall = atom->nlocal + atom->nghost;
+  std::vector<double> xnow;
+  forward_array(x0[0], 3);
+  xnow.assign(&x[0][0], &x[0][0] + 3 * (size_t) nall);
+  double umax = 0.0, umax_all = 0.0;
+  for (int i = 0; i < nall; i++) {
+    const double d[3] = {x[i][0] - x0[i][0], x[i][1] - x0[i][1], x[i][2] - x0[i][2]};
+    double u[3] = {d[0], d[1], d[2]};
+    PDFRAC_COMPAT::minimum_image(domain, u[0], u[1], u[2]);
+    if (i < atom->nlocal) umax = MAX(umax, sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+    // x0 of this image (a ghost's x0 is its owner's): exactly x0 without a periodic shift
+    for (int k = 0; k < 3; k++) x[i][k] = x0[i][k] + (d[k] - u[k]);
+  }
+  MPI_Allreduce(&umax, &umax_all, 1, MPI_DOUBLE, MPI_MAX, world);
+  if (2.0 * umax_all > neighbor->skin) {
+    std::copy(xnow.begin(), xnow.end(), &x[0][0]);
+    error->all(FLERR,
+               "Fix PD_FAMILY: the {}: the families are rebuilt at the reference positions, "
+               "but nodes moved up to {:.6g} from them, more than half the neighbor skin "
+               "{:.6g}; give this run a larger skin ('neighbor {:.3g} bin')",
+               horizon_changes.empty() ? std::string("horizon changed") : horizon_changes[0],
+               umax_all, neighbor->skin, 2.5 * umax_all);
+  }
+  return xnow;
+}
+
+// first pass over the candidate pairs: the row sizes (maxbond), and each node's nearest node
+// (both ends of each pair) and any two nodes at one position, checked; returns the nearest
+// distances of the local nodes
+std::vector<double> FixPDFamily::count_partners(PDBondModel *model)
+{
   const int nlocal = atom->nlocal;
   std::vector<int> count(nlocal, 0);
   std::vector<double> nearest(nlocal, DBL_MAX);
@@ -1118,7 +1152,13 @@ void FixPDFamily::build_families(bool from_reference)
   int mymax = 0;
   for (int c : count) mymax = MAX(mymax, c);
   MPI_Allreduce(&mymax, &maxbond, 1, MPI_INT, MPI_MAX, world);
+  return nearest;
+}
 
+// second pass: the rows, with each bond's partner and geometry
+void FixPDFamily::store_bonds(PDBondModel *model)
+{
+  const int nlocal = atom->nlocal;
   // each bond's geometry first as an index into the distinct values found (per bond with
   // storage bond, or once there are too many); compress_geometry() makes the table. The
   // list's partner is the image within the horizon: the rows start with local indices.
@@ -1152,27 +1192,11 @@ void FixPDFamily::build_families(bool from_reference)
   bigint mine = 0;
   for (int i = 0; i < nlocal; i++) mine += nbond[i];
   MPI_Allreduce(&mine, &nbond_total, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+}
 
-  // the reference configuration, for pre-cracks and contact (compat pmb: as peri/pmb, the
-  // x0 LAMMPS set at creation; a rebuild keeps it)
-  if (!model->keeps_atom_x0() && !from_reference) {
-    for (int i = 0; i < nlocal; i++)
-      for (int d = 0; d < 3; d++) x0[i][d] = x[i][d];
-    forward_array(x0[0], 3);
-  }
-
-  correct_grid_anisotropy(model);
-  scale_bond_stiffness(model);
-  compress_geometry();
-  compute_family_volumes();
-  if (from_reference) std::copy(xnow.begin(), xnow.end(), &x[0][0]);
-  dt_reference = 0.0;
-  version++;
-  partners_renumbered();
-  record_build_horizons(model);
-  precrack_cut = 0;
-  check_families_not_empty(model, nearest);
-
+void FixPDFamily::log_build(PDBondModel *model)
+{
+  const double rmax = model->max_bond_length();
   if (comm->me == 0) {
     utils::logmesg(lmp,
                    "PD_FAMILY: {} bonds built (each stored once), up to {} per node "

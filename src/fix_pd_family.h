@@ -226,6 +226,10 @@ class FixPDFamily : public Fix {
   int comm_width;
 
   void build_families(bool from_reference = false);
+  std::vector<double> move_to_reference_positions();
+  std::vector<double> count_partners(PDFRAC_NS::PDBondModel *model);
+  void store_bonds(PDFRAC_NS::PDBondModel *model);
+  void log_build(PDFRAC_NS::PDBondModel *model);
   // visit(i, j, r0, weight, kind) for each bond; each(i, j, r0^2) for every pair of the list
   template <class Visit, class Each>
   void scan_candidate_bonds(PDFRAC_NS::PDBondModel *model, Visit visit, Each each);

@@ -147,6 +147,100 @@ void PairPDBond::allocate()
   any_lamina = false;
 }
 
+// one keyword of pair_style pd/bond and its value(s) at arg[iarg]: the number of arguments
+// used
+int PairPDBond::parse_setting(const std::string &key, int iarg, int narg, char **arg)
+{
+  const std::string cmd = "Pair style pd/bond";
+  if (iarg + 2 > narg) error->all(FLERR, "Pair style pd/bond: keyword '{}' needs a value", key);
+  const std::string val = arg[iarg + 1];
+  if (key == "model") {
+    if (val == "plane/stress")
+      model = pdfrac::Model::PlaneStress;
+    else if (val == "plane/strain")
+      model = pdfrac::Model::PlaneStrain;
+    else if (val == "3d")
+      model = pdfrac::Model::ThreeD;
+    else
+      error->all(FLERR,
+                 "Pair style pd/bond: unknown model '{}', expected plane/stress, "
+                 "plane/strain or 3d",
+                 val);
+    model_set = true;
+  } else if (key == "thickness") {
+    thickness = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "thickness");
+    if (!(thickness > 0.0))
+      error->all(FLERR, "Pair style pd/bond: thickness must be > 0, got {}", val);
+    thickness_set = true;
+  } else if (key == "volume") {
+    if (!pdfrac::parse_volume_rule(val, volume_rule))
+      error->all(FLERR,
+                 "Pair style pd/bond: unknown volume rule '{}', expected full, hhb, paac or pmb",
+                 val);
+    volume_set = true;
+  } else if (key == "kernel") {
+    kernel = pdfrac::find_kernel(val);
+    if (!kernel) {
+      std::string names;
+      for (const auto &n : pdfrac::kernel_names()) names += (names.empty() ? "" : ", ") + n;
+      error->all(FLERR, "Pair style pd/bond: unknown kernel '{}', expected one of: {}", val, names);
+    }
+  } else if (key == "surface") {
+    if (val == "energy")
+      surface = true;
+    else if (val == "none")
+      surface = false;
+    else
+      error->all(FLERR,
+                 "Pair style pd/bond: unknown surface correction '{}', expected energy or none",
+                 val);
+  } else if (key == "storage") {
+    if (val == "auto")
+      storage = STORAGE_AUTO;
+    else if (val == "table")
+      storage = STORAGE_TABLE;
+    else if (val == "bond")
+      storage = STORAGE_BOND;
+    else
+      error->all(FLERR, "Pair style pd/bond: unknown storage '{}', expected auto, table or bond",
+                 val);
+  } else if (key == "damage") {
+    if (iarg + 3 > narg)
+      error->all(FLERR, "Pair style pd/bond: keyword 'damage' needs 2 values: beta phi_c");
+    damage_beta = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "damage beta");
+    damage_phic = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 2], lmp, cmd, "damage phi_c");
+    if (!(damage_beta >= 0.0))
+      error->all(FLERR, "Pair style pd/bond: damage beta must be >= 0, got {}", arg[iarg + 1]);
+    if (!(damage_phic >= 0.0 && damage_phic < 1.0))
+      error->all(FLERR, "Pair style pd/bond: damage phi_c must be in [0,1), got {}", arg[iarg + 2]);
+    return 3;
+  } else if (key == "unstable") {
+    if (val == "error")
+      unstable_warn = false;
+    else if (val == "warn")
+      unstable_warn = true;
+    else
+      error->all(FLERR, "Pair style pd/bond: unknown unstable action '{}', expected error or warn",
+                 val);
+  } else if (key == "contact") {
+    if (val == "pmb")
+      contact = CONTACT_PMB;
+    else if (val == "none")
+      contact = CONTACT_NONE;
+    else
+      error->all(FLERR, "Pair style pd/bond: unknown contact law '{}', expected pmb or none", val);
+    contact_set = true;
+  } else {
+    if (val == "pmb")
+      compat_pmb = true;
+    else if (val == "none")
+      compat_pmb = false;
+    else
+      error->all(FLERR, "Pair style pd/bond: unknown compat mode '{}', expected pmb or none", val);
+  }
+  return 2;
+}
+
 /* ----------------------------------------------------------------------
    pair_style pd/bond keyword value ...
 ------------------------------------------------------------------------- */
@@ -174,7 +268,6 @@ void PairPDBond::settings(int narg, char **arg)
   storage = STORAGE_AUTO;
   damage_beta = damage_phic = 0.0;
   unstable_warn = false;
-  const std::string cmd = "Pair style pd/bond";
 
   int iarg = 0;
   while (iarg < narg) {
@@ -186,97 +279,7 @@ void PairPDBond::settings(int narg, char **arg)
         expected += std::string(k == 0 ? "" : (k == n - 1 ? " or " : ", ")) + kKeywords[k];
       error->all(FLERR, "Pair style pd/bond: unknown keyword '{}', expected {}", key, expected);
     }
-    if (iarg + 2 > narg) error->all(FLERR, "Pair style pd/bond: keyword '{}' needs a value", key);
-    const std::string val = arg[iarg + 1];
-    if (key == "model") {
-      if (val == "plane/stress")
-        model = pdfrac::Model::PlaneStress;
-      else if (val == "plane/strain")
-        model = pdfrac::Model::PlaneStrain;
-      else if (val == "3d")
-        model = pdfrac::Model::ThreeD;
-      else
-        error->all(FLERR,
-                   "Pair style pd/bond: unknown model '{}', expected plane/stress, "
-                   "plane/strain or 3d",
-                   val);
-      model_set = true;
-    } else if (key == "thickness") {
-      thickness = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "thickness");
-      if (!(thickness > 0.0))
-        error->all(FLERR, "Pair style pd/bond: thickness must be > 0, got {}", val);
-      thickness_set = true;
-    } else if (key == "volume") {
-      if (!pdfrac::parse_volume_rule(val, volume_rule))
-        error->all(FLERR,
-                   "Pair style pd/bond: unknown volume rule '{}', expected full, hhb, paac or pmb",
-                   val);
-      volume_set = true;
-    } else if (key == "kernel") {
-      kernel = pdfrac::find_kernel(val);
-      if (!kernel) {
-        std::string names;
-        for (const auto &n : pdfrac::kernel_names()) names += (names.empty() ? "" : ", ") + n;
-        error->all(FLERR, "Pair style pd/bond: unknown kernel '{}', expected one of: {}", val,
-                   names);
-      }
-    } else if (key == "surface") {
-      if (val == "energy")
-        surface = true;
-      else if (val == "none")
-        surface = false;
-      else
-        error->all(FLERR,
-                   "Pair style pd/bond: unknown surface correction '{}', expected energy or none",
-                   val);
-    } else if (key == "storage") {
-      if (val == "auto")
-        storage = STORAGE_AUTO;
-      else if (val == "table")
-        storage = STORAGE_TABLE;
-      else if (val == "bond")
-        storage = STORAGE_BOND;
-      else
-        error->all(FLERR, "Pair style pd/bond: unknown storage '{}', expected auto, table or bond",
-                   val);
-    } else if (key == "damage") {
-      if (iarg + 3 > narg)
-        error->all(FLERR, "Pair style pd/bond: keyword 'damage' needs 2 values: beta phi_c");
-      damage_beta = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "damage beta");
-      damage_phic = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 2], lmp, cmd, "damage phi_c");
-      if (!(damage_beta >= 0.0))
-        error->all(FLERR, "Pair style pd/bond: damage beta must be >= 0, got {}", arg[iarg + 1]);
-      if (!(damage_phic >= 0.0 && damage_phic < 1.0))
-        error->all(FLERR, "Pair style pd/bond: damage phi_c must be in [0,1), got {}",
-                   arg[iarg + 2]);
-      iarg += 1;
-    } else if (key == "unstable") {
-      if (val == "error")
-        unstable_warn = false;
-      else if (val == "warn")
-        unstable_warn = true;
-      else
-        error->all(FLERR,
-                   "Pair style pd/bond: unknown unstable action '{}', expected error or warn", val);
-    } else if (key == "contact") {
-      if (val == "pmb")
-        contact = CONTACT_PMB;
-      else if (val == "none")
-        contact = CONTACT_NONE;
-      else
-        error->all(FLERR, "Pair style pd/bond: unknown contact law '{}', expected pmb or none",
-                   val);
-      contact_set = true;
-    } else {
-      if (val == "pmb")
-        compat_pmb = true;
-      else if (val == "none")
-        compat_pmb = false;
-      else
-        error->all(FLERR, "Pair style pd/bond: unknown compat mode '{}', expected pmb or none",
-                   val);
-    }
-    iarg += 2;
+    iarg += parse_setting(key, iarg, narg, arg);
   }
 
   check_model_fits_dimension();

@@ -19,6 +19,7 @@ PairStyle(pd/bond,PairPDBond);
 #include "pair.h"
 #include "pd_bond_model.h"
 
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -236,6 +237,7 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   void recount_node_damage();
   void finish_node_damage();
   void check_model_fits_dimension();
+  int parse_setting(const std::string &key, int iarg, int narg, char **arg);
   void check_fiber_bonds_have_a_lamina();
   void update_bond_coefficients();
 
