@@ -176,7 +176,7 @@ FixPDFamily::FixPDFamily(LAMMPS *lmp, int narg, char **arg) :
     list(nullptr), nbond_total(0), use_table(false), gindex(nullptr), r0_direct(nullptr),
     weight_direct(nullptr), nofail_direct(nullptr), build_indexed(false), build_index(nullptr),
     build_ntypes(0), precrack_cut(0), rebuild_pending(false), version(0), partner_version_(0),
-    fibers(false), log_generation(0), comm_array(nullptr), comm_width(1)
+    fibers(false), log_generation(0), comm_array(nullptr), comm_width(1), comm_reverse_min(false)
 {
   if (narg != 3) error->all(FLERR, "Illegal fix PD_FAMILY command: takes no arguments");
   // one set of families: a second fix would build and store them all again, and the pair
@@ -1071,8 +1071,11 @@ void FixPDFamily::build_families(bool from_reference)
     forward_array(x0[0], 3);
   }
 
+  find_lamina_bulk(model);
   correct_grid_anisotropy(model);
+  fit_lamina_moments(model);
   scale_bond_stiffness(model);
+  report_lamina(model);
   compress_geometry();
   compute_family_volumes();
   if (from_reference) std::copy(xnow.begin(), xnow.end(), &x[0][0]);
@@ -2034,6 +2037,15 @@ void FixPDFamily::reverse_sum_array(double *values)
   PDFRAC_COMPAT::reverse_comm(comm, this);
 }
 
+void FixPDFamily::reverse_min_array(double *values)
+{
+  comm_array = values;
+  comm_width = 1;
+  comm_reverse_min = true;
+  PDFRAC_COMPAT::reverse_comm(comm, this);
+  comm_reverse_min = false;
+}
+
 int FixPDFamily::pack_forward_comm(int n, int *list_, double *buf, int, int *)
 {
   int m = 0;
@@ -2058,5 +2070,9 @@ int FixPDFamily::pack_reverse_comm(int n, int first, double *buf)
 
 void FixPDFamily::unpack_reverse_comm(int n, int *list_, double *buf)
 {
+  if (comm_reverse_min) {
+    for (int k = 0; k < n; k++) comm_array[list_[k]] = MIN(comm_array[list_[k]], buf[k]);
+    return;
+  }
   for (int k = 0; k < n; k++) comm_array[list_[k]] += buf[k];
 }

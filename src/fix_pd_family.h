@@ -27,6 +27,8 @@ FixStyle(PD_FAMILY,FixPDFamily);
 #include <unordered_map>
 #include <vector>
 
+#include "core/lamina_fit.h"
+
 namespace PDFRAC_NS {
 class PDBondModel;
 }
@@ -178,6 +180,7 @@ class FixPDFamily : public Fix {
   // ghost communication of any per-atom array (local + ghost entries)
   void forward_array(double *values, int width);
   void reverse_sum_array(double *values);
+  void reverse_min_array(double *values);
 
  private:
   int built_flag;
@@ -224,6 +227,7 @@ class FixPDFamily : public Fix {
 
   double *comm_array;    // what forward/reverse communication moves
   int comm_width;
+  bool comm_reverse_min;    // reverse communication keeps the smaller value, not the sum
 
   void build_families(bool from_reference = false);
   std::vector<double> move_to_reference_positions();
@@ -259,6 +263,22 @@ class FixPDFamily : public Fix {
   void record_build_horizons(PDFRAC_NS::PDBondModel *model);
   bool horizons_changed(PDFRAC_NS::PDBondModel *model);
   void correct_grid_anisotropy(PDFRAC_NS::PDBondModel *model);
+  // lamina types fitted to Qbar (fix_pd_family_lamina.cpp, core/lamina_fit.h)
+  bool lamina_targets(PDFRAC_NS::PDBondModel *model, bool fitted_only,
+                      std::vector<pdfrac::LaminaTarget> &target,
+                      std::vector<char> &flag);
+  void find_lamina_bulk(PDFRAC_NS::PDBondModel *model);
+  void fit_lamina_moments(PDFRAC_NS::PDBondModel *model);
+  void report_lamina(PDFRAC_NS::PDBondModel *model);
+  struct BondEnd {
+    int node, other;    // the node the bond is seen from, and its partner
+    double dx, dy;      // from node to partner
+  };
+  template <class Visit> void for_each_bond_end(int kind_only, Visit visit);
+  void drop_build_bonds(const std::vector<std::pair<int, int>> &bonds);
+  std::vector<double> lamina_bulk;           // per node (local + ghost): 1 in a lamina's bulk
+  std::vector<double> lamina_fit_factors;    // per class: smallest and largest matrix factor
+  std::vector<double> lamina_fit_window;     // per class: widest fiber window (radians)
   void scale_bond_stiffness(PDFRAC_NS::PDBondModel *model);
   void compress_geometry();
   void set_nofail(int i, int b, bool on);

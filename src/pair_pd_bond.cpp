@@ -142,7 +142,7 @@ void PairPDBond::allocate()
   memory->create(s0fiber, n + 1, n + 1, "pair:s0fiber");
   for (int i = 0; i <= n; i++)
     for (int j = 0; j <= n; j++) cfiber[i][j] = s0fiber[i][j] = delta[i][j] = 0.0;
-  lamina.assign(n + 1, Lamina{false, 0, 0, 0, 0, 0, 0.5, nullptr, pdfrac::LaminaConstants{}});
+  lamina.assign(n + 1, Lamina{false, false, 0, 0, 0, 0, 0, 0.5, nullptr, pdfrac::LaminaConstants{}});
   pair_kernel.assign((n + 1) * (n + 1), nullptr);
   any_lamina = false;
 }
@@ -1829,7 +1829,8 @@ void PairPDBond::write_restart(FILE *fp)
     double kernel_index = 0.0;
     for (size_t k = 0; k < names.size(); k++)
       if (l.kernel && names[k] == l.kernel->name) kernel_index = (double) k;
-    const double v[8] = {l.on ? 1.0 : 0.0, l.e11, l.e22, l.gm, l.gf, l.angle, l.band, kernel_index};
+    // 1: the seed's scaling, 2: scaling moments (files before it have 1 and were built so)
+    const double v[8] = {l.on ? (l.fit_moments ? 2.0 : 1.0) : 0.0, l.e11, l.e22, l.gm, l.gf, l.angle, l.band, kernel_index};
     fwrite(v, sizeof(double), 8, fp);
   }
 }
@@ -1865,6 +1866,7 @@ void PairPDBond::read_restart(FILE *fp)
     if (v[0] == 0.0) continue;
     Lamina &l = lamina[i];
     l.on = true;
+    l.fit_moments = v[0] > 1.5;
     l.e11 = v[1];
     l.e22 = v[2];
     l.gm = v[3];

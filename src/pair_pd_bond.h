@@ -14,6 +14,7 @@ PairStyle(pd/bond,PairPDBond);
 #include "core/contact_search.h"
 #include "core/kernel.h"
 #include "core/lamina.h"
+#include "core/lamina_fit.h"
 #include "core/material.h"
 #include "core/partial_volume.h"
 #include "pair.h"
@@ -60,7 +61,12 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   int scale_class(int i) const override;
   double bond_alignment(int i, int j, int kind, const double *xi) const override;
   double family_scale(int i, int kind, double sum, double class_max) override;
-  bool corrects_grid_anisotropy(int itype) const override { return is_lamina(itype); }
+  bool corrects_grid_anisotropy(int itype) const override
+  {
+    return is_lamina(itype) && !lamina[itype].fit_moments;
+  }
+  bool lamina_target(int i, LaminaTarget &t) const override;
+  void report_lamina(int cls, const pdfrac::LaminaFitReport &r) override;
   int geometry_storage() const override { return storage; }
   bool keeps_atom_x0() const override { return compat_pmb; }
 
@@ -125,6 +131,7 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   // lamina types (Hu, Ha & Bobaru 2012; pair_coeff I I lamina ...)
   struct Lamina {
     bool on;
+    bool fit_moments;    // scaling moments (fitted to Qbar), else the seed's factors
     double e11, e22, gm, gf, angle, band;    // angle in degrees
     const pdfrac::Kernel *kernel;
     pdfrac::LaminaConstants constants;
@@ -146,6 +153,9 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   void coeff_lamina(int narg, char **arg, int ilo, int ihi, int jlo, int jhi);
   void set_lamina_constants(int itype);
   void log_lamina_scaling();
+  void log_lamina_report(int itype, double phi, const std::string &where, const Lamina &l,
+                         const pdfrac::LaminaFitReport &r);
+  std::vector<pdfrac::LaminaFitReport> lamina_reports;    // per class, from the last build
   double cut_global;     // largest family cutoff of any type pair
   double max_spacing;    // largest node spacing (from node volumes), for the cutoffs
 

@@ -30,8 +30,8 @@ constexpr double kDegree = 3.14159265358979323846 / 180.0;
 }
 
 /* ----------------------------------------------------------------------
-   pair_coeff I I lamina E11 E22 Gm Gf delta [angle phi] [band b] [kernel name]
-                         [nu12 v] [G12 g]
+   pair_coeff I I lamina E11 E22 Gm Gf delta [angle phi] [scaling moments|seed]
+                         [band b] [kernel name] [nu12 v] [G12 g]
 ------------------------------------------------------------------------- */
 
 void PairPDBond::coeff_lamina(int narg, char **arg, int ilo, int ihi, int jlo, int jhi)
@@ -48,7 +48,9 @@ void PairPDBond::coeff_lamina(int narg, char **arg, int ilo, int ihi, int jlo, i
                arg[0], arg[1]);
   // band 0.25: nearly aligned fiber bonds (0.5, the nearest node of every column, is far too
   // stiff in shear off the grid axes; identical at 0, 45 and 90 degrees)
-  Lamina l{true, 0, 0, 0, 0, 0.0, 0.25, pdfrac::find_kernel("conical"), pdfrac::LaminaConstants{}};
+  Lamina l{true, true, 0, 0, 0, 0, 0.0, 0.25, pdfrac::find_kernel("conical"),
+           pdfrac::LaminaConstants{}};
+  bool band_given = false;
   const std::string cmd = "Pair coeff pd/bond lamina";
   // moduli in pressure units, kept in energy/volume (see coeff())
   const double p_unit = force->nktv2p;
@@ -70,7 +72,19 @@ void PairPDBond::coeff_lamina(int narg, char **arg, int ilo, int ihi, int jlo, i
       error->all(FLERR, "Pair coeff pd/bond lamina: keyword '{}' needs a value", key);
     if (key == "angle")
       l.angle = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "angle");
-    else if (key == "band") {
+    else if (key == "scaling") {
+      const std::string how = arg[iarg + 1];
+      if (how == "moments")
+        l.fit_moments = true;
+      else if (how == "seed")
+        l.fit_moments = false;
+      else
+        error->all(FLERR,
+                   "Pair coeff pd/bond lamina: scaling must be 'moments' (bond weights fitted to "
+                   "the rotated Qbar) or 'seed' (the seed's fiber line and factors), got '{}'",
+                   how);
+    } else if (key == "band") {
+      band_given = true;
       l.band = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "band");
       if (!(l.band > 0.0 && l.band <= 1.0))
         error->all(FLERR, "Pair coeff pd/bond lamina: band must be in (0,1] node spacings, got {}",
@@ -90,10 +104,16 @@ void PairPDBond::coeff_lamina(int narg, char **arg, int ilo, int ihi, int jlo, i
         error->all(FLERR, "Pair coeff pd/bond lamina: G12 must be > 0, got {}", arg[iarg + 1]);
     } else
       error->all(FLERR,
-                 "Pair coeff pd/bond lamina: unknown keyword '{}', expected angle, band, kernel, "
-                 "nu12 or G12",
+                 "Pair coeff pd/bond lamina: unknown keyword '{}', expected angle, scaling, band, "
+                 "kernel, nu12 or G12",
                  key);
   }
+  if (band_given && l.fit_moments)
+    error->all(FLERR,
+               "Pair coeff pd/bond lamina: band {} applies to 'scaling seed' (the fiber bonds of "
+               "the seed are the nodes within band spacings of the fiber line); the default "
+               "'scaling moments' chooses them by angle: add 'scaling seed' or drop band",
+               l.band);
 
   for (int i = ilo; i <= ihi; i++) {
     lamina[i] = l;
@@ -202,7 +222,12 @@ bool PairPDBond::make_fiber_bond(int i, int j, const double *xi, double r0, doub
   const double horizon = delta[itype][itype];
   const double dx = 0.5 * (node_spacing(atom->vfrac[i]) + node_spacing(atom->vfrac[j]));
   if (!pdfrac::in_family(volume_rule, r0, horizon, dx)) return false;
-  if (!pdfrac::fiber_partner(xi[0], xi[1], node_cos[i], node_sin[i], dx, lamina[itype].band))
+  // scaling moments: candidates by angle, the family fix chooses each node's window
+  if (lamina[itype].fit_moments) {
+    const double d = pdfrac::fiber_deviation(xi[0], xi[1], node_cos[i], node_sin[i]);
+    if (std::fabs(d) > pdfrac::kFiberCandidateWindow) return false;
+  } else if (!pdfrac::fiber_partner(xi[0], xi[1], node_cos[i], node_sin[i], dx,
+                                    lamina[itype].band))
     return false;
   weight = pair_weight(kernel_of(itype, itype), xi, r0, horizon, dx);
   return weight > 1.0e-12;
@@ -248,8 +273,13 @@ double PairPDBond::family_scale(int i, int kind, double sum, double class_max)
     if (!surface || kind == BOND_FIBER) return 1.0;
     return sum > 0.0 ? bulk_stiffness(itype) / sum : 1.0;
   }
-  const double target = lamina_family_target(itype, kind);
   const int c = scale_class(i);
+  // scaling moments: the family fix fitted the weights already
+  if (lamina[itype].fit_moments) {
+    if (c >= 0 && c < (int) bulk_scale[kind].size()) bulk_scale[kind][c] = 1.0;
+    return 1.0;
+  }
+  const double target = lamina_family_target(itype, kind);
   if (c >= 0 && c < (int) bulk_scale[kind].size())
     bulk_scale[kind][c] = class_max > 0.0 ? target / class_max : 0.0;
   const double reference = surface ? sum : class_max;
@@ -276,28 +306,82 @@ void PairPDBond::log_lamina_scaling()
     const Lamina &l = lamina[itype];
     if (!l.on || bulk_scale[0][c] <= 0.0) continue;
     const double phi = k ? fiber_angles[k - 1] : l.angle;
-    utils::logmesg(lmp,
-                   "pd/bond: lamina type {} fiber angle {:.6g} deg{}: bulk scaling factors "
-                   "matrix {:.6f}, fiber {:.6f}\n",
-                   itype, phi, k ? fmt::format(" (fix pd/fiber #{})", k) : std::string(),
-                   bulk_scale[0][c], bulk_scale[1].empty() ? 0.0 : bulk_scale[1][c]);
-    // a square grid of integer m: what the scaled discrete bulk model gives
-    const double m = delta[itype][itype] / max_spacing;
-    if (std::fabs(m - std::round(m)) > 1.0e-6 || m < 1.5) continue;
-    const auto d = pdfrac::square_grid_moduli(*l.kernel, volume_rule, (int) std::round(m), phi,
-                                              l.band, l.constants, delta[itype][itype], thickness);
-    const double e11 = d.e11 / l.e11 - 1.0, e22 = d.e22 / l.e22 - 1.0,
-                 g12 = d.g12 / l.constants.g12 - 1.0;
-    utils::logmesg(lmp,
-                   "pd/bond:   discrete bulk moduli (square grid, m = {}): E11 {:+.2f}%, E22 "
-                   "{:+.2f}%, G12 {:+.2f}% of the model's, Q16/Q11 = {:.3g}\n",
-                   (int) std::round(m), 100.0 * e11, 100.0 * e22, 100.0 * g12, d.q16 / d.q11);
-    const double worst = std::max(std::fabs(e11), std::max(std::fabs(e22), std::fabs(g12)));
-    if (worst > 0.05)
-      error->warning(FLERR,
-                     "Pair style pd/bond: lamina type {} at fiber angle {:.6g}: the discrete "
-                     "bulk moduli deviate by up to {:.1f}% (fiber bonds off the fiber line add "
-                     "shear stiffness); a narrower band (e.g. band 0.25) or a larger m helps",
-                     itype, phi, 100.0 * worst);
+    const std::string where = fmt::format("pd/bond: lamina type {} fiber angle {:.6g} deg{}", itype,
+                                          phi, k ? fmt::format(" (fix pd/fiber #{})", k) : "");
+    if (!l.fit_moments)
+      utils::logmesg(lmp, "{}: bulk scaling factors matrix {:.6f}, fiber {:.6f}\n", where,
+                     bulk_scale[0][c], bulk_scale[1].empty() ? 0.0 : bulk_scale[1][c]);
+    if (c < (int) lamina_reports.size() && lamina_reports[c].bulk_nodes > 0.0)
+      log_lamina_report(itype, phi, where, l, lamina_reports[c]);
   }
+}
+
+/* ----------------------------------------------------------------------
+   the class's bulk nodes as built: their stiffness against Qbar, component by component,
+   and the fracture energies bond by bond
+------------------------------------------------------------------------- */
+
+void PairPDBond::log_lamina_report(int itype, double phi, const std::string &where,
+                                   const Lamina &l, const pdfrac::LaminaFitReport &r)
+{
+  static const char *names[5] = {"Qbar11", "Qbar22", "Qbar12", "Qbar16", "Qbar26"};
+  const double q11 = l.constants.q11;
+  double worst = 0.0;
+  int worst_k = 0;
+  std::string parts;
+  for (int k = 0; k < 5; k++) {
+    const double e = (r.achieved[k] - r.target[k]) / q11;
+    parts += fmt::format("{}{} {:+.3f}%", k ? ", " : "", names[k], 100.0 * e);
+    if (std::fabs(e) > std::fabs(worst)) {
+      worst = e;
+      worst_k = k;
+    }
+  }
+  const double p_unit = force->nktv2p;
+  utils::logmesg(lmp,
+                 "{}: {} ({:.0f} bulk nodes): stiffness of the bulk families - Qbar in % of "
+                 "Q11 = {:.6g}: {}\n",
+                 where, r.fitted ? "scaling moments" : "scaling seed", r.bulk_nodes, q11 * p_unit,
+                 parts);
+  if (r.fitted)
+    utils::logmesg(lmp,
+                   "pd/bond:   matrix weight factors {:.3f} to {:.3f}; fiber window up to {:.3g} "
+                   "deg, {:.3g} fiber bonds per node\n",
+                   r.matrix_factor_min, r.matrix_factor_max, r.fiber_window_max / kDegree,
+                   r.fiber_bonds_per_node);
+  utils::logmesg(lmp,
+                 "pd/bond:   fracture energy bond by bond: crack across the fibers {:.4g} Gm + "
+                 "{:.4g} (Gf - Gm); crack along the fibers {:.4g} Gm (matrix) + {:.4g} Gm (fiber "
+                 "bonds)\n",
+                 r.matrix_energy_across, r.fiber_energy_across, r.matrix_energy_along,
+                 r.fiber_energy_along);
+  if (std::fabs(worst) > 0.02)
+    error->warning(FLERR,
+                   "Pair style pd/bond: lamina type {} at fiber angle {:.6g}: the bulk families' "
+                   "stiffness deviates from Qbar by up to {:+.1f}% of Q11 ({}){}",
+                   itype, phi, 100.0 * worst, names[worst_k],
+                   r.fitted ? "" : "; the default 'scaling moments' fits it");
+}
+
+bool PairPDBond::lamina_target(int i, LaminaTarget &t) const
+{
+  const int itype = atom->type[i];
+  if (!any_lamina || !lamina[itype].on || node_cos.empty()) return false;
+  const Lamina &l = lamina[itype];
+  t.fit_moments = l.fit_moments;
+  t.cos_phi = node_cos[i];
+  t.sin_phi = node_sin[i];
+  pdfrac::rotated_lamina_moments(l.constants, t.cos_phi, t.sin_phi, t.qbar);
+  t.q_fiber = l.constants.q_fiber;
+  t.s0_matrix = l.constants.s0_matrix;
+  t.s0_fiber = l.constants.s0_fiber;
+  t.g_matrix = l.gm;
+  t.g_fiber_bonds = l.constants.g_fiber_bonds;
+  return true;
+}
+
+void PairPDBond::report_lamina(int cls, const pdfrac::LaminaFitReport &r)
+{
+  if ((int) lamina_reports.size() < scale_classes()) lamina_reports.resize(scale_classes());
+  if (cls >= 0 && cls < (int) lamina_reports.size()) lamina_reports[cls] = r;
 }

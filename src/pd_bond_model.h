@@ -3,6 +3,11 @@
 #ifndef PDFRAC_PD_BOND_MODEL_H
 #define PDFRAC_PD_BOND_MODEL_H
 
+namespace pdfrac {
+struct LaminaFitReport;
+struct LaminaTarget;
+}
+
 namespace PDFRAC_NS {
 
 class PDBondModel {
@@ -58,6 +63,11 @@ class PDBondModel {
   // weight the matrix bonds of the node's type by 1 + beta cos 4 theta so that its bulk
   // family is isotropic on a grid (see core/lamina.h, cubic_moment)
   virtual bool corrects_grid_anisotropy(int /*itype*/) const { return false; }
+  // lamina nodes (local or ghost): what the node's class must be (core/lamina_fit.h)
+  using LaminaTarget = pdfrac::LaminaTarget;
+  virtual bool lamina_target(int /*i*/, LaminaTarget &) const { return false; }
+  // what the scaled bulk families of a class have, once after each build
+  virtual void report_lamina(int /*cls*/, const pdfrac::LaminaFitReport &) {}
   // is the type a lamina (fix pd/fiber's angle acts on its nodes)
   virtual bool is_lamina(int /*itype*/) const { return false; }
 

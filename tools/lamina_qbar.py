@@ -62,9 +62,12 @@ COMPONENTS = ["Q11", "Q22", "Q12", "Q66", "Q16", "Q26"]
 
 
 # ---------------------------------------------------------------- node sets
+PERTURB = 0.2        # the perturbed node set: each node moved by up to this many spacings
+
+
 def parse_grid(name):
-    """'aligned' -> (0, 1); 'a-b' -> (a, b): the grid rotated by atan(a/b)"""
-    if name == "aligned":
+    """'aligned' or 'perturbed' -> (0, 1); 'a-b' -> (a, b): the grid rotated by atan(a/b)"""
+    if name in ("aligned", "perturbed"):
         return 0, 1
     m = re.fullmatch(r"(\d+)-(\d+)", name)
     if not m or int(m.group(2)) == 0:
@@ -73,6 +76,8 @@ def parse_grid(name):
 
 
 def grid_label(name):
+    if name == "perturbed":
+        return "perturbed"
     a, b = parse_grid(name)
     return "aligned" if a == 0 else f"atan({a}/{b})"
 
@@ -97,7 +102,8 @@ def node_set(name, min_edge):
     if len(pts) != expect * k * k:
         sys.exit(f"ERROR: grid {name}: {len(pts)} nodes in the {edge:g} box, expected "
                  f"{expect * k * k}")
-    # nearest neighbour of every node over the periodic images
+    # nearest neighbour of every node over the periodic images (of the grid, before a
+    # perturbation)
     d = pts[:, None, :] - pts[None, :, :]
     d -= edge * np.round(d / edge)
     r = np.hypot(d[..., 0], d[..., 1])
@@ -109,6 +115,14 @@ def node_set(name, min_edge):
     # 4 neighbours at distance 1 for each node (a square lattice, seams included)
     if not np.all(np.sum(np.abs(r - 1.0) < 1e-9, axis=1) == 4):
         sys.exit(f"ERROR: grid {name}: not every node has 4 nearest neighbours")
+    if name == "perturbed":
+        # every node moved by a random vector of length up to PERTURB (uniform in the disc),
+        # the same set on every run
+        rng = np.random.default_rng(20121)
+        rad = PERTURB * np.sqrt(rng.uniform(0.0, 1.0, len(pts)))
+        ang = rng.uniform(0.0, 2.0 * math.pi, len(pts))
+        pts = pts + np.column_stack([rad * np.cos(ang), rad * np.sin(ang)])
+        pts = np.mod(pts, edge)
     return pts, edge
 
 
@@ -124,13 +138,14 @@ def write_data(path, pts, edge):
 
 
 # ---------------------------------------------------------------- LAMMPS
-def lammps_input(data, edge, m, phi, band, kernel, volume):
+def lammps_input(data, edge, m, phi, band, kernel, volume, scaling):
     L = edge * DX
     lines = ["units si", "dimension 2", "boundary p p p", "atom_style peri",
              "atom_modify map array", f"read_data {data}",
              f"pair_style pd/bond model plane/stress volume {volume}",
              f"pair_coeff 1 1 lamina {E11!r} {E22!r} {GM!r} {GF!r} {m * DX!r} angle {phi!r} "
-             f"band {band!r} kernel {kernel}",
+             f"scaling {scaling} " + (f"band {band!r} " if scaling == "seed" else "")
+             + f"kernel {kernel}",
              "compute W all pd/energy/atom",
              "compute Wsum all reduce sum c_W",
              "compute Wmin all reduce min c_W",
@@ -189,14 +204,14 @@ def energy(q, e):
     return 0.5 * e @ to_matrix(q) @ e
 
 
-def run_case(lmp, grid, m, phi, band, kernel, volume, size):
+def run_case(lmp, grid, m, phi, band, kernel, volume, size, scaling):
     min_edge = size if size else 2 * m + 5
     pts, edge = node_set(grid, min_edge)
     with tempfile.TemporaryDirectory() as tmp:
         data = os.path.join(tmp, "nodes.data")
         write_data(data, pts, edge)
         p = subprocess.run([lmp, "-nocite", "-log", "none", "-echo", "none"], cwd=tmp,
-                           input=lammps_input(data, edge, m, phi, band, kernel, volume),
+                           input=lammps_input(data, edge, m, phi, band, kernel, volume, scaling),
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     out = p.stdout
     states = [ln.split()[1:] for ln in out.splitlines() if ln.startswith("STATE ")]
@@ -264,11 +279,12 @@ def line(r):
 
 def write_rst(path, results, args):
     cmd = ("/usr/bin/python3 tools/lamina_qbar.py --angles " + args.angles + " --grids "
-           + args.grids + " --m " + args.m + f" --band {args.band} --kernel {args.kernel}"
+           + args.grids + " --m " + args.m + f" --scaling {args.scaling}"
+           + (f" --band {args.band}" if args.scaling == "seed" else "") + f" --kernel {args.kernel}"
            + (f" --size {args.size}" if args.size else "") + f" --rst {args.rst}")
     with open(path, "w") as f:
         f.write(".. Measured effective stiffness Qbar of the pd/bond lamina (glass/epoxy, "
-                f"{args.kernel} kernel, {args.volume} volumes, band {args.band}, periodic "
+                f"{args.kernel} kernel, {args.volume} volumes, scaling {args.scaling}, periodic "
                 "node sets, strain 1e-5) against the rotated classical Qbar of the model's "
                 "forced constants; errors in % of Q11, W_xx, W_yy, W_xy = W_PD/W_CLT - 1 in %.\n")
         f.write(f".. Made by: {cmd}  (on {platform.node()}, {platform.machine()})\n\n")
@@ -305,6 +321,7 @@ def main():
     ap.add_argument("--grids", default="aligned,3-4,1-2")
     ap.add_argument("--m", default="4,6,8")
     ap.add_argument("--band", type=float, default=0.25)
+    ap.add_argument("--scaling", default="moments", choices=["moments", "seed"])
     ap.add_argument("--kernel", default="conical")
     ap.add_argument("--volume", default="hhb")
     ap.add_argument("--size", type=float, default=0.0)
@@ -319,14 +336,15 @@ def main():
     phis = parse_angles(args.angles)
     cases = [(g, m, phi) for g in grids for m in ms for phi in phis]
     print(f"lamina Qbar: E11 {E11:g}, E22 {E22:g}, Gm {GM:g}, Gf {GF:g}, dx {DX:g}, kernel "
-          f"{args.kernel}, volume {args.volume}, band {args.band}, strain {EPS:g}")
+          f"{args.kernel}, volume {args.volume}, scaling {args.scaling}"
+          + (f", band {args.band}" if args.scaling == "seed" else "") + f", strain {EPS:g}")
     print("errors dQij = (Qbar_PD - Qbar_CLT) / Q11 in %; W_xx, W_yy, W_xy = W_PD/W_CLT - 1 "
           "in %")
     print(HEAD, flush=True)
     results = {}
     with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as ex:
         futs = {ex.submit(run_case, lmp, g, m, phi, args.band, args.kernel, args.volume,
-                          args.size): (g, m, phi) for g, m, phi in cases}
+                          args.size, args.scaling): (g, m, phi) for g, m, phi in cases}
         order = iter(cases)
         pending = next(order, None)
         for fut in concurrent.futures.as_completed(futs):

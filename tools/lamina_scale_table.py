@@ -46,7 +46,7 @@ create_atoms 1 box
 set group all volume 1.0
 set group all density 1800
 pair_style pd/bond volume {volume}
-pair_coeff 1 1 lamina 38.6e9 8.27e9 300 40e3 {m} angle {phi} band {band} kernel {kernel}
+pair_coeff 1 1 lamina 38.6e9 8.27e9 300 40e3 {m} angle {phi} scaling seed band {band} kernel {kernel}
 run 0
 """
     with tempfile.TemporaryDirectory() as tmp:

@@ -67,7 +67,12 @@ std::string lamina_grid(const Grid &g)
   c += "pair_style pd/bond " + g.extra_style + "\n";
   c += format("pair_coeff 1 1 lamina %.17g %.17g %.17g %.17g %.17g", kE11, kE22, kGm, kGf,
               g.m * kDx);
-  c += format(" angle %.17g band %.17g\n", g.phi, g.band);
+  // a band: the seed's fiber line and scaling factors (the lattice sums below); none: the
+  // default scaling moments
+  if (g.band > 0.0)
+    c += format(" angle %.17g scaling seed band %.17g\n", g.phi, g.band);
+  else
+    c += format(" angle %.17g\n", g.phi);
   c += "thermo_style custom step pe\nrun 0\n";
   return c;
 }
@@ -534,11 +539,13 @@ TEST(LaminaStorage, PerBondStorageGivesTheTableEnergies)
 
 TEST(LaminaRestart, RoundTripKeepsFiberBondsAndTheirBreaking)
 {
+  // the seed's scaling along the grid, and scaling moments (the default) off it
+  for (const Grid &g : {Grid{3, 0.0, 0.5}, Grid{4, 25.0, 0.0}}) {
   const std::string file = "test_lamina.restart";
-  const int m = 3;
+  const int m = g.m;
   const auto lc = constants(m * kDx);
   LAMMPS *lmp = pdtest::open_lammps();
-  run(lmp, lamina_grid({m, 0.0, 0.5}) +
+  run(lmp, lamina_grid(g) +
                "compute df all pd/damage/atom bonds fiber\n"
                "compute dfmax all reduce max c_df\n"
                "thermo_style custom step pe f_PD_FAMILY[2] c_dfmax\n"
@@ -556,11 +563,13 @@ TEST(LaminaRestart, RoundTripKeepsFiberBondsAndTheirBreaking)
                "\ncompute df all pd/damage/atom bonds fiber\ncompute dfmax all reduce max c_df\n"
                "run 0\nthermo_style custom step pe f_PD_FAMILY[2] c_dfmax\nrun 0");
   run(lmp, stretch);
-  EXPECT_NEAR(evaluate(lmp, "pe"), pe, 1e-12 * pe);
-  EXPECT_EQ(evaluate(lmp, "f_PD_FAMILY[2]"), broken);
+  EXPECT_NEAR(evaluate(lmp, "pe"), pe, 1e-12 * pe) << g.phi;
+  EXPECT_EQ(evaluate(lmp, "f_PD_FAMILY[2]"), broken) << g.phi;
+  EXPECT_GT(broken, 0.0) << g.phi;
   EXPECT_EQ(evaluate(lmp, "c_dfmax"), 0.0);
   pdtest::close_lammps(lmp);
   std::remove(file.c_str());
+  }
 }
 
 /* ---------------------------------------------------------------------- */

@@ -33,7 +33,7 @@ region ply block 40 INF INF INF INF INF
 group ply region ply
 fix f60 ply pd/fiber angle 60
 pair_style pd/bond surface energy
-pair_coeff 1 1 lamina 38.6e9 8.27e9 200 4.0e4 0.0015 angle 25 band 0.25
+pair_coeff 1 1 lamina 38.6e9 8.27e9 200 4.0e4 0.0015 angle 25
 fix notch all pd/precrack segment 0.015 0.0045 0.015 0.0105
 region left block INF 1 INF INF INF INF
 region right block 59 INF INF INF INF INF
