@@ -29,7 +29,7 @@ namespace {
 // one side); perturbed node sets spread the sums by a few percent
 constexpr double kBulkSumShare = 0.85;
 constexpr double kBulkDipole = 0.06;
-constexpr double kNoDeviation = 10.0;    // radians: no candidate on that side
+constexpr double kNoOffset = 1.0e300;    // no candidate on that side
 constexpr int kMaxNewtonSteps = 60;
 constexpr double kFitTolerance = 1.0e-12;
 
@@ -161,22 +161,27 @@ void FixPDFamily::fit_lamina_moments(PDBondModel *model)
   const std::vector<double> &bulk = lamina_bulk;
   if ((int) bulk.size() < nall) error->all(FLERR, "Fix PD_FAMILY: lamina bulk nodes not found before the fit");
 
-  // fiber windows: the smallest deviation on each side of the fiber line, or one on it
-  std::vector<double> above(nall, kNoDeviation), below(nall, kNoDeviation), off(nall, 1.0);
+  // fiber bands: the smallest distance from the fiber line on each side, or one on it
+  std::vector<double> above(nall, kNoOffset), below(nall, kNoOffset), off(nall, 1.0);
   auto deviation = [&](const BondEnd &e) -> double {
     const auto &t = target[e.node];
     return pdfrac::fiber_deviation(e.dx, e.dy, t.cos_phi, t.sin_phi);
   };
+  // the partner's distance from the fiber line through the node
+  auto offset = [&](const BondEnd &e) -> double {
+    const auto &t = target[e.node];
+    return std::fabs(-e.dx * t.sin_phi + e.dy * t.cos_phi);
+  };
   if (fibers)
     for_each_bond_end(PDBondModel::BOND_FIBER, [&](const BondEnd &e, int, int) {
       if (!fitted[e.node]) return;
-      const double d = deviation(e);
-      if (std::fabs(d) <= pdfrac::kOnFiberLine)
+      const double d = deviation(e), p = offset(e);
+      if (pdfrac::on_fiber_line(d))
         off[e.node] = 0.0;
       else if (d > 0.0)
-        above[e.node] = MIN(above[e.node], d);
+        above[e.node] = MIN(above[e.node], p);
       else
-        below[e.node] = MIN(below[e.node], -d);
+        below[e.node] = MIN(below[e.node], p);
     });
   reverse_min_array(above.data());
   reverse_min_array(below.data());
@@ -184,8 +189,8 @@ void FixPDFamily::fit_lamina_moments(PDBondModel *model)
   std::vector<double> window(nall, -1.0);
   for (int i = 0; i < nlocal; i++)
     if (fitted[i])
-      window[i] = pdfrac::fiber_window(above[i] < kNoDeviation ? above[i] : -1.0,
-                                       below[i] < kNoDeviation ? below[i] : -1.0, off[i] == 0.0);
+      window[i] = pdfrac::fiber_window(above[i] < kNoOffset ? above[i] : -1.0,
+                                       below[i] < kNoOffset ? below[i] : -1.0, off[i] == 0.0);
   forward_array(window.data(), 1);
 
   // the tilt of each node's window weights that cancels its odd moment n1^3 n2
@@ -194,7 +199,7 @@ void FixPDFamily::fit_lamina_moments(PDBondModel *model)
     for_each_bond_end(PDBondModel::BOND_FIBER, [&](const BondEnd &e, int i, int b) {
       if (!fitted[e.node]) return;
       const double d = deviation(e);
-      if (std::fabs(d) > window[e.node]) return;
+      if (pdfrac::fiber_end_factor(d, offset(e), window[e.node], 0.0) == 0.0) return;
       const double odd = std::pow(std::cos(d), 3) * std::sin(d);
       const double k = stiffness(e, i, b, PDBondModel::BOND_FIBER) * vfrac[e.other];
       s0[e.node] += k * odd;
@@ -214,7 +219,8 @@ void FixPDFamily::fit_lamina_moments(PDBondModel *model)
     if (bulk[i] > 0.0) bulk_volume[cls(i)] += vfrac[i];
   MPI_Allreduce(bulk_volume.data(), bulk_volume_all.data(), nclass, MPI_DOUBLE, MPI_SUM, world);
   auto end_factor = [&](const BondEnd &e) {
-    return fitted[e.node] ? pdfrac::fiber_end_factor(deviation(e), window[e.node], mu[e.node])
+    return fitted[e.node] ? pdfrac::fiber_end_factor(deviation(e), offset(e), window[e.node],
+                                                      mu[e.node])
                           : 1.0;
   };
   if (fibers) {
@@ -428,7 +434,8 @@ void FixPDFamily::fit_lamina_moments(PDBondModel *model)
   lamina_fit_window.assign(nclass, 0.0);
   std::vector<double> fmin(nclass, 1.0e300), fmax(nclass, -1.0e300), wmax(nclass, 0.0);
   for (int i = 0; i < nlocal; i++)
-    if (bulk[i] > 0.0) wmax[cls(i)] = MAX(wmax[cls(i)], window[i]);
+    if (bulk[i] > 0.0)
+      wmax[cls(i)] = MAX(wmax[cls(i)], window[i] / model->node_spacing(vfrac[i]));
   for_each_bond_end(PDBondModel::BOND_MATRIX, [&](const BondEnd &e, int i, int b) {
     if (bulk[e.node] <= 0.0) return;
     const double r = r0(i, b);

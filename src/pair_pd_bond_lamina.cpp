@@ -222,7 +222,7 @@ bool PairPDBond::make_fiber_bond(int i, int j, const double *xi, double r0, doub
   const double horizon = delta[itype][itype];
   const double dx = 0.5 * (node_spacing(atom->vfrac[i]) + node_spacing(atom->vfrac[j]));
   if (!pdfrac::in_family(volume_rule, r0, horizon, dx)) return false;
-  // scaling moments: candidates by angle, the family fix chooses each node's window
+  // scaling moments: candidates within 30 degrees, the family fix chooses each node's band
   if (lamina[itype].fit_moments) {
     const double d = pdfrac::fiber_deviation(xi[0], xi[1], node_cos[i], node_sin[i]);
     if (std::fabs(d) > pdfrac::kFiberCandidateWindow) return false;
@@ -345,9 +345,9 @@ void PairPDBond::log_lamina_report(int itype, double phi, const std::string &whe
                  parts);
   if (r.fitted)
     utils::logmesg(lmp,
-                   "pd/bond:   matrix weight factors {:.3f} to {:.3f}; fiber window up to {:.3g} "
-                   "deg, {:.3g} fiber bonds per node\n",
-                   r.matrix_factor_min, r.matrix_factor_max, r.fiber_window_max / kDegree,
+                   "pd/bond:   matrix weight factors {:.3f} to {:.3f}; fiber band up to {:.3g} "
+                   "node spacings, {:.3g} fiber bonds per node\n",
+                   r.matrix_factor_min, r.matrix_factor_max, r.fiber_window_max,
                    r.fiber_bonds_per_node);
   utils::logmesg(lmp,
                  "pd/bond:   fracture energy bond by bond: crack across the fibers {:.4g} Gm + "

@@ -46,7 +46,7 @@ double fiber_deviation(double dx, double dy, double c, double s)
 
 double fiber_window(double above, double below, bool on_line)
 {
-  if (on_line) return kOnFiberLine;
+  if (on_line) return 0.0;
   const bool has_above = above > 0.0, has_below = below > 0.0;
   if (has_above && has_below) return (above > below ? above : below) * (1.0 + 1.0e-9);
   if (has_above) return above * (1.0 + 1.0e-9);

@@ -9,10 +9,13 @@
    the lattice lines those bonds are a few degrees off the fibers, which adds Qbar16 and
    shear stiffness that no scaling factor removes. Here:
 
-   - fiber bonds: of each node, the bonds in the narrowest angular window around the fiber
-     direction that has bonds on both sides of it (or on it), weighted w_j (1 + mu tan d_j),
-     d_j the bond's angle to the fibers and mu such that the odd moment n1^3 n2 (fiber axes)
-     vanishes: the fiber stiffness points along the fibers on average;
+   - fiber bonds: of each node's neighbours within 30 degrees of the fiber direction, those
+     in the narrowest band around the fiber line through the node that has neighbours on both
+     sides of it (or one on it), weighted w_j (1 + mu tan d_j), d_j the bond's angle to the
+     fibers and mu such that the odd moment n1^3 n2 (fiber axes) vanishes: the fiber
+     stiffness points along the fibers on average. The band is a distance from the line (the
+     seed's criterion, Hu 2012 section 4.4.3, made two-sided per node): a fiber bond's share
+     of a splitting crack's work grows with that distance;
    - matrix bonds: weighted f(n_j) = max(f_min, 1 + sum_k a_k M_k(n_j)), the least-squares
      change of the weights (min sum k r V (f - 1)^2) under which the class's matrix plus fiber
      moments equal Qbar exactly; a_k by Newton's method on the five moment equations.
@@ -51,14 +54,16 @@ void rotated_lamina_moments(const LaminaConstants &lc, double cos_phi, double si
 // from both ends of the bond
 double fiber_deviation(double dx, double dy, double cos_phi, double sin_phi);
 
-// a node's fiber window from the smallest deviations of its candidate bonds on each side
-// (below: none on that side) and whether one lies on the fiber line: the window is the
-// narrower side's bound widened to the wider one, so that both sides are in it
-constexpr double kOnFiberLine = 1.0e-9;    // radians: a bond this close counts as on the line
+// a node's fiber band (a distance from the fiber line) from the smallest distances of its
+// candidates on each side (negative: none on that side) and whether one lies on the line:
+// the wider side's bound, so that both sides are in it; 0: the line only; < 0: no bond
+constexpr double kOnFiberLine = 1.0e-9;    // |sin d| of a bond that counts as on the line
 double fiber_window(double smallest_above, double smallest_below, bool on_line);
+inline bool on_fiber_line(double deviation) { return std::fabs(std::sin(deviation)) <= kOnFiberLine; }
 
-// a bond end's fiber factor: 0 outside the window, else max(0, 1 + mu tan(deviation))
-inline double fiber_end_factor(double deviation, double window, double mu);
+// a bond end's fiber factor: 0 outside the band (offset: the partner's distance from the
+// line), else max(0, 1 + mu tan(deviation))
+inline double fiber_end_factor(double deviation, double offset, double window, double mu);
 
 // candidate fiber bonds at the build: the windows are chosen among them
 constexpr double kFiberCandidateWindow = 0.5235987755982988;    // 30 degrees
@@ -121,7 +126,7 @@ struct LaminaFitReport {
   double bulk_nodes;    // nodes with a full family (the fit's and the report's)
   double target[kMoments], achieved[kMoments];
   double matrix_factor_min, matrix_factor_max;    // of the fitted matrix weights
-  double fiber_window_max;                        // radians
+  double fiber_window_max;                        // widest fiber band, in node spacings
   double fiber_bonds_per_node;
   double fiber_energy_across;    // crack across the fibers, fiber bonds: / (Gf - Gm)
   double fiber_energy_along;     // crack along the fibers, fiber bonds: / Gm
@@ -129,9 +134,10 @@ struct LaminaFitReport {
 };
 
 // ---- inline definitions
-inline double fiber_end_factor(double deviation, double window, double mu)
+inline double fiber_end_factor(double deviation, double offset, double window, double mu)
 {
-  if (!(deviation <= window && deviation >= -window)) return 0.0;
+  const bool in = window > 0.0 ? offset <= window : window == 0.0 && on_fiber_line(deviation);
+  if (!in) return 0.0;
   const double f = 1.0 + mu * std::tan(deviation);
   return f > 0.0 ? f : 0.0;
 }

@@ -64,15 +64,18 @@ TEST(FiberDeviation, SameFromBothEndsAndSignedAcrossTheLine)
   }
 }
 
-TEST(FiberWindow, NarrowestWindowWithBothSides)
+TEST(FiberWindow, NarrowestBandWithBothSides)
 {
   EXPECT_NEAR(pdfrac::fiber_window(0.1, 0.3, false), 0.3, 1e-8);
   EXPECT_NEAR(pdfrac::fiber_window(0.3, 0.1, false), 0.3, 1e-8);
-  EXPECT_EQ(pdfrac::fiber_window(0.3, 0.1, true), pdfrac::kOnFiberLine);
+  EXPECT_EQ(pdfrac::fiber_window(0.3, 0.1, true), 0.0);               // the line only
   EXPECT_NEAR(pdfrac::fiber_window(-1.0, 0.2, false), 0.2, 1e-8);    // one side only
   EXPECT_LT(pdfrac::fiber_window(-1.0, -1.0, false), 0.0);            // no candidate
-  EXPECT_EQ(pdfrac::fiber_end_factor(0.31, 0.3, 0.0), 0.0);
-  EXPECT_EQ(pdfrac::fiber_end_factor(0.2, 0.3, -100.0), 0.0);    // never negative
+  EXPECT_EQ(pdfrac::fiber_end_factor(0.1, 0.31, 0.3, 0.0), 0.0);       // outside the band
+  EXPECT_EQ(pdfrac::fiber_end_factor(0.1, 0.2, 0.3, 0.0), 1.0);
+  EXPECT_EQ(pdfrac::fiber_end_factor(0.2, 0.1, 0.3, -100.0), 0.0);    // never negative
+  EXPECT_EQ(pdfrac::fiber_end_factor(1e-12, 1e-15, 0.0, 0.0), 1.0);    // on the line
+  EXPECT_EQ(pdfrac::fiber_end_factor(1e-3, 1e-6, 0.0, 0.0), 0.0);
 }
 
 // the bulk family of a square grid rotated by atan(3/4), m = 4, HHB volumes, conical kernel
@@ -104,22 +107,25 @@ TEST(MomentFit, FiberTiltCancelsTheOddMomentAndNewtonReachesQbar)
     // window and tilt of the node (its family is symmetric: both ends alike)
     double above = -1.0, below = -1.0;
     bool on = false;
+    auto offset = [&](const Bond &b) { return std::fabs(-b.x * s + b.y * c); };
     for (const auto &b : family) {
-      const double d = pdfrac::fiber_deviation(b.x, b.y, c, s);
+      const double d = pdfrac::fiber_deviation(b.x, b.y, c, s), p = offset(b);
       if (std::fabs(d) > pdfrac::kFiberCandidateWindow) continue;
-      if (std::fabs(d) <= pdfrac::kOnFiberLine)
+      if (pdfrac::on_fiber_line(d))
         on = true;
       else if (d > 0)
-        above = above < 0 ? d : std::fmin(above, d);
+        above = above < 0 ? p : std::fmin(above, p);
       else
-        below = below < 0 ? -d : std::fmin(below, -d);
+        below = below < 0 ? p : std::fmin(below, p);
     }
     const double window = pdfrac::fiber_window(above, below, on);
-    ASSERT_GT(window, 0.0) << deg;
+    ASSERT_GE(window, 0.0) << deg;
     double s0 = 0.0, s1 = 0.0;
     for (const auto &b : family) {
       const double d = pdfrac::fiber_deviation(b.x, b.y, c, s);
-      if (std::fabs(d) > window) continue;
+      if (std::fabs(d) > pdfrac::kFiberCandidateWindow ||
+          pdfrac::fiber_end_factor(d, offset(b), window, 0.0) == 0.0)
+        continue;
       const double odd = std::pow(std::cos(d), 3) * std::sin(d);
       s0 += b.w * b.r * odd;
       s1 += b.w * b.r * odd * std::tan(d);
@@ -128,7 +134,9 @@ TEST(MomentFit, FiberTiltCancelsTheOddMomentAndNewtonReachesQbar)
     double odd = 0.0, along = 0.0, fiber[5] = {0, 0, 0, 0, 0}, m[5];
     for (const auto &b : family) {
       const double d = pdfrac::fiber_deviation(b.x, b.y, c, s);
-      const double f = pdfrac::fiber_end_factor(d, window, mu);
+      const double f = std::fabs(d) > pdfrac::kFiberCandidateWindow
+                           ? 0.0
+                           : pdfrac::fiber_end_factor(d, offset(b), window, mu);
       odd += f * b.w * b.r * std::pow(std::cos(d), 3) * std::sin(d);
       along += f * b.w * b.r * std::pow(std::cos(d), 4);
     }
@@ -136,7 +144,10 @@ TEST(MomentFit, FiberTiltCancelsTheOddMomentAndNewtonReachesQbar)
     // fiber share: 1/2 sum k r n1^4 = Q11 - Q22 along the fibers
     const double alpha = 2.0 * lc.q_fiber / along;
     for (const auto &b : family) {
-      const double f = pdfrac::fiber_end_factor(pdfrac::fiber_deviation(b.x, b.y, c, s), window, mu);
+      const double d = pdfrac::fiber_deviation(b.x, b.y, c, s);
+      const double f = std::fabs(d) > pdfrac::kFiberCandidateWindow
+                           ? 0.0
+                           : pdfrac::fiber_end_factor(d, offset(b), window, mu);
       pdfrac::direction_moments(b.x / b.r, b.y / b.r, m);
       for (int q = 0; q < 5; q++) fiber[q] += 0.5 * alpha * f * b.w * b.r * m[q];
     }
