@@ -32,23 +32,42 @@ bool project_onto_sphere(const double c[3], double R, const double fallback[3], 
   return true;
 }
 
-double shell_penalty_force(double d, double R, double h, double K)
+namespace {
+  ContactBodies shell_bodies(double R, double h)
+  {
+    return ContactBodies{1.0, 1.0, 0.0, 0.0, R + h};
+  }
+  ContactChoice quadratic(double K)
+  {
+    return ContactChoice{find_contact_law(QuadraticContact::name()), {K, 0.0}};
+  }
+}    // namespace
+
+double shell_penalty_force(const ContactChoice &law, double d, double R, double h)
 {
   if (d >= R + h) return 0.0;
   // capped at the surface: a node just put on the sphere must not lose its force when
   // round-off places it a hair inside (that would make the law depend on the rank count)
   const double gap = d > R ? R + h - d : h;
-  return K * gap * gap;
+  return law.law->force(law.coeff, shell_bodies(R, h), gap);
+}
+
+double shell_penalty_energy(const ContactChoice &law, double d, double R, double h)
+{
+  if (d >= R + h) return 0.0;
+  const ContactBodies b = shell_bodies(R, h);
+  if (d > R) return law.law->energy(law.coeff, b, R + h - d);
+  return law.law->energy_continued(law.coeff, b, h, R - d);
+}
+
+double shell_penalty_force(double d, double R, double h, double K)
+{
+  return shell_penalty_force(quadratic(K), d, R, h);
 }
 
 double shell_penalty_energy(double d, double R, double h, double K)
 {
-  if (d >= R + h) return 0.0;
-  if (d > R) {
-    const double gap = R + h - d;
-    return K * gap * gap * gap / 3.0;
-  }
-  return K * h * h * (h / 3.0 + (R - d));
+  return shell_penalty_energy(quadratic(K), d, R, h);
 }
 
 }    // namespace pdfrac

@@ -4,6 +4,8 @@
 #ifndef PDFRAC_CORE_RIGID_SPHERE_H
 #define PDFRAC_CORE_RIGID_SPHERE_H
 
+#include "core/contact_law.h"
+
 namespace pdfrac {
 
 // Move x onto the surface of the sphere (centre c, radius R) if it lies strictly inside.
@@ -13,13 +15,20 @@ namespace pdfrac {
 bool project_onto_sphere(const double c[3], double R, const double fallback[3], double x[3],
                          double dx[3]);
 
-// Penalty contact in a shell of thickness h outside the sphere: a node at distance d from
-// the centre, d < R + h, is pushed outward with the force magnitude K (R + h - min(d, R))^2,
-// continuous at the surface (K h^2 there and inside); zero beyond the shell.
-double shell_penalty_force(double d, double R, double h, double K);
+// Penalty contact in a shell of thickness h outside the sphere, with a contact law
+// (core/contact_law.h): a node at distance d from the centre, d < R + h, is pushed outward
+// with the force F(R + h - max(d, R)) of the law, continuous at the surface (F(h) there and
+// inside); zero beyond the shell. The law sees the radius R + h of the shell's outer surface
+// against a flat node (ContactBodies::r_eff) and unit volumes.
+double shell_penalty_force(const ContactChoice &law, double d, double R, double h);
 
-// the potential of that force, zero beyond the shell: K (R + h - d)^3 / 3 in it, continued
-// linearly (slope K h^2) inside the sphere, so that force = -dU/dd everywhere
+// the potential of that force, zero beyond the shell: U(R + h - d) in it, continued linearly
+// (slope F(h)) inside the sphere, so that force = -dU/dd everywhere
+double shell_penalty_energy(const ContactChoice &law, double d, double R, double h);
+
+// the shell's law as it always was, F = K (R + h - max(d, R))^2 (the quadratic law), and its
+// potential K (R + h - d)^3 / 3, continued linearly (slope K h^2) inside the sphere
+double shell_penalty_force(double d, double R, double h, double K);
 double shell_penalty_energy(double d, double R, double h, double K);
 
 // trailing point of the sphere has passed the plane n.x = back (n unit): the projectile
