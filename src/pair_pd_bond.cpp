@@ -23,6 +23,7 @@
 #include "neighbor.h"
 #include "pd_bond_force.h"
 #include "pdfrac_compat.h"
+#include "pdfrac_contact.h"
 #include "pdfrac_parse.h"
 #include "math_const.h"
 #include "update.h"
@@ -223,13 +224,19 @@ int PairPDBond::parse_setting(const std::string &key, int iarg, int narg, char *
       error->all(FLERR, "Pair style pd/bond: unknown unstable action '{}', expected error or warn",
                  val);
   } else if (key == "contact") {
-    if (val == "pmb")
-      contact = CONTACT_PMB;
-    else if (val == "none")
-      contact = CONTACT_NONE;
-    else
-      error->all(FLERR, "Pair style pd/bond: unknown contact law '{}', expected pmb or none", val);
+    // contact none | pmb | <law> <coefficients> (core/contact_law.h)
     contact_set = true;
+    if (val == "none") {
+      set_contact_law(nullptr);
+    } else {
+      if (!pdfrac::find_contact_law(val))
+        error->all(FLERR, "Pair style pd/bond: unknown contact law '{}', expected none, {}", val,
+                   PDFRAC_NS::contact_law_list(true));
+      const int used = PDFRAC_NS::parse_contact_law(FLERR, lmp, cmd, key, iarg + 1, narg, arg, true,
+                                                    contact_law);
+      set_contact_law(contact_law.law);
+      return 1 + used;
+    }
   } else {
     if (val == "pmb")
       compat_pmb = true;
@@ -263,7 +270,7 @@ void PairPDBond::settings(int narg, char **arg)
   volume_rule = pdfrac::VolumeRule::HHB;
   thickness = 1.0;
   compat_pmb = model_set = volume_set = thickness_set = contact_set = false;
-  contact = CONTACT_NONE;
+  set_contact_law(nullptr);
   surface = false;
   storage = STORAGE_AUTO;
   damage_beta = damage_phic = 0.0;
@@ -297,7 +304,7 @@ void PairPDBond::settings(int narg, char **arg)
                         "pair_coeff raw), not 'damage'");
     volume_rule = pdfrac::VolumeRule::PMB;
     // peri/pmb always has its short-range contact forces
-    if (!contact_set) contact = CONTACT_PMB;
+    if (!contact_set) set_contact_law(pdfrac::find_contact_law(pdfrac::PmbContact::name()));
   }
 
   if (was_built && (model != old_model || kernel != old_kernel || volume_rule != old_rule ||
@@ -787,9 +794,10 @@ void PairPDBond::update_bond_coefficients()
 }
 
 /* ----------------------------------------------------------------------
-   peri/pmb's short-range contact: nodes closer than d = min(0.9 |xi0|, 1.35 lc) repel
-   with 15 c V_j (d - r) / delta (EMU theory manual, Silling 2005). The force on j is
-   the opposite of the force on i, as in peri/pmb. Candidates are the pairs closer than
+   short-range contact: nodes closer than d = min(0.9 |xi0|, 1.35 lc) (peri/pmb's contact
+   distance) repel with the force F(d - r) of the contact law (core/contact_law.h); the
+   default, peri/pmb's, is 15 c V_i V_j (d - r) / delta (EMU theory manual, Silling 2005).
+   The force on j is the opposite of the force on i. Candidates are the pairs closer than
    d + s_i + s_j at their nodes' reference positions (where each node was when its slack
    s was set): no other pair comes closer than d before one of its nodes moved more than
    its slack. All are found after reneighbouring (new local indices); in between, only the
@@ -948,22 +956,62 @@ double PairPDBond::contact_slack_max() const
   return 0.5 * neighbor->skin;
 }
 
+namespace {
+// how contact_eval calls the law: the pmb law inlined (the default, in peri/pmb's round-off),
+// any other through its handle
+struct PmbContactCall {
+  bool is_pmb() const { return true; }
+  bool uses_radius() const { return false; }
+  double force_density(const pdfrac::ContactBodies &b, double overlap) const
+  {
+    return pdfrac::PmbContact::force_density(nullptr, b, overlap);
+  }
+  double energy_density(const pdfrac::ContactBodies &b, double overlap, double fd) const
+  {
+    return pdfrac::PmbContact::energy_density(nullptr, b, overlap, fd);
+  }
+};
+struct ContactLawCall {
+  const pdfrac::ContactChoice &choice;
+  bool is_pmb() const { return false; }
+  bool uses_radius() const { return choice.law->uses_radius; }
+  double force_density(const pdfrac::ContactBodies &b, double overlap) const
+  {
+    return choice.law->force_density(choice.coeff, b, overlap);
+  }
+  double energy_density(const pdfrac::ContactBodies &b, double overlap, double fd) const
+  {
+    return choice.law->energy_density(choice.coeff, b, overlap, fd);
+  }
+};
+}    // namespace
+
 void PairPDBond::contact_loop(int kfrom, int kto, LoopOutput &out)
 {
   if (contact == CONTACT_NONE) return;
-  if (evflag)
-    contact_eval<1>(kfrom, kto, out);
-  else
-    contact_eval<0>(kfrom, kto, out);
+  if (strcmp(contact_law.law->name, pdfrac::PmbContact::name()) == 0) {
+    if (evflag)
+      contact_eval<PmbContactCall, 1>(kfrom, kto, out, PmbContactCall());
+    else
+      contact_eval<PmbContactCall, 0>(kfrom, kto, out, PmbContactCall());
+  } else {
+    if (evflag)
+      contact_eval<ContactLawCall, 1>(kfrom, kto, out, ContactLawCall{contact_law});
+    else
+      contact_eval<ContactLawCall, 0>(kfrom, kto, out, ContactLawCall{contact_law});
+  }
 }
 
-template <int EVFLAG> void PairPDBond::contact_eval(int kfrom, int kto, LoopOutput &out)
+template <class Law, int EVFLAG>
+void PairPDBond::contact_eval(int kfrom, int kto, LoopOutput &out, const Law &law)
 {
   double *const *const x = atom->x;
   double *const *const f = out.f;
   const double *const vfrac = atom->vfrac;
   const int *const type = atom->type;
   const ContactPair *pairs = contact_pairs.data();
+  // compat pmb: peri/pmb gives node j the force density of node i (from V_j)
+  const bool same_density = compat_pmb && law.is_pmb();
 
   for (int k = kfrom; k < kto; k++) {
     const int i = pairs[k].i, j = pairs[k].j;
@@ -974,16 +1022,17 @@ template <int EVFLAG> void PairPDBond::contact_eval(int kfrom, int kto, LoopOutp
     const double rsq = delx * delx + dely * dely + delz * delz;
     if (rsq >= d * d) continue;
     const double r = sqrt(rsq);
-    const double dr = r - d;
+    const double overlap = d - r;
     const int itype = type[i], jtype = type[j];
-    // force densities on i and j: each from the other's volume, so that the forces V_i f_i
-    // and V_j f_j are opposite (peri/pmb takes V_j for both)
-    // (in peri/pmb's order of the products: round-off as in peri/pmb)
-    const double stretch = dr / delta[itype][jtype];
-    const double rk = (15.0 * c0[itype][jtype] * vfrac[j]) * stretch;
-    const double rk_j = compat_pmb ? rk : (15.0 * c0[itype][jtype] * vfrac[i]) * stretch;
-    const double fpair = r > 0.0 ? -(rk / r) : 0.0;
-    const double fpair_j = r > 0.0 ? -(rk_j / r) : 0.0;
+    pdfrac::ContactBodies bi{vfrac[i], vfrac[j], c0[itype][jtype], delta[itype][jtype], 0.0};
+    if (law.uses_radius()) bi.r_eff = contact_radius(vfrac[i], vfrac[j]);
+    const pdfrac::ContactBodies bj{bi.vj, bi.vi, bi.c0, bi.horizon, bi.r_eff};
+    // force densities on i and j: the pair force over each one's volume, so that the
+    // forces V_i f_i and V_j f_j are opposite
+    const double fi = law.force_density(bi, overlap);
+    const double fj = same_density ? fi : law.force_density(bj, overlap);
+    const double fpair = r > 0.0 ? fi / r : 0.0;
+    const double fpair_j = r > 0.0 ? fj / r : 0.0;
     f[i][0] += delx * fpair;
     f[i][1] += dely * fpair;
     f[i][2] += delz * fpair;
@@ -991,8 +1040,9 @@ template <int EVFLAG> void PairPDBond::contact_eval(int kfrom, int kto, LoopOutp
     f[j][1] -= dely * fpair_j;
     f[j][2] -= delz * fpair_j;
     if (EVFLAG) {
-      // as peri/pmb tallies it: energy rk dr / 2 (with equal volumes), half on each node
-      const double evdwl_i = 0.25 * rk * dr, evdwl_j = 0.25 * rk_j * dr;
+      // each node's half of the energy per its volume (pmb: as peri/pmb tallies it)
+      const double evdwl_i = law.energy_density(bi, overlap, fi);
+      const double evdwl_j = law.energy_density(bj, overlap, fj);
       if (eflag_global) out.eng += evdwl_i + evdwl_j;
       if (eflag_atom) {
         out.eatom[i] += evdwl_i;
@@ -1012,6 +1062,43 @@ template <int EVFLAG> void PairPDBond::contact_eval(int kfrom, int kto, LoopOutp
       }
     }
   }
+}
+
+// the Hertz law's effective radius of two nodes: each a sphere of diameter its node spacing,
+// R_eff = R_i R_j / (R_i + R_j) (dx / 4 for equal spacings dx)
+double PairPDBond::contact_radius(double vi, double vj) const
+{
+  return pdfrac::effective_radius(0.5 * node_spacing(vi), 0.5 * node_spacing(vj));
+}
+
+void PairPDBond::set_contact_law(const pdfrac::ContactLaw *law)
+{
+  contact_law.law = law;
+  contact = law ? 1 + pdfrac::contact_law_index(law) : CONTACT_NONE;
+}
+
+// after the settings of write_restart_settings: the law's coefficients, if it has any (a
+// file from before there were laws with coefficients has contact 0 or 1, pmb: nothing)
+void PairPDBond::write_contact_restart(FILE *fp)
+{
+  if (contact != CONTACT_NONE && contact_law.law->ncoeffs > 0)
+    fwrite(contact_law.coeff, sizeof(double), contact_law.law->ncoeffs, fp);
+}
+
+void PairPDBond::read_contact_restart(FILE *fp)
+{
+  const pdfrac::ContactLaw *law = nullptr;
+  if (contact != CONTACT_NONE) {
+    law = pdfrac::contact_law_at(contact - 1);
+    if (!law)
+      error->all(FLERR, "Pair style pd/bond: restart file names contact law {} of {} known",
+                 contact - 1, pdfrac::contact_law_names().size());
+  }
+  set_contact_law(law);
+  if (!law || law->ncoeffs == 0) return;
+  if (comm->me == 0)
+    utils::sfread(FLERR, contact_law.coeff, sizeof(double), law->ncoeffs, fp, nullptr, error);
+  MPI_Bcast(contact_law.coeff, law->ncoeffs, MPI_DOUBLE, 0, world);
 }
 
 /* ----------------------------------------------------------------------
@@ -1206,22 +1293,25 @@ double PairPDBond::elastic_energy()
   return sum;
 }
 
-// peri/pmb's contact force density 15 c0 V_j (d - r) / delta on both nodes derives from
-// 15 c0 V_i V_j (d - r)^2 / (2 delta) when the volumes are equal
+// the energy U(d - r) of the contact law over the pairs in contact (pmb: peri/pmb's force
+// density 15 c0 V_j (d - r) / delta on both nodes derives from 15 c0 V_i V_j (d - r)^2 /
+// (2 delta) when the volumes are equal)
 double PairPDBond::contact_energy()
 {
   if (contact == CONTACT_NONE) return 0.0;
   double **x = atom->x;
   const double *vfrac = atom->vfrac;
   const int *type = atom->type;
+  const pdfrac::ContactLaw &law = *contact_law.law;
   double sum = 0.0;
   for (const auto &p : contact_pairs) {
     const double dx = x[p.i][0] - x[p.j][0], dy = x[p.i][1] - x[p.j][1], dz = x[p.i][2] - x[p.j][2];
     const double r = sqrt(dx * dx + dy * dy + dz * dz);
     if (r >= p.d) continue;
     const int it = type[p.i], jt = type[p.j];
-    sum +=
-        0.5 * 15.0 * c0[it][jt] * vfrac[p.i] * vfrac[p.j] * (r - p.d) * (r - p.d) / delta[it][jt];
+    pdfrac::ContactBodies b{vfrac[p.i], vfrac[p.j], c0[it][jt], delta[it][jt], 0.0};
+    if (law.uses_radius) b.r_eff = contact_radius(b.vi, b.vj);
+    sum += law.energy(contact_law.coeff, b, p.d - r);
   }
   return sum;
 }
@@ -1774,6 +1864,7 @@ void PairPDBond::write_restart_settings(FILE *fp)
   const double more[4] = {surface ? 1.0 : 0.0, damage_beta, damage_phic,
                           (double) (storage + (any_lamina ? 16 : 0) + (unstable_warn ? 32 : 0))};
   fwrite(more, sizeof(double), 4, fp);
+  write_contact_restart(fp);
 }
 
 void PairPDBond::read_restart_settings(FILE *fp)
@@ -1799,6 +1890,7 @@ void PairPDBond::read_restart_settings(FILE *fp)
   compat_pmb = flags[2] != 0;
   contact = flags[4];
   contact_set = true;
+  read_contact_restart(fp);
   const auto names = pdfrac::kernel_names();
   if (flags[3] < 0 || flags[3] >= (int) names.size())
     error->all(FLERR, "Pair style pd/bond: restart file names kernel {} of {} known", flags[3],

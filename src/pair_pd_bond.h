@@ -11,6 +11,7 @@ PairStyle(pd/bond,PairPDBond);
 #ifndef LMP_PAIR_PD_BOND_H
 #define LMP_PAIR_PD_BOND_H
 
+#include "core/contact_law.h"
 #include "core/contact_search.h"
 #include "core/kernel.h"
 #include "core/lamina.h"
@@ -98,8 +99,16 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   double thickness;
   bool compat_pmb;
   bool model_set, volume_set, thickness_set, contact_set;
-  enum ContactLaw { CONTACT_NONE, CONTACT_PMB };
+  // contact: CONTACT_NONE, or 1 + the law's place in core/contact_law.cpp's table (restart
+  // files store it: 1 is pmb, as before there were other laws); contact_law: the law and its
+  // coefficients
+  enum { CONTACT_NONE = 0 };
   int contact;
+  pdfrac::ContactChoice contact_law{nullptr, {0.0, 0.0}};
+  void set_contact_law(const pdfrac::ContactLaw *law);
+  void write_contact_restart(FILE *fp);
+  void read_contact_restart(FILE *fp);
+  double contact_radius(double vi, double vj) const;
   double contact_cut;    // largest contact distance (1.35 x node spacing, as peri/pmb)
   double dt_stable;
   bool surface;                        // energy-based surface correction at build time
@@ -269,7 +278,8 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   void bond_loop_geometry(int ifrom, int ito, LoopOutput &out, const Geometry &geometry);
   template <int DIM, class Law, class Geometry, int EVFLAG, int UNIFORM>
   void eval(int ifrom, int ito, LoopOutput &out, const Geometry &geometry);
-  template <int EVFLAG> void contact_eval(int kfrom, int kto, LoopOutput &out);
+  template <class Law, int EVFLAG>
+  void contact_eval(int kfrom, int kto, LoopOutput &out, const Law &law);
 };
 
 }    // namespace LAMMPS_NS

@@ -864,7 +864,7 @@ TEST(FeatureErrors, BadValuesOfNewKeywordsAreNamed)
     int dim;
   };
   const Case cases[] = {
-      {"pair_style pd/bond contact hertz", "unknown contact law 'hertz'", 2},
+      {"pair_style pd/bond contact glue", "unknown contact law 'glue'", 2},
       {"pair_style pd/bond contact", "keyword 'contact' needs a value", 2},
       {"pair_style pd/bond surface volume", "unknown surface correction 'volume'", 2},
       {"pair_style pd/bond damage", "keyword 'damage' needs", 2},

@@ -2,6 +2,7 @@
    breaking rule, bulk strain energy against the classical value, NVE energy
    conservation, peri/pmb compatibility, restart round trip, and the plugin. */
 
+#include "colliding_plates.h"
 #include "lmp_fixture.h"
 
 #include "core/material.h"
@@ -725,17 +726,7 @@ struct Collision {
 Collision collide(const std::string &contact)
 {
   LAMMPS *lmp = pdtest::open_lammps();
-  run(lmp, "units si\ndimension 2\nboundary s s p\natom_style peri\natom_modify map array\n"
-           "lattice sq 0.001 origin 0.5 0.5 0\nregion box block -1 25 -1 11 -0.5 0.5\n"
-           "create_box 1 box\nregion left block 0 10 0 10 -0.5 0.5\n"
-           "region right block 14 24 0 10 -0.5 0.5\ncreate_atoms 1 region left\n"
-           "create_atoms 1 region right\ngroup left region left\ngroup right region right\n"
-           "set group all volume 1.0e-6\nset group all density 2440\n"
-           "pair_style pd/bond" +
-               contact +
-               "\npair_coeff * * 72.0e9 1.0e12 0.003\n"
-               "velocity left set 20 0 0 units box\nvelocity right set -20 0 0 units box\n"
-               "fix nve all nve\ntimestep 1.0e-7\nneighbor 0.0005 bin\n"
+  run(lmp, pdtest::colliding_plates(contact) +
                "variable gap equal bound(right,xmin)-bound(left,xmax)\n"
                "thermo_style custom step v_gap\nthermo 40\nrun 0\n");
   Collision c;
