@@ -24,6 +24,7 @@
 #include "modify.h"
 #include "update.h"
 
+#include "pdfrac_contact.h"
 #include "pdfrac_parse.h"
 
 #include "core/rigid_sphere.h"
@@ -54,8 +55,9 @@ static const char cite_pd_projectile[] =
 
 namespace {
 constexpr int kVectorSize = 18;
-constexpr int kRestartSize = 27;
-constexpr int kRestartSizeV1 = 25;    // without the projection energy
+constexpr int kRestartSize = 31;
+constexpr int kRestartSizeV2 = 27;    // without the penalty law
+constexpr int kRestartSizeV1 = 25;    // without the projection energy either
 constexpr int kMaxContactIterations = 50;
 // relative motion of sphere and node per contact sub-step, in radii. A push against a node
 // the sphere moves away from (passed over) gives energy; a projection lags the contact by
@@ -66,6 +68,14 @@ const char *const kCommand = "Fix pd/projectile";
 double dot3(const double a[3], const double b[3])
 {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+// "penalty <law> <coefficients> h" for messages
+std::string describe_penalty(const char *law, const double *coeff, double h)
+{
+  std::string text = std::string("penalty ") + law;
+  const pdfrac::ContactLaw *l = pdfrac::find_contact_law(law);
+  for (int k = 0; l && k < l->ncoeffs; k++) text += fmt::format(" {:g}", coeff[k]);
+  return text + fmt::format(" {:g}", h);
 }
 // squared distance from the origin to the segment a-b
 double segment_distance2(const double a[3], const double b[3])
@@ -81,10 +91,11 @@ double segment_distance2(const double a[3], const double b[3])
 
 FixPDProjectile::FixPDProjectile(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), radius(0.0), mass(0.0), nproject(0.0), npenalty(0.0), epenalty(0.0),
-    penalty(false), kpenalty(0.0), hpenalty(0.0), allow_overlap(false), perf_offset(0.0),
-    plane_set(false), plane_given(false), back_plane(0.0), perforated(false), residual_speed(0.0),
-    perforation_time(0.0), dtv(0.0), dtf(0.0), impact_speed(0.0), started(false),
-    warned_unconverged(false), warned_unintegrated(false), eproject(0.0), dproject(0.0)
+    penalty(false), pen_law{nullptr, {0.0, 0.0}}, hpenalty(0.0), allow_overlap(false),
+    perf_offset(0.0), plane_set(false), plane_given(false), back_plane(0.0), perforated(false),
+    residual_speed(0.0), perforation_time(0.0), dtv(0.0), dtf(0.0), impact_speed(0.0),
+    started(false), warned_unconverged(false), warned_unintegrated(false), eproject(0.0),
+    dproject(0.0)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pd_projectile);
   if (narg < 10)
@@ -148,16 +159,43 @@ FixPDProjectile::FixPDProjectile(LAMMPS *lmp, int narg, char **arg) :
         penalty = false;
         iarg += 2;
       } else if (strcmp(arg[iarg + 1], "penalty") == 0) {
-        need(3, "'penalty K h' (stiffness and shell thickness)");
-        kpenalty = number(arg[iarg + 2], "contact penalty stiffness K");
-        hpenalty = number(arg[iarg + 3], "contact penalty shell thickness h");
-        if (!(kpenalty > 0.0) || !(hpenalty > 0.0))
-          error->all(FLERR,
-                     "Illegal fix pd/projectile command: contact penalty K = {} and h = {} must "
-                     "both be positive",
-                     arg[iarg + 2], arg[iarg + 3]);
+        // penalty K h: the quadratic law F = K x^2, as before there were other laws;
+        // penalty <law> <coefficients> h: any law of core/contact_law.h but pmb
+        const char *next = iarg + 2 < narg ? arg[iarg + 2] : "";
+        char *end = nullptr;
+        strtod(next, &end);
+        const bool legacy = !pdfrac::find_contact_law(next) && end != next && *end == '\0';
+        if (legacy || iarg + 2 >= narg) {
+          need(3, "'penalty K h' (stiffness and shell thickness) or 'penalty <law> "
+                  "<coefficients> h'");
+          const double k = number(arg[iarg + 2], "contact penalty stiffness K");
+          hpenalty = number(arg[iarg + 3], "contact penalty shell thickness h");
+          if (!(k > 0.0) || !(hpenalty > 0.0))
+            error->all(FLERR,
+                       "Illegal fix pd/projectile command: contact penalty K = {} and h = {} "
+                       "must both be positive",
+                       arg[iarg + 2], arg[iarg + 3]);
+          pen_law = pdfrac::ContactChoice{
+              pdfrac::find_contact_law(pdfrac::QuadraticContact::name()), {k, 0.0}};
+          iarg += 4;
+        } else {
+          iarg += 2 + PDFRAC_NS::parse_contact_law(FLERR, lmp, kCommand, "contact penalty",
+                                                   iarg + 2, narg, arg, false, pen_law);
+          if (iarg >= narg)
+            error->all(FLERR,
+                       "Illegal fix pd/projectile command: contact penalty {} needs the shell "
+                       "thickness h after its coefficients ('penalty {} {} h')",
+                       pen_law.law->name, pen_law.law->name,
+                       PDFRAC_NS::contact_coeff_list(*pen_law.law));
+          hpenalty = number(arg[iarg], "contact penalty shell thickness h");
+          if (!(hpenalty > 0.0))
+            error->all(FLERR,
+                       "Illegal fix pd/projectile command: contact penalty shell thickness h = "
+                       "{} must be positive",
+                       arg[iarg]);
+          iarg += 1;
+        }
         penalty = true;
-        iarg += 4;
       } else
         error->all(FLERR,
                    "Illegal fix pd/projectile command: contact '{}' unknown, expected 'project' "
@@ -567,7 +605,7 @@ void FixPDProjectile::post_force(int /*vflag*/)
   penalty_forces();
 }
 
-// shell d < R + h: the force K (R + h - max(d, R))^2 pushes the node outward (f holds force
+// shell d < R + h: the force F(R + h - max(d, R)) of the law pushes the node outward (f holds force
 // densities: divided by the node volume); the opposite acts on the projectile
 void FixPDProjectile::penalty_forces()
 {
@@ -587,7 +625,7 @@ void FixPDProjectile::penalty_forces()
     const double d2 = dot3(r, r);
     if (d2 >= reach2 || d2 == 0.0) continue;
     const double d = sqrt(d2);
-    const double fmag = pdfrac::shell_penalty_force(d, radius, hpenalty, kpenalty);
+    const double fmag = pdfrac::shell_penalty_force(pen_law, d, radius, hpenalty);
     if (fmag == 0.0) continue;
     for (int k = 0; k < 3; k++) {
       const double fk = fmag * r[k] / d;
@@ -597,7 +635,7 @@ void FixPDProjectile::penalty_forces()
     }
     pen_nodes.push_back(i);
     mine[3] += 1.0;
-    mine[4] += pdfrac::shell_penalty_energy(d, radius, hpenalty, kpenalty);
+    mine[4] += pdfrac::shell_penalty_energy(pen_law, d, radius, hpenalty);
   }
   MPI_Allreduce(mine, all, 5, MPI_DOUBLE, MPI_SUM, world);
   for (int k = 0; k < 3; k++) fpenalty[k] = -all[k];
@@ -691,6 +729,10 @@ void FixPDProjectile::write_restart(FILE *fp)
   list[n++] = mass;
   list[n++] = eproject;
   list[n++] = dproject;
+  // the penalty law (-1: none), its coefficients and the shell thickness
+  list[n++] = penalty ? pdfrac::contact_law_index(pen_law.law) : -1.0;
+  for (int k = 0; k < pdfrac::kMaxContactCoeffs; k++) list[n++] = penalty ? pen_law.coeff[k] : 0.0;
+  list[n++] = penalty ? hpenalty : 0.0;
   if (comm->me == 0) {
     int size = n * sizeof(double);
     fwrite(&size, sizeof(int), 1, fp);
@@ -703,11 +745,11 @@ void FixPDProjectile::restart(char *buf)
   const auto *list = reinterpret_cast<double *>(buf);
   int n = 0;
   const int size = static_cast<int>(list[n++]);
-  if (size != kRestartSize && size != kRestartSizeV1)
+  if (size != kRestartSize && size != kRestartSizeV2 && size != kRestartSizeV1)
     error->all(FLERR,
                "Fix pd/projectile {}: the restart file's record has {} values, this version "
-               "reads {} or {}; write the restart file again with this version",
-               id, list[0], kRestartSizeV1, kRestartSize);
+               "reads {}, {} or {}; write the restart file again with this version",
+               id, list[0], kRestartSizeV1, kRestartSizeV2, kRestartSize);
   for (int k = 0; k < 3; k++) xc[k] = list[n++];
   for (int k = 0; k < 3; k++) vc[k] = list[n++];
   for (int k = 0; k < 3; k++) fproject[k] = list[n++];
@@ -729,8 +771,30 @@ void FixPDProjectile::restart(char *buf)
                    "Fix pd/projectile {}: mass {} differs from the restart file's {}; "
                    "the state (position, velocity) is taken from the restart file",
                    id, mass, saved_mass);
-  eproject = size == kRestartSize ? list[n++] : 0.0;
-  dproject = size == kRestartSize ? list[n++] : 0.0;
+  eproject = size >= kRestartSizeV2 ? list[n++] : 0.0;
+  dproject = size >= kRestartSizeV2 ? list[n++] : 0.0;
+  if (size < kRestartSize) return;
+  // the state (the last penalty force) is that of the file's penalty law: say so if the
+  // command gives another one
+  const int saved_law = static_cast<int>(list[n++]);
+  double saved[pdfrac::kMaxContactCoeffs + 1];
+  for (int k = 0; k <= pdfrac::kMaxContactCoeffs; k++) saved[k] = list[n++];
+  const int law = penalty ? pdfrac::contact_law_index(pen_law.law) : -1;
+  bool same = saved_law == law;
+  for (int k = 0; same && penalty && k < pdfrac::kMaxContactCoeffs; k++)
+    same = saved[k] == pen_law.coeff[k];
+  if (same && penalty) same = saved[pdfrac::kMaxContactCoeffs] == hpenalty;
+  if (!same && comm->me == 0) {
+    const pdfrac::ContactLaw *was = pdfrac::contact_law_at(saved_law);
+    error->warning(FLERR,
+                   "Fix pd/projectile {}: contact {} differs from the restart file's {}; the "
+                   "command's is used from now on",
+                   id,
+                   penalty ? describe_penalty(pen_law.law->name, pen_law.coeff, hpenalty)
+                           : std::string("project"),
+                   was ? describe_penalty(was->name, saved, saved[pdfrac::kMaxContactCoeffs])
+                       : std::string("project"));
+  }
 }
 
 double FixPDProjectile::kinetic_energy() const

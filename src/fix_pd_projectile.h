@@ -14,6 +14,8 @@ FixStyle(pd/projectile,FixPDProjectile);
 
 #include "fix.h"
 
+#include "core/contact_law.h"
+
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -59,7 +61,8 @@ class FixPDProjectile : public Fix {
   double nproject, npenalty;
   double epenalty;    // potential energy of the penalty shell, last step
   bool penalty;
-  double kpenalty, hpenalty;
+  pdfrac::ContactChoice pen_law;    // the penalty shell's contact law (core/contact_law.h)
+  double hpenalty;                  // and its thickness
   bool allow_overlap;
   double perf_offset;
   // exit plane: perforated when perf_normal.X - R > back_plane + perf_offset; measured at the
