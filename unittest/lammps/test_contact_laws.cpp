@@ -3,13 +3,14 @@
    energy; fix pd/projectile's penalty shell with the Hertz law gives its analytic force on
    one node, and the old 'penalty K h' is the quadratic law bit for bit; the law and its
    coefficients survive write_restart/read_restart; the energy ledger closes in contact runs
-   with the Hertz law. */
+   with the Hertz law; pd/bond/omp follows pd/bond with it. */
 
 #include "colliding_plates.h"
 #include "lmp_fixture.h"
 #include "projectile_scene.h"
 
 #include "compute.h"
+#include "force.h"
 #include "lammps.h"
 #include "modify.h"
 
@@ -309,4 +310,23 @@ TEST(ContactLaws, LedgerClosesWithHertzContact)
   EXPECT_GT(pmax, 1e-3 * ledger(impact, L_EIN)) << "the shell must act";
   EXPECT_LT(pworst, 1e-3);
   pdtest::close_lammps(impact);
+}
+
+// pair_style pd/bond/omp calls the same contact loop on each thread's share of the pairs:
+// with the Hertz law 2 threads follow 1 through the plates' collision
+TEST(ContactLaws, HertzOnTwoThreadsFollowsOneThread)
+{
+  LAMMPS *one = pdtest::open_lammps();
+  LAMMPS *two = pdtest::open_lammps();
+  run(two, "package omp 2\nsuffix omp");
+  for (LAMMPS *lmp : {one, two})
+    run(lmp, pdtest::colliding_plates(" contact hertz 3.8e10") + "run 1200 post no\n");
+  EXPECT_EQ(std::string(two->force->pair_style), "pd/bond/omp");
+  EXPECT_LT(evaluate(one, "vcm(left,x)"), 19.0) << "the plates must be in contact";
+  const double dx = pdtest::max_difference(pdtest::positions(one), pdtest::positions(two));
+  const double df = pdtest::max_relative_difference(pdtest::forces(one), pdtest::forces(two));
+  EXPECT_LT(dx, 1e-13);
+  EXPECT_LT(df, 1e-9);
+  pdtest::close_lammps(one);
+  pdtest::close_lammps(two);
 }
