@@ -208,7 +208,13 @@ void FixPDFamily::fit_lamina_moments(PDBondModel *model)
   reverse_sum_array(s0.data());
   reverse_sum_array(s1.data());
   std::vector<double> mu(nall, 0.0);
-  for (int i = 0; i < nlocal; i++) mu[i] = pdfrac::fiber_tilt(s0[i], s1[i]);
+  // only a band with bonds on both sides of the line is tilted: on the line, or on one side
+  // only (a node at a ply border), every deviation has one sign (at round-off on the line)
+  // and the tilt would take all the weight away
+  for (int i = 0; i < nlocal; i++) {
+    const bool two_sided = off[i] != 0.0 && above[i] < kNoOffset && below[i] < kNoOffset;
+    mu[i] = two_sided ? pdfrac::fiber_tilt(s0[i], s1[i]) : 0.0;
+  }
   forward_array(mu.data(), 1);
 
   // fiber weights: the mean of the two ends' window factors, then per class the factor

@@ -133,12 +133,13 @@ void PairPDBond::coeff_lamina(int narg, char **arg, int ilo, int ihi, int jlo, i
                    "{:.6g}\n"
                    "pd/bond:   matrix bonds: isotropic E = 8 Q22/9 = {:.6g}, c0 = {:.8g}, "
                    "s0 = {:.8g} (Gm = {:.6g}); fiber bonds: Q11 - Q22 = {:.6g}, c0 A = {:.8g}, "
-                   "s0 = {:.8g} (Gf - Gm = {:.6g}); {} kernel, fiber angle {:.6g} deg, band "
-                   "{:.3g} spacing\n",
+                   "s0 = {:.8g} (Gf - Gm = {:.6g}); {} kernel, fiber angle {:.6g} deg, {}\n",
                    arg[0], l.e11 * p_unit, l.e22 * p_unit, lc.q11 * p_unit, lc.q22 * p_unit,
                    lc.g12 * p_unit, lc.matrix_youngs * p_unit, lc.c_matrix, lc.s0_matrix, l.gm,
                    lc.q_fiber * p_unit, lc.c_fiber_line, lc.s0_fiber, lc.g_fiber_bonds,
-                   l.kernel->name, l.angle, l.band);
+                   l.kernel->name, l.angle,
+                   l.fit_moments ? std::string("scaling moments")
+                                 : fmt::format("scaling seed, band {:.3g} spacing", l.band));
   // what the model cannot give is used as forced, and said so
   if (nu12_asked > 0.0 && std::fabs(nu12_asked - lc.nu12) > 1.0e-3 * lc.nu12 && comm->me == 0)
     error->warning(FLERR,

@@ -68,8 +68,9 @@ inline double fiber_end_factor(double deviation, double offset, double window, d
 // candidate fiber bonds at the build: the windows are chosen among them
 constexpr double kFiberCandidateWindow = 0.5235987755982988;    // 30 degrees
 
-// the tilt mu from the node's window sums S0 = sum k r V n1^3 n2 and S1 = sum k r V tan(d)
-// n1^3 n2 (fiber axes); 0 when the window has one side only
+// the tilt mu from the node's band sums S0 = sum k r V n1^3 n2 and S1 = sum k r V tan(d)
+// n1^3 n2 (fiber axes); for a band with bonds on both sides of the line only (with one side,
+// S0/S1 is about 1/d and the tilt would zero every weight)
 inline double fiber_tilt(double s0, double s1)
 {
   return (s1 > 1.0e-300 || s1 < -1.0e-300) ? -s0 / s1 : 0.0;

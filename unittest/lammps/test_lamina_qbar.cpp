@@ -229,3 +229,31 @@ TEST(LaminaQbarSeed, SeedScalingMissesQbarOffTheLatticeLinesAndTheLogSaysSo)
   EXPECT_NE(text.find("the bulk families' stiffness deviates from Qbar"), std::string::npos);
   EXPECT_NE(text.find("scaling seed"), std::string::npos);
 }
+
+TEST(LaminaQbarSymmetry, RightAnglesGiveTheSameBondsAndNearbyAnglesTheSameStiffness)
+{
+  // fibers along a grid line in four directions are one lamina: the same bonds and the same
+  // energy under a strain along the fibers; a hundred-thousandth of a degree off the line
+  // changes the energy at that order only (bonds of vanishing weight may join)
+  auto energy_along = [](double phi, double &bonds) {
+    LAMMPS *lmp = pdtest::open_lammps();
+    run(lmp, lamina_input({GridKind::Aligned, 4, phi}, "") +
+                 "thermo_style custom step pe f_PD_FAMILY[1]\nrun 0");
+    bonds = evaluate(lmp, "f_PD_FAMILY[1]");
+    const double c = std::cos(phi * kPi / 180.0), s = std::sin(phi * kPi / 180.0);
+    const double e = kStrain;
+    // the strain e along (c, s): exx = e c^2, eyy = e s^2, gxy = 2 e c s
+    const double w = energy(lmp, e * c * c, e * s * s, 2.0 * e * c * s);
+    pdtest::close_lammps(lmp);
+    return w;
+  };
+  double b0 = 0.0, b = 0.0;
+  const double w0 = energy_along(0.0, b0);
+  for (double phi : {90.0, 180.0, 270.0, -90.0}) {
+    const double w = energy_along(phi, b);
+    EXPECT_EQ(b, b0) << phi;
+    EXPECT_NEAR(w, w0, 1e-9 * w0) << phi;
+  }
+  const double w = energy_along(89.99999, b);
+  EXPECT_NEAR(w, w0, 1e-5 * w0);
+}
