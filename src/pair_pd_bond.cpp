@@ -34,6 +34,7 @@
 #include <cstring>
 #include <iterator>
 #include <string>
+#include <type_traits>
 
 using namespace LAMMPS_NS;
 using MathConst::MY_PI;
@@ -42,6 +43,7 @@ using pdfrac::DamageRaisedCriticalStretch;
 using pdfrac::PmbCriticalStretch;
 using pdfrac::PmbFrozenCriticalStretch;
 using pdfrac::PmbUniformCriticalStretch;
+using pdfrac::WeibullCriticalStretch;
 
 static const char cite_pdfrac[] =
     "pair pd/bond (PDFRAC): doi:10.1016/j.compstruc.2004.11.026, doi:10.1007/s10704-010-9442-4\n\n"
@@ -77,10 +79,11 @@ PairPDBond::PairPDBond(LAMMPS *lmp) :
     Pair(lmp), model(pdfrac::Model::ThreeD), kernel(pdfrac::find_kernel("constant")),
     volume_rule(pdfrac::VolumeRule::HHB), thickness(1.0), compat_pmb(false), model_set(false),
     volume_set(false), thickness_set(false), contact_set(false), contact(CONTACT_NONE),
-    contact_cut(0.0), dt_stable(0.0), surface(false), storage(STORAGE_AUTO), damage_beta(0.0),
-    damage_phic(0.0), unstable_warn(false), energy_broken(0.0), track_broken(false),
-    broke_now(false), reverse_broken(false), families_were_built(false), c0(nullptr), s00(nullptr),
-    alpha(nullptr), delta(nullptr), youngs(nullptr), g0(nullptr), cfiber(nullptr), s0fiber(nullptr),
+    contact_cut(0.0), dt_stable(0.0), surface(false), storage(STORAGE_AUTO),
+    damage_law(&pdfrac::damage_law<CriticalStretch>()), damage_values(), step_law(damage_law),
+    unstable_warn(false), energy_broken(0.0), track_broken(false), broke_now(false),
+    reverse_broken(false), families_were_built(false), c0(nullptr), s00(nullptr), alpha(nullptr),
+    delta(nullptr), youngs(nullptr), g0(nullptr), cfiber(nullptr), s0fiber(nullptr),
     any_lamina(false), lamina_logged(false), cut_global(0.0), max_spacing(0.0), family(nullptr),
     s0_new(nullptr), stiffness(nullptr), node_damage(nullptr), intact_now(nullptr), nmax(0),
     nmax_stiffness(0), nmax_damage(0), coef_version(-1), pmb_tracking(false), all_alpha_zero(false),
@@ -205,15 +208,7 @@ int PairPDBond::parse_setting(const std::string &key, int iarg, int narg, char *
       error->all(FLERR, "Pair style pd/bond: unknown storage '{}', expected auto, table or bond",
                  val);
   } else if (key == "damage") {
-    if (iarg + 3 > narg)
-      error->all(FLERR, "Pair style pd/bond: keyword 'damage' needs 2 values: beta phi_c");
-    damage_beta = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "damage beta");
-    damage_phic = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 2], lmp, cmd, "damage phi_c");
-    if (!(damage_beta >= 0.0))
-      error->all(FLERR, "Pair style pd/bond: damage beta must be >= 0, got {}", arg[iarg + 1]);
-    if (!(damage_phic >= 0.0 && damage_phic < 1.0))
-      error->all(FLERR, "Pair style pd/bond: damage phi_c must be in [0,1), got {}", arg[iarg + 2]);
-    return 3;
+    return parse_damage(iarg, narg, arg);
   } else if (key == "unstable") {
     if (val == "error")
       unstable_warn = false;
@@ -241,6 +236,72 @@ int PairPDBond::parse_setting(const std::string &key, int iarg, int narg, char *
   return 2;
 }
 
+// damage <law> <values>, or damage beta phi_c (the law raised, as before the laws had names):
+// the number of arguments used. The law's values and their ranges are its params()
+int PairPDBond::parse_damage(int iarg, int narg, char **arg)
+{
+  const std::string cmd = "Pair style pd/bond";
+  const std::string first = arg[iarg + 1];
+  const pdfrac::DamageLaw *law = pdfrac::find_damage_law(first);
+  const bool unnamed = !law && utils::is_double(first);
+  if (unnamed) law = &pdfrac::damage_law<DamageRaisedCriticalStretch>();
+  if (!law) {
+    std::string names;
+    for (const auto &n : pdfrac::damage_law_names()) names += (names.empty() ? "" : ", ") + n;
+    error->all(FLERR, "Pair style pd/bond: unknown damage law '{}', expected one of: {}", first,
+               names);
+  }
+  const std::string what = unnamed ? "damage" : fmt::format("damage {}", law->name);
+  const int np = law->nparams;
+  const char *given[pdfrac::kMaxDamageParams] = {nullptr, nullptr, nullptr, nullptr};
+  int at = unnamed ? iarg + 1 : iarg + 2;
+  if (!law->labelled) {
+    if (at + np > narg)
+      error->all(FLERR, "Pair style pd/bond: keyword '{}' needs {} values: {}", what, np,
+                 law->usage());
+    for (int k = 0; k < np; k++) given[k] = arg[at++];
+  } else {
+    // label value pairs in any order, up to the first word that is none of the labels
+    while (at < narg) {
+      int k = 0;
+      while (k < np && std::string(arg[at]) != law->params[k].label) k++;
+      if (k == np) break;
+      if (given[k])
+        error->all(FLERR, "Pair style pd/bond: {} {} is given twice", what, law->params[k].label);
+      if (at + 1 >= narg)
+        error->all(FLERR, "Pair style pd/bond: {} {} needs a value ({})", what,
+                   law->params[k].label, law->params[k].meaning);
+      given[k] = arg[at + 1];
+      at += 2;
+    }
+    for (int k = 0; k < np; k++)
+      if (!given[k])
+        error->all(FLERR, "Pair style pd/bond: keyword '{}' needs {} ({} missing)", what,
+                   law->usage(), law->params[k].label);
+  }
+  double values[pdfrac::kMaxDamageParams] = {0.0, 0.0, 0.0, 0.0};
+  for (int k = 0; k < np; k++) {
+    const pdfrac::DamageParam &p = law->params[k];
+    const std::string name = what + " " + p.label;
+    const std::string expected = pdfrac::damage_value_expected(p);
+    if (!utils::is_double(given[k]))
+      error->all(FLERR, "Pair style pd/bond: {} must be {}, got {}", name,
+                 p.integer ? expected : "a number " + expected, given[k]);
+    values[k] = PDFRAC_NS::finite_numeric(FLERR, given[k], lmp, cmd, name);
+    if (!pdfrac::damage_value_ok(p, values[k]))
+      error->all(FLERR, "Pair style pd/bond: {} must be {}, got {}", name, expected, given[k]);
+  }
+  damage_law = law;
+  std::copy(values, values + pdfrac::kMaxDamageParams, damage_values);
+  return at - iarg;
+}
+
+// the law the loop runs without compat pmb: Silling's if the values make the law that
+const pdfrac::DamageLaw *PairPDBond::plain_damage_law() const
+{
+  return damage_law->plain(damage_values) ? &pdfrac::damage_law<CriticalStretch>() : damage_law;
+}
+
 /* ----------------------------------------------------------------------
    pair_style pd/bond keyword value ...
 ------------------------------------------------------------------------- */
@@ -266,7 +327,8 @@ void PairPDBond::settings(int narg, char **arg)
   contact = CONTACT_NONE;
   surface = false;
   storage = STORAGE_AUTO;
-  damage_beta = damage_phic = 0.0;
+  damage_law = &pdfrac::damage_law<CriticalStretch>();
+  std::fill(damage_values, damage_values + pdfrac::kMaxDamageParams, 0.0);
   unstable_warn = false;
 
   int iarg = 0;
@@ -292,7 +354,7 @@ void PairPDBond::settings(int narg, char **arg)
     if (std::string(kernel->name) != "constant")
       error->all(FLERR, "Pair style pd/bond: compat pmb uses the constant kernel, not {}",
                  kernel->name);
-    if (damage_beta > 0.0)
+    if (plain_damage_law() != &pdfrac::damage_law<CriticalStretch>())
       error->all(FLERR, "Pair style pd/bond: compat pmb has its own damage law (alpha in "
                         "pair_coeff raw), not 'damage'");
     volume_rule = pdfrac::VolumeRule::PMB;
@@ -688,14 +750,22 @@ void PairPDBond::begin_step(bool contact_scan)
   track_min_stretch = pmb_tracking && (uniform_pmb_alpha || pmb_per_bond);
   // (the per-bond rule takes s00 from the first step on: peri/pmb's smin starts at -DBL_MAX)
   threshold_is_s00 = uniform_s00 && all_alpha_zero && (s0_from_bonds || PDFRAC_PMB_PER_BOND_S0);
-  if (pmb_tracking) {
+  // the law of this step, whose node state is kept below and in end_step
+  if (!compat_pmb)
+    step_law = plain_damage_law();
+  else if (!pmb_tracking)
+    step_law = &pdfrac::damage_law<PmbFrozenCriticalStretch>();
+  else
+    step_law = track_min_stretch ? &pdfrac::damage_law<PmbUniformCriticalStretch>()
+                                 : &pdfrac::damage_law<PmbCriticalStretch>();
+  if (step_law->tracks_node_s0) {
     if (atom->nmax > nmax) {
       memory->destroy(s0_new);
       nmax = atom->nmax;
       memory->create(s0_new, nmax, "pair:s0_new");
     }
     for (int i = 0; i < nall; i++) s0_new[i] = -DBL_MAX;
-  } else if (damage_beta > 0.0) {
+  } else if (step_law->uses_damage) {
     grow_damage_arrays();
     // node damage is stored by local index: after reneighbouring (sorting, migration)
     // it is rebuilt from the bond states before it is used
@@ -727,7 +797,7 @@ void PairPDBond::end_step(const LoopOutput &total)
                "unstable (timestep {:.6g}, stable bound {:.6g})",
                bad_any, update->ntimestep, update->dt, dt_stable);
 
-  if (pmb_tracking) {
+  if (step_law->tracks_node_s0) {
     // each node's critical stretch for the next step: max over both ends of its bonds
     PDFRAC_COMPAT::reverse_comm(comm, this);
     double *s0 = atom->s0;
@@ -750,7 +820,7 @@ void PairPDBond::end_step(const LoopOutput &total)
       for (int i = 0; i < atom->nlocal; i++) s0[i] = (s0_new[i] == -DBL_MAX) ? DBL_MAX : s0_new[i];
       s0_from_bonds = true;
     }
-  } else if (damage_beta > 0.0)
+  } else if (step_law->uses_damage)
     update_node_damage();
   if (compat_pmb && all_alpha_zero) {
     // s0 changes only after a bond broke (or when the bonds appear, after the fresh step)
@@ -778,7 +848,8 @@ void PairPDBond::update_bond_coefficients()
                      fiber ? 0.0 : alpha[g.itype][g.jtype],
                      g.r0,
                      g.weight,
-                     false};
+                     false,
+                     (unsigned char) g.kind};
     coefs.push_back(e);
     coefs.push_back(e);
     coefs.back().nofail = true;
@@ -1269,23 +1340,24 @@ struct DirectGeometry {
             alpha[itype][jtype],
             r,
             w,
-            (row.flags[b] & FixPDFamily::DIRECT_NOFAIL) != 0};
+            (row.flags[b] & FixPDFamily::DIRECT_NOFAIL) != 0,
+            (unsigned char) kind};
   }
 };
 }    // namespace
 
+// the one place where a registered law becomes its loop (serial and threads alike)
+struct PairPDBond::LawLoop {
+  PairPDBond *pair;
+  int ifrom, ito;
+  LoopOutput *out;
+  template <class Law> void run() { pair->bond_loop_law<Law>(ifrom, ito, *out); }
+};
+
 void PairPDBond::bond_loop(int ifrom, int ito, LoopOutput &out)
 {
-  if (compat_pmb && pmb_tracking && track_min_stretch)
-    bond_loop_law<PmbUniformCriticalStretch>(ifrom, ito, out);
-  else if (compat_pmb && pmb_tracking)
-    bond_loop_law<PmbCriticalStretch>(ifrom, ito, out);
-  else if (compat_pmb)
-    bond_loop_law<PmbFrozenCriticalStretch>(ifrom, ito, out);
-  else if (damage_beta > 0.0)
-    bond_loop_law<DamageRaisedCriticalStretch>(ifrom, ito, out);
-  else
-    bond_loop_law<CriticalStretch>(ifrom, ito, out);
+  LawLoop loop{this, ifrom, ito, &out};
+  pdfrac::with_damage_law(*step_law, loop);
 }
 
 template <class Law> void PairPDBond::bond_loop_law(int ifrom, int ito, LoopOutput &out)
@@ -1341,10 +1413,15 @@ namespace {
 struct GatherInput {
   const double *x;
   const tagint *pj;
-  const double *phi;    // damage law: node damage at the previous step
+  const double *phi;       // node damage at the previous step (laws that use it)
+  const tagint *tag;       // node IDs
+  const double *values;    // the law's values
   const double *vfrac;
-  double xi, yi, zi, beta, phic;
+  double xi, yi, zi;
   int i, itype;
+  // the node state a law's threshold may ask for
+  double damage(int n) const { return phi[n]; }
+  std::uint64_t id(int n) const { return (std::uint64_t) tag[n]; }
 };
 
 // gather and scatter are functions of their own: inlined into the node loop, the
@@ -1368,13 +1445,9 @@ PDFRAC_NOINLINE int gather_chunk(const GatherInput &in, const Geometry &geometry
     ch.inv_r0[m] = e.inv_r0;
     ch.coef[m] = UNIFORM ? e.coef_v : e.coef;
     // (peri/pmb order: one threshold for the node's row, given to the kernel)
-    if (Law::breaks_before_force) {
-      const double threshold = Law::uses_damage
-                                   ? DamageRaisedCriticalStretch::threshold(
-                                         e.s0, MAX(in.phi[in.i], in.phi[j]), in.beta, in.phic)
-                                   : e.s0;
-      ch.s0[m] = e.nofail ? pdfrac::BondChunk::kNever : threshold;
-    }
+    if (Law::breaks_before_force)
+      ch.s0[m] = e.nofail ? pdfrac::BondChunk::kNever
+                          : Law::threshold(in.values, e.s0, in, in.i, j, e.kind);
     if (Law::tracks_node_s0 && !Law::tracks_min_stretch) {
       ch.s00[m] = e.s0;
       ch.alpha[m] = e.alpha;
@@ -1431,6 +1504,8 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
   constexpr int K = pdfrac::BondChunk::kSize;
   constexpr bool kTracksS0 = Law::tracks_node_s0;
   constexpr bool kPmbOrder = !Law::breaks_before_force;
+  // the law's test after the force (peri/pmb's order; never called for the other laws)
+  typedef typename std::conditional<kPmbOrder, Law, PmbCriticalStretch>::type AfterForce;
   const double *__restrict const x = atom->x[0];
   double *__restrict const f = out.f[0];
   const double *__restrict const vfrac = atom->vfrac;
@@ -1443,10 +1518,8 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
   // find them equal (with energy/virial) and fold them the same way
   const bool uniform = UNIFORM || uniform_volume;
   const bool s00_threshold = threshold_is_s00;
-  const double *const phi = node_damage;
   double *__restrict const s0next = out.s0next;
   double *__restrict const intact = out.intact;
-  const double beta = damage_beta, phic = damage_phic;
 
   // the partners' sums, in rows of four per node (see scatter_chunk), folded in at the end
   const int nall = atom->nlocal + atom->nghost;
@@ -1461,10 +1534,10 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
   const int *__restrict const end_of = out.end_of ? out.end_of : nbond;
   GatherInput gin;
   gin.x = x;
-  gin.phi = phi;
+  gin.phi = node_damage;
+  gin.tag = atom->tag;
+  gin.values = damage_values;
   gin.vfrac = vfrac;
-  gin.beta = beta;
-  gin.phic = phic;
   // peri/pmb order with node s0: the kernel tests the bonds of node i against
   // min(s0_i, smallest s0 of any node), below which none of them can break; the few above
   // are tested against min(s0_i, s0_j) (and for no-fail) here
@@ -1551,13 +1624,12 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
           const int j = (int) pj[b];
           const double s = ch.stretch[q];
           const PairPDBond::BondCoef &e = geometry.get(grow, b, itype, j);
-          const bool over =
-              kPmbOrder ? s > s0row && !e.nofail &&
-                              (!exact_s0_later ||
-                               (per_bond ? PmbCriticalStretch::breaks_per_bond(s, e.s0, e.alpha,
-                                                                               smin_i, sminnode[j])
-                                         : PmbCriticalStretch::breaks(s, s0i, s0node[j])))
-                        : CriticalStretch::breaks(s, ch.s0[q]);
+          const bool over = kPmbOrder ? s > s0row && !e.nofail &&
+                                            (!exact_s0_later ||
+                                             (per_bond ? AfterForce::breaks_per_bond(
+                                                             s, e.s0, e.alpha, smin_i, sminnode[j])
+                                                       : AfterForce::breaks(s, s0i, s0node[j])))
+                                      : Law::breaks(s, ch.s0[q]);
           nbreak += over ? 1 : 0;
           const double vjq = uniform ? vi : vj[q];
           if (over) {
@@ -1770,10 +1842,45 @@ void PairPDBond::write_restart_settings(FILE *fp)
                   kernel_index, contact};
   fwrite(flags, sizeof(int), 5, fp);
   fwrite(&thickness, sizeof(double), 1, fp);
-  // storage + 16: a block of lamina types follows the type pairs; + 32: unstable warn
-  const double more[4] = {surface ? 1.0 : 0.0, damage_beta, damage_phic,
-                          (double) (storage + (any_lamina ? 16 : 0) + (unstable_warn ? 32 : 0))};
+  // storage + 16: a block of lamina types follows the type pairs; + 32: unstable warn; + 64:
+  // the damage law follows (files without it have beta and phi_c of the law raised here)
+  const bool raised = damage_law == &pdfrac::damage_law<DamageRaisedCriticalStretch>();
+  const double more[4] = {
+      surface ? 1.0 : 0.0, raised ? damage_values[0] : 0.0, raised ? damage_values[1] : 0.0,
+      (double) (storage + (any_lamina ? 16 : 0) + (unstable_warn ? 32 : 0) + 64)};
   fwrite(more, sizeof(double), 4, fp);
+  write_damage_law(fp);
+}
+
+// the damage law by name, and its values
+static constexpr int kLawNameSize = 32;
+
+void PairPDBond::write_damage_law(FILE *fp)
+{
+  char name[kLawNameSize] = {0};
+  std::strncpy(name, damage_law->name, kLawNameSize - 1);
+  fwrite(name, sizeof(char), kLawNameSize, fp);
+  fwrite(damage_values, sizeof(double), pdfrac::kMaxDamageParams, fp);
+}
+
+void PairPDBond::read_damage_law(FILE *fp)
+{
+  char name[kLawNameSize] = {0};
+  if (comm->me == 0) {
+    utils::sfread(FLERR, name, sizeof(char), kLawNameSize, fp, nullptr, error);
+    utils::sfread(FLERR, damage_values, sizeof(double), pdfrac::kMaxDamageParams, fp, nullptr,
+                  error);
+  }
+  MPI_Bcast(name, kLawNameSize, MPI_CHAR, 0, world);
+  MPI_Bcast(damage_values, pdfrac::kMaxDamageParams, MPI_DOUBLE, 0, world);
+  name[kLawNameSize - 1] = '\0';
+  damage_law = pdfrac::find_damage_law(name);
+  if (!damage_law) {
+    std::string names;
+    for (const auto &n : pdfrac::damage_law_names()) names += (names.empty() ? "" : ", ") + n;
+    error->all(FLERR, "Pair style pd/bond: restart file names damage law '{}', expected one of: {}",
+               name, names);
+  }
 }
 
 void PairPDBond::read_restart_settings(FILE *fp)
@@ -1789,11 +1896,18 @@ void PairPDBond::read_restart_settings(FILE *fp)
   MPI_Bcast(&thickness, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(more, 4, MPI_DOUBLE, 0, world);
   surface = more[0] != 0.0;
-  damage_beta = more[1];
-  damage_phic = more[2];
-  storage = static_cast<int>(more[3]) % 16;
-  any_lamina = (static_cast<int>(more[3]) / 16) % 2 == 1;
-  unstable_warn = static_cast<int>(more[3]) >= 32;
+  const int packed = static_cast<int>(more[3]);
+  storage = packed % 16;
+  any_lamina = (packed / 16) % 2 == 1;
+  unstable_warn = (packed / 32) % 2 == 1;
+  if ((packed / 64) % 2 == 1)
+    read_damage_law(fp);
+  else {
+    damage_law = &pdfrac::damage_law<DamageRaisedCriticalStretch>();
+    std::fill(damage_values, damage_values + pdfrac::kMaxDamageParams, 0.0);
+    damage_values[0] = more[1];
+    damage_values[1] = more[2];
+  }
   model = static_cast<pdfrac::Model>(flags[0]);
   volume_rule = static_cast<pdfrac::VolumeRule>(flags[1]);
   compat_pmb = flags[2] != 0;

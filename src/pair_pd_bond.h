@@ -12,6 +12,7 @@ PairStyle(pd/bond,PairPDBond);
 #define LMP_PAIR_PD_BOND_H
 
 #include "core/contact_search.h"
+#include "core/damage_law.h"
 #include "core/kernel.h"
 #include "core/lamina.h"
 #include "core/material.h"
@@ -104,7 +105,12 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   double dt_stable;
   bool surface;                        // energy-based surface correction at build time
   int storage;                         // PDBondModel::Storage
-  double damage_beta, damage_phic;     // damage-raised critical stretch (beta = 0: off)
+  // the damage law (core/damage_law.h) and its values, as the damage keyword set them
+  const pdfrac::DamageLaw *damage_law;
+  double damage_values[pdfrac::kMaxDamageParams];
+  // the law the bond loop runs this step: damage_law, or Silling's if its values make it
+  // that, or with compat pmb the variant of peri/pmb's law the step needs (begin_step)
+  const pdfrac::DamageLaw *step_law;
   bool unstable_warn;                  // a run gone unstable: WARNING instead of ERROR
   bool families_were_built;            // fix PD_FAMILY held built families (unfix is an error)
   std::vector<double> bound_inputs;    // what the stable time step was computed from
@@ -162,6 +168,7 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   struct BondCoef {
     double inv_r0, coef, coef_v, s0, alpha, r0, weight;    // coef = c w, coef_v = c w V
     bool nofail;
+    unsigned char kind;    // BOND_MATRIX or BOND_FIBER
   };
   // where one bond loop (a thread's share, or all of it) puts its results
   struct LoopOutput {
@@ -238,6 +245,10 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   void finish_node_damage();
   void check_model_fits_dimension();
   int parse_setting(const std::string &key, int iarg, int narg, char **arg);
+  int parse_damage(int iarg, int narg, char **arg);
+  const pdfrac::DamageLaw *plain_damage_law() const;
+  void write_damage_law(FILE *fp);
+  void read_damage_law(FILE *fp);
   void check_fiber_bonds_have_a_lamina();
   void update_bond_coefficients();
 
@@ -264,6 +275,8 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   double contact_slack() const;
   double contact_slack_max() const;
 
+  // maps the registered law to its loop (pdfrac::with_damage_law)
+  struct LawLoop;
   template <class Law> void bond_loop_law(int ifrom, int ito, LoopOutput &out);
   template <class Law, class Geometry>
   void bond_loop_geometry(int ifrom, int ito, LoopOutput &out, const Geometry &geometry);

@@ -58,9 +58,9 @@ void PairPDBondOMP::compute(int eflag, int vflag)
   // out of its slack (one word, so that no memory order between two is needed)
   constexpr int kMovedFlag = 1 << 20;
   int count_state = 0;
-  // which per-node sum the loop scatters this step, and how it combines
-  const bool max_sum = pmb_tracking;
-  const bool add_sum = !compat_pmb && damage_beta > 0.0;
+  // which per-node sum the step's law has the loop scatter, and how it combines
+  const bool max_sum = step_law->node_sum() == pdfrac::DamageLaw::SUM_MAX;
+  const bool add_sum = step_law->node_sum() == pdfrac::DamageLaw::SUM_ADD;
   double *const shared_sum = max_sum ? s0_new : (add_sum ? intact_now : nullptr);
   if (shared_sum && (bigint) (nthreads - 1) * nall > nthread_sums) {
     memory->destroy(thread_sums);
