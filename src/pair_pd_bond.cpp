@@ -43,7 +43,6 @@ using pdfrac::DamageRaisedCriticalStretch;
 using pdfrac::PmbCriticalStretch;
 using pdfrac::PmbFrozenCriticalStretch;
 using pdfrac::PmbUniformCriticalStretch;
-using pdfrac::WeibullCriticalStretch;
 
 static const char cite_pdfrac[] =
     "pair pd/bond (PDFRAC): doi:10.1016/j.compstruc.2004.11.026, doi:10.1007/s10704-010-9442-4\n\n"
@@ -1445,9 +1444,12 @@ PDFRAC_NOINLINE int gather_chunk(const GatherInput &in, const Geometry &geometry
     ch.inv_r0[m] = e.inv_r0;
     ch.coef[m] = UNIFORM ? e.coef_v : e.coef;
     // (peri/pmb order: one threshold for the node's row, given to the kernel)
-    if (Law::breaks_before_force)
-      ch.s0[m] = e.nofail ? pdfrac::BondChunk::kNever
-                          : Law::threshold(in.values, e.s0, in, in.i, j, e.kind);
+    if (Law::breaks_before_force) {
+      // (computed for every bond, so that what it reads of the node and the law's values
+      // can be read once before the loop)
+      const double threshold = Law::threshold(in.values, e.s0, in, in.i, j, e.kind);
+      ch.s0[m] = e.nofail ? pdfrac::BondChunk::kNever : threshold;
+    }
     if (Law::tracks_node_s0 && !Law::tracks_min_stretch) {
       ch.s00[m] = e.s0;
       ch.alpha[m] = e.alpha;
