@@ -177,6 +177,25 @@ TEST(WeibullLaw, TheSeedChoosesTheBonds)
   EXPECT_GT(differ, 800) << "of 900 nodes";
 }
 
+// the draw does not depend on how the bond geometries are stored (a table entry or per bond)
+TEST(WeibullLaw, TableAndPerBondStorageBreakTheSameBonds)
+{
+  const double e = kS0 * 1.1 * std::pow(std::log(2.0), 1.0 / 5.0);
+  std::vector<std::map<long, double>> damage;
+  for (const char *storage : {"table", "bond"}) {
+    std::string deck = weibull_plate(5.0, 1.1, 8);
+    deck.replace(deck.find("volume full"), 11, std::string("volume full storage ") + storage);
+    LAMMPS *lmp = pdtest::open_lammps();
+    run(lmp, deck + "compute dmg all pd/damage/atom\n" +
+                 format("variable ux atom %.17g*x\nvariable uy atom %.17g*y\n", e, e) +
+                 "displace_atoms all move v_ux v_uy 0 units box\nrun 0");
+    EXPECT_GT(pdtest::compute_vector(lmp, "bonds", 2), 1000.0) << storage;
+    damage.push_back(pdtest::per_atom_compute(lmp, "dmg"));
+    pdtest::close_lammps(lmp);
+  }
+  EXPECT_EQ(damage[0], damage[1]);
+}
+
 /* ----------------------------------------------------------------------
    restart: the law and its values come back, and with the node IDs the same draws
 ------------------------------------------------------------------------- */
