@@ -2,7 +2,8 @@
 """PDFRAC composite example: figures from the runs of run.sh (their output folder, out/).
 
   out/images/montage-all.png, out/images/montage-fiber.png: final damage maps of the main
-      runs (all bonds; fiber bonds only)
+      runs (all bonds; fiber bonds only), each run with both lamina scalings side by side:
+      NAME ('scaling moments', the default) left, NAME-seed ('scaling seed') right
   out/images/splitting-phi0.png: splitting-crack extent |x| against time for the phi = 0
       m- and delta-convergence runs, and the table of splitting speeds (printed)
 The splitting crack is followed from the upper notch tip (0, a) towards +x by compute
@@ -22,6 +23,7 @@ matplotlib.use("Agg")
 import matplotlib.image as mpimg
 import matplotlib.pyplot as plt
 import numpy as np
+from PIL import Image    # matplotlib's own dependency
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 MAPS = [("phi0-A-30MPa", 40), ("phi0-B-30MPa", 40), ("phi90-A-4MPa", 40),
@@ -29,20 +31,36 @@ MAPS = [("phi0-A-30MPa", 40), ("phi0-B-30MPa", 40), ("phi90-A-4MPa", 40),
         ("phi25-A-m5", 40), ("phi25-A-m7", 40), ("phi0-A-d4m6", 50)]
 CONV = ["phi0-A-d4m3", "phi0-A-d4m6", "phi0-A-d4m12", "phi0-A-d2m3", "phi0-A-d2m4",
         "phi0-A-d2m8", "phi0-A-d4m5", "phi0-A-d3m5", "phi0-A-d2m5", "phi0-A-d1m5"]
+# the two runs of each map: run.sh's NAME (default scaling) and NAME-seed
+SCALINGS = [("", "scaling moments (default)", "black"), ("-seed", "scaling seed", "darkred")]
+
+
+def save_png(fig, path):
+    """fig as a PNG with a 256-colour palette (the maps have few colours; a smaller file)"""
+    fig.canvas.draw()
+    rgba = np.asarray(fig.canvas.buffer_rgba())
+    Image.fromarray(rgba[:, :, :3]).quantize(256).save(path, optimize=True)
+    plt.close(fig)
 
 
 def montage(kind, out, imgdir):
-    fig, axs = plt.subplots(3, 3, figsize=(9, 9.6))
-    for ax, (run, t) in zip(axs.flat, MAPS):
-        path = os.path.join(out, "images", f"{run}-{kind}-{t}us.png")
-        ax.axis("off")
-        if os.path.exists(path):
-            ax.imshow(mpimg.imread(path))
-            ax.set_title(f"{run}, {t} us", fontsize=9)
+    """3 rows of 3 runs, each run two panels: moments left, seed right"""
+    fig = plt.figure(figsize=(13.5, 7.9), dpi=90, layout="constrained")
     scale = "0 blue ... 0.5 red" if kind == "all" else "0 blue ... 1 red"
-    fig.suptitle(f"damage of {'all bonds' if kind == 'all' else 'fiber bonds only'} ({scale})")
-    fig.tight_layout()
-    fig.savefig(os.path.join(imgdir, f"montage-{kind}.png"), dpi=70)
+    fig.suptitle(f"damage of {'all bonds' if kind == 'all' else 'fiber bonds only'} ({scale}); "
+                 "each run: scaling moments (default) left, scaling seed right", fontsize=11)
+    for sub, (run, t) in zip(fig.subfigures(3, 3, wspace=0.02, hspace=0.02).flat, MAPS):
+        sub.suptitle(f"{run}, {t} us", fontsize=9, fontweight="bold")
+        for ax, (suffix, label, colour) in zip(sub.subplots(1, 2), SCALINGS):
+            ax.set_xticks([])
+            ax.set_yticks([])
+            for side in ax.spines.values():
+                side.set_color(colour)
+            path = os.path.join(out, "images", f"{run}{suffix}-{kind}-{t}us.png")
+            if os.path.exists(path):
+                ax.imshow(mpimg.imread(path)[40:-40, 40:-40])
+            ax.set_title(label, fontsize=8, color=colour)
+    save_png(fig, os.path.join(imgdir, f"montage-{kind}.png"))
 
 
 def splitting(out, imgdir):
