@@ -32,6 +32,7 @@ constexpr double kBulkDipole = 0.06;
 constexpr double kNoOffset = 1.0e300;    // no candidate on that side
 constexpr int kMaxNewtonSteps = 60;
 constexpr double kFitTolerance = 1.0e-12;
+constexpr double kRoundOffResidual = 1.0e-9;    // the sums of millions of bonds round off
 
 }    // namespace
 
@@ -363,6 +364,11 @@ void FixPDFamily::fit_lamina_moments(PDBondModel *model)
         if (misfit(c) < merit[c]) {
           for (int q = 0; q < 5; q++) a[5 * c + q] = trial[5 * c + q];
           moved[c] = 1;
+          continue;
+        }
+        // at round-off the full step cannot lower the residual: no halving finds better
+        if (residual[c] <= kRoundOffResidual) {
+          done[c] = 1;
           continue;
         }
         damping[c] *= 0.5;
