@@ -246,8 +246,14 @@ class FixPDFamily : public Fix {
   // that names the cause; see the .cpp
   void check_2d_plane(PDFRAC_NS::PDBondModel *model);
   void check_neighbor_bins(PDFRAC_NS::PDBondModel *model);
+  void box_after_reset(double *all, double *vall, double *box, bool *shrunk);
   void check_node_volumes(PDFRAC_NS::PDBondModel *model);
   void check_build_memory(PDFRAC_NS::PDBondModel *model);
+  std::vector<double> build_memory_samples(double &vmin_all);
+  void count_sample_neighbors(const std::vector<double> &picked, double &neigh_max,
+                              double &neigh_mean, double &stored_max);
+  void check_build_memory_room(double list_bytes, double row_bytes, double neigh_max,
+                               double stored_max);
   void check_nearest_nodes(PDFRAC_NS::PDBondModel *model, const std::vector<double> &nearest,
                            tagint dup_lo, tagint dup_hi);
   void check_families_not_empty(PDFRAC_NS::PDBondModel *model, const std::vector<double> &nearest);
@@ -281,6 +287,7 @@ class FixPDFamily : public Fix {
   std::vector<double> lamina_fit_window;     // per class: widest fiber window (radians)
   void scale_bond_stiffness(PDFRAC_NS::PDBondModel *model);
   void compress_geometry();
+  bool distinct_local_geometries(std::vector<Geometry> &mine);
   void set_nofail(int i, int b, bool on);
 
   void to_local();

@@ -183,40 +183,9 @@ void FixPDFamily::check_neighbor_bins(PDBondModel *model)
   const double cut = cutforce + skin;
   double binsize = neighbor->binsizeflag ? neighbor->binsize_user : 0.5 * cut;
 
-  double **x = atom->x;
-  double ext[6] = {-DBL_MAX, -DBL_MAX, -DBL_MAX, -DBL_MAX, -DBL_MAX, -DBL_MAX}, all[6];
-  double vrange[2] = {-DBL_MAX, -DBL_MAX};    // -min V, max V
-  for (int i = 0; i < atom->nlocal; i++) {
-    for (int d = 0; d < 3; d++) {
-      ext[2 * d] = MAX(ext[2 * d], -x[i][d]);
-      ext[2 * d + 1] = MAX(ext[2 * d + 1], x[i][d]);
-    }
-    vrange[0] = MAX(vrange[0], -atom->vfrac[i]);
-    vrange[1] = MAX(vrange[1], atom->vfrac[i]);
-  }
-  MPI_Allreduce(ext, all, 6, MPI_DOUBLE, MPI_MAX, world);
-  double vall[2];
-  MPI_Allreduce(vrange, vall, 2, MPI_DOUBLE, MPI_MAX, world);
-
-  const double *small = domain->*DomainMargin::margin();
-  const double minlo[3] = {domain->minxlo, domain->minylo, domain->minzlo};
-  const double minhi[3] = {domain->minxhi, domain->minyhi, domain->minzhi};
-  const int periodic[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
-  double box[3];
+  double all[6], vall[2], box[3];
   bool shrunk[3];
-  for (int d = 0; d < 3; d++) {
-    double lo = domain->boxlo[d], hi = domain->boxhi[d];
-    shrunk[d] = false;
-    if (!periodic[d]) {
-      const int *b = domain->boundary[d];
-      if (b[0] == 2) lo = -all[2 * d] - small[d];
-      if (b[0] == 3) lo = MIN(-all[2 * d] - small[d], minlo[d]);
-      if (b[1] == 2) hi = all[2 * d + 1] + small[d];
-      if (b[1] == 3) hi = MAX(all[2 * d + 1] + small[d], minhi[d]);
-      shrunk[d] = b[0] >= 2 || b[1] >= 2;
-    }
-    box[d] = hi - lo;
-  }
+  box_after_reset(all, vall, box, shrunk);
   if (binsize == 0.0) binsize = box[0];
 
   const char *axis = "xyz";
@@ -268,6 +237,44 @@ void FixPDFamily::check_neighbor_bins(PDBondModel *model)
                "{:.6g}) is too large for the box extent {:.6g} along {}, so LAMMPS would stop "
                "with 'Cannot use neighbor bins - box size << cutoff'. {}",
                cut, cutforce, horizon, spacing, vmax, skin, box[d], axis[d], cause);
+  }
+}
+
+// the box that setup's reset_box will make (box: its extent along each axis, shrunk: a
+// shrink-wrapped side), the extents of the nodes (all: -min and max along each axis) and
+// their volumes (vall: -min and max)
+void FixPDFamily::box_after_reset(double *all, double *vall, double *box, bool *shrunk)
+{
+  double **x = atom->x;
+  double ext[6] = {-DBL_MAX, -DBL_MAX, -DBL_MAX, -DBL_MAX, -DBL_MAX, -DBL_MAX};
+  double vrange[2] = {-DBL_MAX, -DBL_MAX};    // -min V, max V
+  for (int i = 0; i < atom->nlocal; i++) {
+    for (int d = 0; d < 3; d++) {
+      ext[2 * d] = MAX(ext[2 * d], -x[i][d]);
+      ext[2 * d + 1] = MAX(ext[2 * d + 1], x[i][d]);
+    }
+    vrange[0] = MAX(vrange[0], -atom->vfrac[i]);
+    vrange[1] = MAX(vrange[1], atom->vfrac[i]);
+  }
+  MPI_Allreduce(ext, all, 6, MPI_DOUBLE, MPI_MAX, world);
+  MPI_Allreduce(vrange, vall, 2, MPI_DOUBLE, MPI_MAX, world);
+
+  const double *small = domain->*DomainMargin::margin();
+  const double minlo[3] = {domain->minxlo, domain->minylo, domain->minzlo};
+  const double minhi[3] = {domain->minxhi, domain->minyhi, domain->minzhi};
+  const int periodic[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
+  for (int d = 0; d < 3; d++) {
+    double lo = domain->boxlo[d], hi = domain->boxhi[d];
+    shrunk[d] = false;
+    if (!periodic[d]) {
+      const int *b = domain->boundary[d];
+      if (b[0] == 2) lo = -all[2 * d] - small[d];
+      if (b[0] == 3) lo = MIN(-all[2 * d] - small[d], minlo[d]);
+      if (b[1] == 2) hi = all[2 * d + 1] + small[d];
+      if (b[1] == 3) hi = MAX(all[2 * d + 1] + small[d], minhi[d]);
+      shrunk[d] = b[0] >= 2 || b[1] >= 2;
+    }
+    box[d] = hi - lo;
   }
 }
 
@@ -365,6 +372,43 @@ void FixPDFamily::check_build_memory(PDBondModel *model)
   const int dim = domain->dimension;
   const double rc = force->pair->cutforce;
   const double cut = rc + neighbor->skin;
+
+  double vmin_all = DBL_MAX;
+  const std::vector<double> picked = build_memory_samples(vmin_all);
+  double neigh_max = 0.0, neigh_mean = 0.0, stored_max = 0.0;
+  count_sample_neighbors(picked, neigh_max, neigh_mean, stored_max);
+  // the ball (disc) of radius R over the smallest node volume, for the message
+  const double h = model->node_spacing(vmin_all);
+  const double ball =
+      dim == 2 ? MY_PI * cut * cut / (h * h) : 4.0 / 3.0 * MY_PI * cut * cut * cut / (h * h * h);
+  const double ball_capped = MIN(ball, (double) natoms - 1.0);
+
+  if (neigh_max > neighbor->oneatom)
+    error->all(FLERR,
+               "Fix PD_FAMILY: a node has {:.0f} nodes within the neighbor cutoff {:.6g} (family "
+               "cutoff {:.6g} + skin {:.6g}; about {:.0f} from the {} of that radius over the "
+               "smallest node volume {:.6g}), more than the {} a node may have in a neighbor "
+               "list (neigh_modify one): raise it, e.g. 'neigh_modify one {:.0f} page {:.0f}', "
+               "or check the horizon and the node volumes",
+               neigh_max, cut, rc, neighbor->skin, ball_capped, dim == 2 ? "disc" : "ball",
+               vmin_all, neighbor->oneatom, 1.2 * neigh_max + 1, 12.0 * neigh_max + 10);
+
+  // bytes of this rank: the list and the rows at the peak of the build, plus 10 % for the
+  // allocator and the rest of the process (measured: 22.8 GB for 40,000 nodes with a 1 m
+  // horizon, against 22.4 GB of list and rows)
+  const double per_slot =
+      (double) sizeof(tagint) + sizeof(std::uint32_t) + 1.0 + sizeof(std::uint16_t);
+  const double list_bytes = (double) nlocal * neigh_mean * sizeof(int);
+  const double row_bytes = (double) (nlocal + 16) * stored_max * per_slot;
+  check_build_memory_room(list_bytes, row_bytes, neigh_max, stored_max);
+}
+
+// the sample positions of check_build_memory (x, y, z each): each rank's node nearest the
+// centre of the body, its top node and its node of the smallest volume, at most 64 in all;
+// vmin_all: the smallest node volume
+std::vector<double> FixPDFamily::build_memory_samples(double &vmin_all)
+{
+  const int nlocal = atom->nlocal;
   double **x = atom->x;
   const double *vfrac = atom->vfrac;
 
@@ -377,7 +421,7 @@ void FixPDFamily::check_build_memory(PDBondModel *model)
     vmin = MIN(vmin, vfrac[i]);
   }
   MPI_Allreduce(sum, sum_all, 4, MPI_DOUBLE, MPI_SUM, world);
-  double vmin_all = DBL_MAX;
+  vmin_all = DBL_MAX;
   MPI_Allreduce(&vmin, &vmin_all, 1, MPI_DOUBLE, MPI_MIN, world);
   const double centre[3] = {sum_all[0] / sum_all[3], sum_all[1] / sum_all[3],
                             sum_all[2] / sum_all[3]};
@@ -410,6 +454,19 @@ void FixPDFamily::check_build_memory(PDBondModel *model)
   std::vector<double> picked;
   for (int k = 0; k < ncand; k += MAX(stride, 1))
     picked.insert(picked.end(), samples.begin() + 3 * k, samples.begin() + 3 * k + 3);
+  return picked;
+}
+
+// over the samples: the most and the mean number of nodes within the neighbor cutoff of a
+// sample, and the most bonds a sample would store
+void FixPDFamily::count_sample_neighbors(const std::vector<double> &picked, double &neigh_max,
+                                         double &neigh_mean, double &stored_max)
+{
+  const int nlocal = atom->nlocal;
+  const int dim = domain->dimension;
+  const double rc = force->pair->cutforce;
+  const double cut = rc + neighbor->skin;
+  double **x = atom->x;
   const int ns = (int) picked.size() / 3;
 
   // per sample: nodes within the neighbor cutoff (the sample itself included), and the
@@ -434,40 +491,24 @@ void FixPDFamily::check_build_memory(PDBondModel *model)
     count[2 * s + 1] = owned;
   }
   if (ns) MPI_Allreduce(count.data(), count_all.data(), 2 * ns, MPI_DOUBLE, MPI_SUM, world);
-  double neigh_max = 0.0, neigh_mean = 0.0, stored_max = 0.0;
+  neigh_max = neigh_mean = stored_max = 0.0;
   for (int s = 0; s < ns; s++) {
     const double full = count_all[2 * s] - 1.0;    // not itself
     neigh_max = MAX(neigh_max, full);
     neigh_mean += full / ns;
     stored_max = MAX(stored_max, count_all[2 * s + 1]);
   }
-  // the ball (disc) of radius R over the smallest node volume, for the message
-  const double h = model->node_spacing(vmin_all);
-  const double ball =
-      dim == 2 ? MY_PI * cut * cut / (h * h) : 4.0 / 3.0 * MY_PI * cut * cut * cut / (h * h * h);
-  const double ball_capped = MIN(ball, (double) natoms - 1.0);
+}
 
-  if (neigh_max > neighbor->oneatom)
-    error->all(FLERR,
-               "Fix PD_FAMILY: a node has {:.0f} nodes within the neighbor cutoff {:.6g} (family "
-               "cutoff {:.6g} + skin {:.6g}; about {:.0f} from the {} of that radius over the "
-               "smallest node volume {:.6g}), more than the {} a node may have in a neighbor "
-               "list (neigh_modify one): raise it, e.g. 'neigh_modify one {:.0f} page {:.0f}', "
-               "or check the horizon and the node volumes",
-               neigh_max, cut, rc, neighbor->skin, ball_capped, dim == 2 ? "disc" : "ball",
-               vmin_all, neighbor->oneatom, 1.2 * neigh_max + 1, 12.0 * neigh_max + 10);
-
-  // bytes of this rank: the list and the rows at the peak of the build, plus 10 % for the
-  // allocator and the rest of the process (measured: 22.8 GB for 40,000 nodes with a 1 m
-  // horizon, against 22.4 GB of list and rows)
-  const double per_slot =
-      (double) sizeof(tagint) + sizeof(std::uint32_t) + 1.0 + sizeof(std::uint16_t);
-  const double list_bytes = (double) nlocal * neigh_mean * sizeof(int);
-  const double row_bytes = (double) (nlocal + 16) * stored_max * per_slot;
+// the bytes of the build (list_bytes + row_bytes, plus 10 %) summed over the ranks of each
+// host, against what the host can hold now, and each rank's against its room under its
+// address-space limit (ulimit -v)
+void FixPDFamily::check_build_memory_room(double list_bytes, double row_bytes, double neigh_max,
+                                          double stored_max)
+{
+  const int dim = domain->dimension;
+  const double cut = force->pair->cutforce + neighbor->skin;
   const double bytes = 1.1 * (list_bytes + row_bytes);
-
-  // summed over the ranks of each host, against what the host can hold now, and each rank's
-  // room under its address-space limit (ulimit -v)
   double physical, available;
   machine_memory(physical, available);
   const double room = address_space_room();

@@ -355,30 +355,7 @@ void FixPDFamily::compress_geometry()
   const int nlocal = atom->nlocal;
   const int *type = atom->type;
   std::vector<Geometry> mine;
-  bool overflow = false;
-  if (build_indexed) {
-    // the values still used (a weight scaled in the build left its old value unused)
-    std::vector<char> used(build_table.size(), 0);
-    for (int i = 0; i < nlocal; i++)
-      for (int b = 0; b < nbond[i]; b++) used[build_index[i][b]] = 1;
-    for (size_t p = 0; p < build_table.size(); p++)
-      if (used[p]) mine.push_back(build_table[p]);
-    std::sort(mine.begin(), mine.end(), geometry_less);
-    overflow = mine.size() > (size_t) kMaxTable;
-  } else {
-    // distinct values as they come (a grid has few), not one entry per bond
-    std::set<Geometry, bool (*)(const Geometry &, const Geometry &)> distinct(geometry_less);
-    for (int i = 0; i < nlocal && !overflow; i++)
-      for (int b = 0; b < nbond[i]; b++) {
-        distinct.insert(
-            {type[i], type[partner[i][b]], r0_direct[i][b], weight_direct[i][b], kind(i, b)});
-        if (distinct.size() > (size_t) kMaxTable) {
-          overflow = true;
-          break;
-        }
-      }
-    mine.assign(distinct.begin(), distinct.end());
-  }
+  const bool overflow = distinct_local_geometries(mine);
 
   int too_many = overflow ? 1 : 0, any = 0;
   MPI_Allreduce(&too_many, &any, 1, MPI_INT, MPI_MAX, world);
@@ -441,6 +418,39 @@ void FixPDFamily::compress_geometry()
   table.swap(all);
   use_table = true;
   set_exchange_size();
+}
+
+// the distinct geometries of this rank's bonds, sorted, into mine; true if they are more
+// than the table holds
+bool FixPDFamily::distinct_local_geometries(std::vector<Geometry> &mine)
+{
+  const int nlocal = atom->nlocal;
+  const int *type = atom->type;
+  bool overflow = false;
+  if (build_indexed) {
+    // the values still used (a weight scaled in the build left its old value unused)
+    std::vector<char> used(build_table.size(), 0);
+    for (int i = 0; i < nlocal; i++)
+      for (int b = 0; b < nbond[i]; b++) used[build_index[i][b]] = 1;
+    for (size_t p = 0; p < build_table.size(); p++)
+      if (used[p]) mine.push_back(build_table[p]);
+    std::sort(mine.begin(), mine.end(), geometry_less);
+    overflow = mine.size() > (size_t) kMaxTable;
+  } else {
+    // distinct values as they come (a grid has few), not one entry per bond
+    std::set<Geometry, bool (*)(const Geometry &, const Geometry &)> distinct(geometry_less);
+    for (int i = 0; i < nlocal && !overflow; i++)
+      for (int b = 0; b < nbond[i]; b++) {
+        distinct.insert(
+            {type[i], type[partner[i][b]], r0_direct[i][b], weight_direct[i][b], kind(i, b)});
+        if (distinct.size() > (size_t) kMaxTable) {
+          overflow = true;
+          break;
+        }
+      }
+    mine.assign(distinct.begin(), distinct.end());
+  }
+  return overflow;
 }
 
 // the index of g among the distinct values of the build; false if there are too many
