@@ -271,16 +271,43 @@ class FixPDFamily : public Fix {
   void correct_grid_anisotropy(PDFRAC_NS::PDBondModel *model);
   // lamina types fitted to Qbar (fix_pd_family_lamina.cpp, core/lamina_fit.h)
   bool lamina_targets(PDFRAC_NS::PDBondModel *model, bool fitted_only,
-                      std::vector<pdfrac::LaminaTarget> &target,
-                      std::vector<char> &flag);
+                      std::vector<pdfrac::LaminaTarget> &target, std::vector<char> &flag);
   void find_lamina_bulk(PDFRAC_NS::PDBondModel *model);
   void fit_lamina_moments(PDFRAC_NS::PDBondModel *model);
   void report_lamina(PDFRAC_NS::PDBondModel *model);
+  std::vector<double> measure_lamina_bulk(PDFRAC_NS::PDBondModel *model,
+                                          const std::vector<pdfrac::LaminaTarget> &target);
   struct BondEnd {
     int node, other;    // the node the bond is seen from, and its partner
     double dx, dy;      // from node to partner
   };
   template <class Visit> void for_each_bond_end(int kind_only, Visit visit);
+  // what fit_lamina_moments' steps pass on
+  struct LaminaFit {
+    PDFRAC_NS::PDBondModel *model;
+    std::vector<pdfrac::LaminaTarget> target;    // per node (local + ghost)
+    std::vector<char> fitted;                    // per node: a lamina node fitted to Qbar
+    int nclass;
+    std::vector<double> window, mu;                   // per node: fiber window, its tilt
+    std::vector<double> bulk_volume, along;           // per class: bulk volume, fiber sum
+    std::vector<double> q_fiber, qbar, rest, a;       // per class (qbar, rest, a: 5 each)
+    std::vector<std::pair<int, int>> unused_fiber;    // fiber bonds of weight 0 (row, bond)
+    int cls(int i) const;
+    double deviation(const BondEnd &e) const;
+    double offset(const BondEnd &e) const;
+    double fiber_end(const BondEnd &e) const;
+    double matrix_end(int node, double n1, double n2) const;
+  };
+  double fit_stiffness(const LaminaFit &f, const BondEnd &e, int i, int b, int kind) const;
+  void fit_fiber_windows(LaminaFit &f);
+  void fit_fiber_weights(LaminaFit &f);
+  void fit_class_targets(LaminaFit &f);
+  void fit_fiber_factor(LaminaFit &f);
+  void fit_matrix_factors(LaminaFit &f);
+  void warn_lamina_residual(const LaminaFit &f, const std::vector<pdfrac::MomentFitSums> &sums_all);
+  void set_matrix_weights(LaminaFit &f);
+  void raise_surface_families(LaminaFit &f);
+  void record_lamina_fit(const LaminaFit &f);
   void drop_build_bonds(const std::vector<std::pair<int, int>> &bonds);
   std::vector<double> lamina_bulk;           // per node (local + ghost): 1 in a lamina's bulk
   std::vector<double> lamina_fit_factors;    // per class: smallest and largest matrix factor

@@ -32,6 +32,9 @@ constexpr double kBulkDipole = 0.06;
 constexpr double kNoOffset = 1.0e300;    // no candidate on that side
 constexpr int kMaxNewtonSteps = 60;
 constexpr double kFitTolerance = 1.0e-12;
+// report_lamina's sums per class: volume, nodes, moments (5), fiber bonds, energies (fiber
+// across, along; matrix across, along)
+constexpr int kReportSums = 12;
 
 }    // namespace
 
@@ -53,8 +56,7 @@ template <class Visit> void FixPDFamily::for_each_bond_end(int kind_only, Visit 
 // every node's lamina target (local and ghost; flag: a lamina node, and with fitted_only
 // one fitted to Qbar); false when no rank has such a node
 bool FixPDFamily::lamina_targets(PDBondModel *model, bool fitted_only,
-                                 std::vector<pdfrac::LaminaTarget> &target,
-                                 std::vector<char> &flag)
+                                 std::vector<pdfrac::LaminaTarget> &target, std::vector<char> &flag)
 {
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   target.assign(nall, pdfrac::LaminaTarget());
@@ -141,41 +143,85 @@ void FixPDFamily::find_lamina_bulk(PDBondModel *model)
 
 void FixPDFamily::fit_lamina_moments(PDBondModel *model)
 {
-  const int nlocal = atom->nlocal;
-  const int nall = nlocal + atom->nghost;
-  const int *type = atom->type;
-  const double *vfrac = atom->vfrac;
-  double **x = atom->x;
-
-  std::vector<pdfrac::LaminaTarget> target;
-  std::vector<char> fitted;
-  if (!lamina_targets(model, true, target, fitted)) return;
-
-  const int nclass = model->scale_classes();
-  auto cls = [&](int i) { return model->scale_class(i); };
-  auto stiffness = [&](const BondEnd &e, int i, int b, int kind) {
-    return model->bond_stiffness(type[e.node], type[e.other], kind) * weight(i, b) * r0(i, b);
-  };
+  const int nall = atom->nlocal + atom->nghost;
+  LaminaFit f;
+  f.model = model;
+  if (!lamina_targets(model, true, f.target, f.fitted)) return;
+  f.nclass = model->scale_classes();
 
   // bulk nodes: found before any scaling (find_lamina_bulk)
   const std::vector<double> &bulk = lamina_bulk;
-  if ((int) bulk.size() < nall) error->all(FLERR, "Fix PD_FAMILY: lamina bulk nodes not found before the fit");
+  if ((int) bulk.size() < nall)
+    error->all(FLERR, "Fix PD_FAMILY: lamina bulk nodes not found before the fit");
+
+  fit_fiber_windows(f);
+  fit_fiber_weights(f);
+  fit_class_targets(f);
+  fit_fiber_factor(f);
+  fit_matrix_factors(f);
+  set_matrix_weights(f);
+  if (model->surface_correction()) raise_surface_families(f);
+
+  // the fiber candidates outside both ends' windows are no bonds
+  drop_build_bonds(f.unused_fiber);
+  record_lamina_fit(f);
+}
+
+int FixPDFamily::LaminaFit::cls(int i) const
+{
+  return model->scale_class(i);
+}
+
+double FixPDFamily::LaminaFit::deviation(const BondEnd &e) const
+{
+  const auto &t = target[e.node];
+  return pdfrac::fiber_deviation(e.dx, e.dy, t.cos_phi, t.sin_phi);
+}
+
+// the partner's distance from the fiber line through the node
+double FixPDFamily::LaminaFit::offset(const BondEnd &e) const
+{
+  const auto &t = target[e.node];
+  return std::fabs(-e.dx * t.sin_phi + e.dy * t.cos_phi);
+}
+
+double FixPDFamily::LaminaFit::fiber_end(const BondEnd &e) const
+{
+  return fitted[e.node]
+             ? pdfrac::fiber_end_factor(deviation(e), offset(e), window[e.node], mu[e.node])
+             : 1.0;
+}
+
+// the matrix factor of a bond seen from node (1 for nodes not fitted)
+double FixPDFamily::LaminaFit::matrix_end(int node, double n1, double n2) const
+{
+  if (!fitted[node]) return 1.0;
+  double mm[5];
+  pdfrac::direction_moments(n1, n2, mm);
+  return pdfrac::matrix_factor(&a[5 * cls(node)], mm);
+}
+
+double FixPDFamily::fit_stiffness(const LaminaFit &f, const BondEnd &e, int i, int b,
+                                  int kind) const
+{
+  const int *type = atom->type;
+  return f.model->bond_stiffness(type[e.node], type[e.other], kind) * weight(i, b) * r0(i, b);
+}
+
+// each fitted node's fiber window and the tilt of its window weights
+void FixPDFamily::fit_fiber_windows(LaminaFit &f)
+{
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const double *vfrac = atom->vfrac;
+  const std::vector<char> &fitted = f.fitted;
 
   // fiber bands: the smallest distance from the fiber line on each side, or one on it
   std::vector<double> above(nall, kNoOffset), below(nall, kNoOffset), off(nall, 1.0);
-  auto deviation = [&](const BondEnd &e) -> double {
-    const auto &t = target[e.node];
-    return pdfrac::fiber_deviation(e.dx, e.dy, t.cos_phi, t.sin_phi);
-  };
-  // the partner's distance from the fiber line through the node
-  auto offset = [&](const BondEnd &e) -> double {
-    const auto &t = target[e.node];
-    return std::fabs(-e.dx * t.sin_phi + e.dy * t.cos_phi);
-  };
   if (fibers)
     for_each_bond_end(PDBondModel::BOND_FIBER, [&](const BondEnd &e, int, int) {
       if (!fitted[e.node]) return;
-      const double d = deviation(e), p = offset(e);
+      const double d = f.deviation(e), p = f.offset(e);
       if (pdfrac::on_fiber_line(d))
         off[e.node] = 0.0;
       else if (d > 0.0)
@@ -186,7 +232,8 @@ void FixPDFamily::fit_lamina_moments(PDBondModel *model)
   reverse_min_array(above.data());
   reverse_min_array(below.data());
   reverse_min_array(off.data());
-  std::vector<double> window(nall, -1.0);
+  std::vector<double> &window = f.window;
+  window.assign(nall, -1.0);
   for (int i = 0; i < nlocal; i++)
     if (fitted[i])
       window[i] = pdfrac::fiber_window(above[i] < kNoOffset ? above[i] : -1.0,
@@ -198,31 +245,37 @@ void FixPDFamily::fit_lamina_moments(PDBondModel *model)
   if (fibers)
     for_each_bond_end(PDBondModel::BOND_FIBER, [&](const BondEnd &e, int i, int b) {
       if (!fitted[e.node]) return;
-      const double d = deviation(e);
-      if (pdfrac::fiber_end_factor(d, offset(e), window[e.node], 0.0) == 0.0) return;
+      const double d = f.deviation(e);
+      if (pdfrac::fiber_end_factor(d, f.offset(e), window[e.node], 0.0) == 0.0) return;
       const double odd = std::pow(std::cos(d), 3) * std::sin(d);
-      const double k = stiffness(e, i, b, PDBondModel::BOND_FIBER) * vfrac[e.other];
+      const double k = fit_stiffness(f, e, i, b, PDBondModel::BOND_FIBER) * vfrac[e.other];
       s0[e.node] += k * odd;
       s1[e.node] += k * odd * std::tan(d);
     });
   reverse_sum_array(s0.data());
   reverse_sum_array(s1.data());
-  std::vector<double> mu(nall, 0.0);
-  for (int i = 0; i < nlocal; i++) mu[i] = pdfrac::fiber_tilt(s0[i], s1[i]);
-  forward_array(mu.data(), 1);
+  f.mu.assign(nall, 0.0);
+  for (int i = 0; i < nlocal; i++) f.mu[i] = pdfrac::fiber_tilt(s0[i], s1[i]);
+  forward_array(f.mu.data(), 1);
+}
 
-  // fiber weights: the mean of the two ends' window factors, then per class the factor
-  // that gives the bulk nodes sum k r V n1^4 = 2 (Q11 - Q22) along the fibers
-  std::vector<double> along(nclass, 0.0), along_all(nclass, 0.0);
-  std::vector<double> bulk_volume(nclass, 0.0), bulk_volume_all(nclass, 0.0);
+// fiber weights: the mean of the two ends' window factors; per class the bulk volume and
+// the bulk nodes' sum k r V n1^4 along the fibers
+void FixPDFamily::fit_fiber_weights(LaminaFit &f)
+{
+  const int nlocal = atom->nlocal;
+  const int nclass = f.nclass;
+  const double *vfrac = atom->vfrac;
+  double **x = atom->x;
+  const std::vector<double> &bulk = lamina_bulk;
+
+  std::vector<double> along(nclass, 0.0);
+  std::vector<double> bulk_volume(nclass, 0.0);
+  f.along.assign(nclass, 0.0);
+  f.bulk_volume.assign(nclass, 0.0);
   for (int i = 0; i < nlocal; i++)
-    if (bulk[i] > 0.0) bulk_volume[cls(i)] += vfrac[i];
-  MPI_Allreduce(bulk_volume.data(), bulk_volume_all.data(), nclass, MPI_DOUBLE, MPI_SUM, world);
-  auto end_factor = [&](const BondEnd &e) {
-    return fitted[e.node] ? pdfrac::fiber_end_factor(deviation(e), offset(e), window[e.node],
-                                                      mu[e.node])
-                          : 1.0;
-  };
+    if (bulk[i] > 0.0) bulk_volume[f.cls(i)] += vfrac[i];
+  MPI_Allreduce(bulk_volume.data(), f.bulk_volume.data(), nclass, MPI_DOUBLE, MPI_SUM, world);
   if (fibers) {
     for (int i = 0; i < nlocal; i++)
       for (int b = 0; b < nbond[i]; b++) {
@@ -230,62 +283,86 @@ void FixPDFamily::fit_lamina_moments(PDBondModel *model)
         const int j = (int) partner[i][b];
         const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1];
         const BondEnd ei{i, j, dx, dy}, ej{j, i, -dx, -dy};
-        set_build_weight(i, b, weight(i, b) * 0.5 * (end_factor(ei) + end_factor(ej)));
+        set_build_weight(i, b, weight(i, b) * 0.5 * (f.fiber_end(ei) + f.fiber_end(ej)));
       }
     for_each_bond_end(PDBondModel::BOND_FIBER, [&](const BondEnd &e, int i, int b) {
       if (bulk[e.node] <= 0.0) return;
-      const double c = std::cos(deviation(e));
-      along[cls(e.node)] += vfrac[e.node] * vfrac[e.other] *
-                            stiffness(e, i, b, PDBondModel::BOND_FIBER) * c * c * c * c;
+      const double c = std::cos(f.deviation(e));
+      along[f.cls(e.node)] += vfrac[e.node] * vfrac[e.other] *
+                              fit_stiffness(f, e, i, b, PDBondModel::BOND_FIBER) * c * c * c * c;
     });
   }
-  MPI_Allreduce(along.data(), along_all.data(), nclass, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(along.data(), f.along.data(), nclass, MPI_DOUBLE, MPI_SUM, world);
+}
 
-  std::vector<double> q_fiber(nclass, 0.0), q_fiber_all(nclass, 0.0);
-  std::vector<double> qbar(5 * nclass, 0.0), qbar_all(5 * nclass, 0.0);
+// per class: the fiber stiffness and Qbar of its fitted nodes (the same on each of them)
+void FixPDFamily::fit_class_targets(LaminaFit &f)
+{
+  const int nlocal = atom->nlocal;
+  const int nclass = f.nclass;
+  const std::vector<char> &fitted = f.fitted;
+  const std::vector<pdfrac::LaminaTarget> &target = f.target;
+
+  std::vector<double> q_fiber(nclass, 0.0);
+  std::vector<double> qbar(5 * nclass, 0.0);
+  f.q_fiber.assign(nclass, 0.0);
+  f.qbar.assign(5 * nclass, 0.0);
+  std::vector<double> &qbar_all = f.qbar;
   for (int i = 0; i < nlocal; i++)
     if (fitted[i]) {
-      q_fiber[cls(i)] = target[i].q_fiber;
-      for (int k = 0; k < 5; k++) qbar[5 * cls(i) + k] = target[i].qbar[k];
+      q_fiber[f.cls(i)] = target[i].q_fiber;
+      for (int k = 0; k < 5; k++) qbar[5 * f.cls(i) + k] = target[i].qbar[k];
     }
-  MPI_Allreduce(q_fiber.data(), q_fiber_all.data(), nclass, MPI_DOUBLE, MPI_MAX, world);
+  MPI_Allreduce(q_fiber.data(), f.q_fiber.data(), nclass, MPI_DOUBLE, MPI_MAX, world);
   MPI_Allreduce(qbar.data(), qbar_all.data(), 5 * nclass, MPI_DOUBLE, MPI_MAX, world);
   // Qbar16 and Qbar26 may be negative: the max over ranks of 0 and the value is wrong
   std::vector<double> qbar_min(5 * nclass, 0.0), qbar_min_all(5 * nclass, 0.0);
   for (int i = 0; i < nlocal; i++)
     if (fitted[i])
-      for (int k = 0; k < 5; k++) qbar_min[5 * cls(i) + k] = target[i].qbar[k];
+      for (int k = 0; k < 5; k++) qbar_min[5 * f.cls(i) + k] = target[i].qbar[k];
   MPI_Allreduce(qbar_min.data(), qbar_min_all.data(), 5 * nclass, MPI_DOUBLE, MPI_MIN, world);
   for (int k = 0; k < 5 * nclass; k++)
     if (qbar_min_all[k] < 0.0) qbar_all[k] = qbar_min_all[k];
 
   std::vector<int> has_nodes(nclass, 0), has_nodes_all(nclass, 0);
   for (int i = 0; i < nlocal; i++)
-    if (fitted[i]) has_nodes[cls(i)] = 1;
+    if (fitted[i]) has_nodes[f.cls(i)] = 1;
   MPI_Allreduce(has_nodes.data(), has_nodes_all.data(), nclass, MPI_INT, MPI_MAX, world);
   for (int c = 0; c < nclass; c++)
-    if (has_nodes_all[c] && !(bulk_volume_all[c] > 0.0))
+    if (has_nodes_all[c] && !(f.bulk_volume[c] > 0.0))
       error->all(FLERR,
                  "Pair coeff pd/bond lamina: lamina type {} has no node with a full family (the "
                  "body is narrower than about two horizons); 'scaling moments' fits the bond "
                  "weights on bulk nodes: use a larger body or 'scaling seed'",
                  c % atom->ntypes + 1);
+}
+
+// the class factor of the fiber weights, that gives the bulk nodes sum k r V n1^4 =
+// 2 (Q11 - Q22) along the fibers; then the fiber bonds' moments on the bulk nodes, and what
+// the matrix must add to them
+void FixPDFamily::fit_fiber_factor(LaminaFit &f)
+{
+  const int nlocal = atom->nlocal;
+  const int nclass = f.nclass;
+  const double *vfrac = atom->vfrac;
+  const std::vector<double> &bulk = lamina_bulk;
+  const std::vector<double> &bulk_volume_all = f.bulk_volume;
 
   std::vector<double> alpha(nclass, 0.0);
   for (int c = 0; c < nclass; c++)
-    alpha[c] = along_all[c] > 0.0 ? 2.0 * q_fiber_all[c] * bulk_volume_all[c] / along_all[c] : 0.0;
-  std::vector<std::pair<int, int>> unused_fiber;
+    alpha[c] = f.along[c] > 0.0 ? 2.0 * f.q_fiber[c] * bulk_volume_all[c] / f.along[c] : 0.0;
   if (fibers)
     for (int i = 0; i < nlocal; i++)
       for (int b = 0; b < nbond[i]; b++) {
-        if (kind(i, b) != PDBondModel::BOND_FIBER || !fitted[i]) continue;
-        const double w = weight(i, b) * alpha[cls(i)];
+        if (kind(i, b) != PDBondModel::BOND_FIBER || !f.fitted[i]) continue;
+        const double w = weight(i, b) * alpha[f.cls(i)];
         set_build_weight(i, b, w);
-        if (!(w > 0.0)) unused_fiber.emplace_back(i, b);
+        if (!(w > 0.0)) f.unused_fiber.emplace_back(i, b);
       }
 
-  // the fiber bonds' moments on the bulk nodes, and what the matrix must add to them
-  std::vector<double> rest(5 * nclass, 0.0), rest_all(5 * nclass, 0.0);
+  std::vector<double> rest(5 * nclass, 0.0);
+  f.rest.assign(5 * nclass, 0.0);
+  std::vector<double> &rest_all = f.rest;
   double m[5];
   if (fibers)
     for_each_bond_end(PDBondModel::BOND_FIBER, [&](const BondEnd &e, int i, int b) {
@@ -293,18 +370,28 @@ void FixPDFamily::fit_lamina_moments(PDBondModel *model)
       const double r = r0(i, b);
       pdfrac::direction_moments(e.dx / r, e.dy / r, m);
       const double k =
-          vfrac[e.node] * vfrac[e.other] * stiffness(e, i, b, PDBondModel::BOND_FIBER);
-      for (int q = 0; q < 5; q++) rest[5 * cls(e.node) + q] -= k * m[q];
+          vfrac[e.node] * vfrac[e.other] * fit_stiffness(f, e, i, b, PDBondModel::BOND_FIBER);
+      for (int q = 0; q < 5; q++) rest[5 * f.cls(e.node) + q] -= k * m[q];
     });
   MPI_Allreduce(rest.data(), rest_all.data(), 5 * nclass, MPI_DOUBLE, MPI_SUM, world);
   for (int c = 0; c < nclass; c++)
-    for (int q = 0; q < 5; q++) rest_all[5 * c + q] += 2.0 * qbar_all[5 * c + q] * bulk_volume_all[c];
+    for (int q = 0; q < 5; q++) rest_all[5 * c + q] += 2.0 * f.qbar[5 * c + q] * bulk_volume_all[c];
+}
 
-  // the matrix factors of each class, by Newton's method on the five moment equations,
-  // damped: a step is halved until it lowers the residual (the factors' floor makes the
-  // equations piecewise linear)
+// the matrix factors of each class, by Newton's method on the five moment equations,
+// damped: a step is halved until it lowers the residual (the factors' floor makes the
+// equations piecewise linear)
+void FixPDFamily::fit_matrix_factors(LaminaFit &f)
+{
+  const int nclass = f.nclass;
+  const double *vfrac = atom->vfrac;
+  const std::vector<double> &bulk = lamina_bulk;
+  const std::vector<double> &bulk_volume_all = f.bulk_volume;
+  const std::vector<double> &rest_all = f.rest;
+
   static_assert(sizeof(pdfrac::MomentFitSums) == 30 * sizeof(double), "30 doubles");
   std::vector<pdfrac::MomentFitSums> sums(nclass), sums_all(nclass);
+  double m[5];
   auto evaluate = [&](const std::vector<double> &coef) {
     for (auto &s : sums) s.clear();
     for_each_bond_end(PDBondModel::BOND_MATRIX, [&](const BondEnd &e, int i, int b) {
@@ -312,8 +399,8 @@ void FixPDFamily::fit_lamina_moments(PDBondModel *model)
       const double r = r0(i, b);
       pdfrac::direction_moments(e.dx / r, e.dy / r, m);
       const double krv =
-          vfrac[e.node] * vfrac[e.other] * stiffness(e, i, b, PDBondModel::BOND_MATRIX);
-      sums[cls(e.node)].add(krv, &coef[5 * cls(e.node)], m);
+          vfrac[e.node] * vfrac[e.other] * fit_stiffness(f, e, i, b, PDBondModel::BOND_MATRIX);
+      sums[f.cls(e.node)].add(krv, &coef[5 * f.cls(e.node)], m);
     });
     MPI_Allreduce(&sums[0].moments[0], &sums_all[0].moments[0], 30 * nclass, MPI_DOUBLE, MPI_SUM,
                   world);
@@ -326,7 +413,9 @@ void FixPDFamily::fit_lamina_moments(PDBondModel *model)
     }
     return std::sqrt(r2);
   };
-  std::vector<double> a(5 * nclass, 0.0), trial(5 * nclass, 0.0), step(5 * nclass, 0.0);
+  f.a.assign(5 * nclass, 0.0);
+  std::vector<double> &a = f.a;
+  std::vector<double> trial(5 * nclass, 0.0), step(5 * nclass, 0.0);
   std::vector<double> residual(nclass, 0.0), merit(nclass, 0.0), damping(nclass, 1.0);
   std::vector<char> done(nclass, 0), moved(nclass, 0);
   for (int c = 0; c < nclass; c++) done[c] = !(bulk_volume_all[c] > 0.0);
@@ -338,8 +427,8 @@ void FixPDFamily::fit_lamina_moments(PDBondModel *model)
       if (done[c]) continue;
       residual[c] = pdfrac::moment_fit_residual(sums_all[c], &rest_all[5 * c]);
       merit[c] = misfit(c);
-      if (residual[c] <= kFitTolerance || !pdfrac::moment_fit_step(sums_all[c], &rest_all[5 * c],
-                                                                    &trial[5 * c])) {
+      if (residual[c] <= kFitTolerance ||
+          !pdfrac::moment_fit_step(sums_all[c], &rest_all[5 * c], &trial[5 * c])) {
         done[c] = 1;
         continue;
       }
@@ -370,9 +459,19 @@ void FixPDFamily::fit_lamina_moments(PDBondModel *model)
       if (!done[c] && !moved[c]) done[c] = 1;
   }
   evaluate(a);
+  warn_lamina_residual(f, sums_all);
+}
+
+// a class whose matrix factors leave a residual: warned, the stiffness reached is logged
+void FixPDFamily::warn_lamina_residual(const LaminaFit &f,
+                                       const std::vector<pdfrac::MomentFitSums> &sums_all)
+{
+  const int nclass = f.nclass;
+  const std::vector<double> &bulk_volume_all = f.bulk_volume;
+  std::vector<double> residual(nclass, 0.0);
   for (int c = 0; c < nclass; c++) {
     if (!(bulk_volume_all[c] > 0.0)) continue;
-    residual[c] = pdfrac::moment_fit_residual(sums_all[c], &rest_all[5 * c]);
+    residual[c] = pdfrac::moment_fit_residual(sums_all[c], &f.rest[5 * c]);
     if (residual[c] > 1.0e-9 && comm->me == 0)
       error->warning(FLERR,
                      "Pair coeff pd/bond lamina: the matrix bonds of lamina class {} (type {}) "
@@ -382,66 +481,75 @@ void FixPDFamily::fit_lamina_moments(PDBondModel *model)
                      "logged below: a larger m = delta/dx (4 or more) fits it exactly",
                      c, c % atom->ntypes + 1, pdfrac::kMatrixFactorFloor, residual[c]);
   }
+}
 
-  // the matrix weights: the mean of the two ends' factors (1 for nodes not fitted)
-  auto matrix_end = [&](int node, double n1, double n2) -> double {
-    if (!fitted[node]) return 1.0;
-    double mm[5];
-    pdfrac::direction_moments(n1, n2, mm);
-    return pdfrac::matrix_factor(&a[5 * cls(node)], mm);
-  };
-  for (int i = 0; i < nlocal; i++)
+// the matrix weights: the mean of the two ends' factors (1 for nodes not fitted)
+void FixPDFamily::set_matrix_weights(LaminaFit &f)
+{
+  double **x = atom->x;
+  for (int i = 0; i < atom->nlocal; i++)
     for (int b = 0; b < nbond[i]; b++) {
       if (kind(i, b) != PDBondModel::BOND_MATRIX) continue;
       const int j = (int) partner[i][b];
-      if (!fitted[i] && !fitted[j]) continue;
+      if (!f.fitted[i] && !f.fitted[j]) continue;
       const double r = r0(i, b);
       const double n1 = (x[j][0] - x[i][0]) / r, n2 = (x[j][1] - x[i][1]) / r;
-      set_build_weight(i, b, weight(i, b) * 0.5 * (matrix_end(i, n1, n2) + matrix_end(j, n1, n2)));
+      set_build_weight(i, b,
+                       weight(i, b) * 0.5 * (f.matrix_end(i, n1, n2) + f.matrix_end(j, n1, n2)));
     }
+}
 
-  // with the surface correction, nodes short of a full family are raised to the mean
-  // stiffness sum of the bulk nodes of their class, each kind on its own
-  if (model->surface_correction())
-    for (int kind_now : {PDBondModel::BOND_MATRIX, PDBondModel::BOND_FIBER}) {
-      if (kind_now == PDBondModel::BOND_FIBER && !fibers) continue;
-      std::vector<double> sum(nall, 0.0);
-      for_each_bond_end(kind_now, [&](const BondEnd &e, int i, int b) {
-        sum[e.node] += stiffness(e, i, b, kind_now) * vfrac[e.other];
-      });
-      reverse_sum_array(sum.data());
-      std::vector<double> mean(nclass, 0.0), mean_all(nclass, 0.0);
-      for (int i = 0; i < nlocal; i++)
-        if (bulk[i] > 0.0) mean[cls(i)] += vfrac[i] * sum[i];
-      MPI_Allreduce(mean.data(), mean_all.data(), nclass, MPI_DOUBLE, MPI_SUM, world);
-      std::vector<double> factor(nall, 1.0);
-      for (int i = 0; i < nlocal; i++)
-        if (fitted[i] && bulk[i] <= 0.0 && sum[i] > 0.0)
-          factor[i] = mean_all[cls(i)] / bulk_volume_all[cls(i)] / sum[i];
-      forward_array(factor.data(), 1);
-      for (int i = 0; i < nlocal; i++)
-        for (int b = 0; b < nbond[i]; b++)
-          if (kind(i, b) == kind_now)
-            set_build_weight(i, b,
-                             weight(i, b) * 0.5 * (factor[i] + factor[(int) partner[i][b]]));
-    }
+// with the surface correction, nodes short of a full family are raised to the mean
+// stiffness sum of the bulk nodes of their class, each kind on its own
+void FixPDFamily::raise_surface_families(LaminaFit &f)
+{
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int nclass = f.nclass;
+  const double *vfrac = atom->vfrac;
+  const std::vector<double> &bulk = lamina_bulk;
+  for (int kind_now : {PDBondModel::BOND_MATRIX, PDBondModel::BOND_FIBER}) {
+    if (kind_now == PDBondModel::BOND_FIBER && !fibers) continue;
+    std::vector<double> sum(nall, 0.0);
+    for_each_bond_end(kind_now, [&](const BondEnd &e, int i, int b) {
+      sum[e.node] += fit_stiffness(f, e, i, b, kind_now) * vfrac[e.other];
+    });
+    reverse_sum_array(sum.data());
+    std::vector<double> mean(nclass, 0.0), mean_all(nclass, 0.0);
+    for (int i = 0; i < nlocal; i++)
+      if (bulk[i] > 0.0) mean[f.cls(i)] += vfrac[i] * sum[i];
+    MPI_Allreduce(mean.data(), mean_all.data(), nclass, MPI_DOUBLE, MPI_SUM, world);
+    std::vector<double> factor(nall, 1.0);
+    for (int i = 0; i < nlocal; i++)
+      if (f.fitted[i] && bulk[i] <= 0.0 && sum[i] > 0.0)
+        factor[i] = mean_all[f.cls(i)] / f.bulk_volume[f.cls(i)] / sum[i];
+    forward_array(factor.data(), 1);
+    for (int i = 0; i < nlocal; i++)
+      for (int b = 0; b < nbond[i]; b++)
+        if (kind(i, b) == kind_now)
+          set_build_weight(i, b, weight(i, b) * 0.5 * (factor[i] + factor[(int) partner[i][b]]));
+  }
+}
 
-  // the fiber candidates outside both ends' windows are no bonds
-  drop_build_bonds(unused_fiber);
-
-  // what the fit did, for the report
+// what the fit did, for the report
+void FixPDFamily::record_lamina_fit(const LaminaFit &f)
+{
+  const int nlocal = atom->nlocal;
+  const int nclass = f.nclass;
+  const double *vfrac = atom->vfrac;
+  const std::vector<double> &bulk = lamina_bulk;
   lamina_fit_factors.assign(2 * nclass, 0.0);
   lamina_fit_window.assign(nclass, 0.0);
   std::vector<double> fmin(nclass, 1.0e300), fmax(nclass, -1.0e300), wmax(nclass, 0.0);
   for (int i = 0; i < nlocal; i++)
     if (bulk[i] > 0.0)
-      wmax[cls(i)] = MAX(wmax[cls(i)], window[i] / model->node_spacing(vfrac[i]));
+      wmax[f.cls(i)] = MAX(wmax[f.cls(i)], f.window[i] / f.model->node_spacing(vfrac[i]));
   for_each_bond_end(PDBondModel::BOND_MATRIX, [&](const BondEnd &e, int i, int b) {
     if (bulk[e.node] <= 0.0) return;
     const double r = r0(i, b);
-    const double f = matrix_end(e.node, e.dx / r, e.dy / r);
-    fmin[cls(e.node)] = MIN(fmin[cls(e.node)], f);
-    fmax[cls(e.node)] = MAX(fmax[cls(e.node)], f);
+    const double fe = f.matrix_end(e.node, e.dx / r, e.dy / r);
+    fmin[f.cls(e.node)] = MIN(fmin[f.cls(e.node)], fe);
+    fmax[f.cls(e.node)] = MAX(fmax[f.cls(e.node)], fe);
   });
   std::vector<double> fmin_all(nclass), fmax_all(nclass);
   MPI_Allreduce(fmin.data(), fmin_all.data(), nclass, MPI_DOUBLE, MPI_MIN, world);
@@ -488,8 +596,6 @@ void FixPDFamily::report_lamina(PDBondModel *model)
 {
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
-  const int *type = atom->type;
-  const double *vfrac = atom->vfrac;
 
   std::vector<pdfrac::LaminaTarget> target;
   std::vector<char> lamina;
@@ -503,43 +609,9 @@ void FixPDFamily::report_lamina(PDBondModel *model)
 
   // bulk nodes as found before the scaling; per class: volume, nodes, moments (5), fiber
   // bonds, energies (fiber across, along; matrix across, along)
-  const std::vector<double> &bulk = lamina_bulk;
-  if ((int) bulk.size() < nall) return;
-  constexpr int W = 12;
-  std::vector<double> acc(W * nclass, 0.0), acc_all(W * nclass, 0.0);
-  for (int i = 0; i < nlocal; i++)
-    if (bulk[i] > 0.0) {
-      acc[W * cls(i)] += vfrac[i];
-      acc[W * cls(i) + 1] += 1.0;
-    }
-  double m[5];
-  for_each_bond_end(-1, [&](const BondEnd &e, int i, int b) {
-    const int n = e.node, o = e.other;
-    const double dx = e.dx, dy = e.dy;
-    if (bulk[n] <= 0.0) return;
-    const int k_now = kind(i, b);
-    const double r = r0(i, b);
-    const double k = model->bond_stiffness(type[n], type[o], k_now) * weight(i, b) * r;
-    const double vv = vfrac[n] * vfrac[o];
-    pdfrac::direction_moments(dx / r, dy / r, m);
-    double *a = &acc[W * cls(n)];
-    for (int q = 0; q < 5; q++) a[2 + q] += 0.5 * k * vv * m[q];
-    const auto &t = target[n];
-    const double across = std::fabs(dx * t.cos_phi + dy * t.sin_phi);
-    const double along = std::fabs(-dx * t.sin_phi + dy * t.cos_phi);
-    // G = 1/4 sum_j c w s0^2 |xi| |xi . normal| V_j per bulk node (volume weighted)
-    if (k_now == PDBondModel::BOND_FIBER) {
-      a[7] += 1.0;
-      const double g = 0.25 * k * t.s0_fiber * t.s0_fiber * vv;
-      a[8] += g * across;
-      a[9] += g * along;
-    } else {
-      const double g = 0.25 * k * t.s0_matrix * t.s0_matrix * vv;
-      a[10] += g * across;
-      a[11] += g * along;
-    }
-  });
-  MPI_Allreduce(acc.data(), acc_all.data(), W * nclass, MPI_DOUBLE, MPI_SUM, world);
+  if ((int) lamina_bulk.size() < nall) return;
+  constexpr int W = kReportSums;
+  const std::vector<double> acc_all = measure_lamina_bulk(model, target);
 
   // each class's target from one of its nodes (the same on every node of the class)
   std::vector<double> info(9 * nclass, -1.0e300), info_all(9 * nclass);
@@ -577,4 +649,54 @@ void FixPDFamily::report_lamina(PDBondModel *model)
     r.matrix_energy_along = v[6] > 0.0 ? a[11] / a[0] / v[6] : 0.0;
     model->report_lamina(c, r);
   }
+}
+
+// report_lamina's sums over the bulk nodes of each class (kReportSums per class, summed
+// over the ranks)
+std::vector<double>
+FixPDFamily::measure_lamina_bulk(PDBondModel *model,
+                                 const std::vector<pdfrac::LaminaTarget> &target)
+{
+  const int nlocal = atom->nlocal;
+  const int *type = atom->type;
+  const double *vfrac = atom->vfrac;
+  const int nclass = model->scale_classes();
+  auto cls = [&](int i) { return model->scale_class(i); };
+  const std::vector<double> &bulk = lamina_bulk;
+  constexpr int W = kReportSums;
+  std::vector<double> acc(W * nclass, 0.0), acc_all(W * nclass, 0.0);
+  for (int i = 0; i < nlocal; i++)
+    if (bulk[i] > 0.0) {
+      acc[W * cls(i)] += vfrac[i];
+      acc[W * cls(i) + 1] += 1.0;
+    }
+  double m[5];
+  for_each_bond_end(-1, [&](const BondEnd &e, int i, int b) {
+    const int n = e.node, o = e.other;
+    const double dx = e.dx, dy = e.dy;
+    if (bulk[n] <= 0.0) return;
+    const int k_now = kind(i, b);
+    const double r = r0(i, b);
+    const double k = model->bond_stiffness(type[n], type[o], k_now) * weight(i, b) * r;
+    const double vv = vfrac[n] * vfrac[o];
+    pdfrac::direction_moments(dx / r, dy / r, m);
+    double *a = &acc[W * cls(n)];
+    for (int q = 0; q < 5; q++) a[2 + q] += 0.5 * k * vv * m[q];
+    const auto &t = target[n];
+    const double across = std::fabs(dx * t.cos_phi + dy * t.sin_phi);
+    const double along = std::fabs(-dx * t.sin_phi + dy * t.cos_phi);
+    // G = 1/4 sum_j c w s0^2 |xi| |xi . normal| V_j per bulk node (volume weighted)
+    if (k_now == PDBondModel::BOND_FIBER) {
+      a[7] += 1.0;
+      const double g = 0.25 * k * t.s0_fiber * t.s0_fiber * vv;
+      a[8] += g * across;
+      a[9] += g * along;
+    } else {
+      const double g = 0.25 * k * t.s0_matrix * t.s0_matrix * vv;
+      a[10] += g * across;
+      a[11] += g * along;
+    }
+  });
+  MPI_Allreduce(acc.data(), acc_all.data(), W * nclass, MPI_DOUBLE, MPI_SUM, world);
+  return acc_all;
 }
