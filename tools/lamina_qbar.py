@@ -361,7 +361,7 @@ def main():
             w = max(rs, key=lambda r: r["worst"])
             wp = max(rs, key=lambda r: r["worst_pure"])
             comp = max(COMPONENTS, key=lambda c: abs(w["err"][c]))
-            print(f"  {grid_label(g):<10} m={m}: {w['worst']:6.3f} ({comp} at {w['phi']:g} deg)"
+            print(f"  {grid_label(g):<10} m={m}: {w['worst']:9.2e} ({comp} at {w['phi']:g} deg)"
                   f" | {wp['worst_pure']:6.2f} (at {wp['phi']:g} deg)")
     if args.rst:
         write_rst(args.rst, ordered, args)
