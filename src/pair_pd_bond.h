@@ -167,6 +167,10 @@ class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
   double lamina_family_target(int itype, int kind) const;
   void coeff_lamina(int narg, char **arg, int ilo, int ihi, int jlo, int jhi);
   void set_lamina_constants(int itype);
+  void parse_lamina_keywords(int narg, char **arg, Lamina &l, double &nu12_asked,
+                             double &g12_asked);
+  void log_lamina_constants(const char *type_arg, const Lamina &l, double nu12_asked,
+                            double g12_asked);
   void log_lamina_scaling();
   void log_lamina_report(int itype, double phi, const std::string &where, const Lamina &l,
                          const pdfrac::LaminaFitReport &r);

@@ -39,18 +39,17 @@ void PairPDBond::coeff_lamina(int narg, char **arg, int ilo, int ihi, int jlo, i
   if (narg < 8)
     error->all(FLERR,
                "Pair coeff pd/bond lamina: expected 'I I lamina E11 E22 Gm Gf delta [angle phi] "
-               "[band b] [kernel name] [nu12 v] [G12 g]', got {} arguments",
+               "[scaling moments|seed] [band b] [kernel name] [nu12 v] [G12 g]', got {} arguments",
                narg);
   if (ilo != jlo || ihi != jhi)
     error->all(FLERR,
                "Pair coeff pd/bond lamina: a lamina is a property of one type (pair_coeff I I "
                "lamina ...), got types {} {}; pairs of different types are mixed",
                arg[0], arg[1]);
-  // band 0.25: nearly aligned fiber bonds (0.5, the nearest node of every column, is far too
-  // stiff in shear off the grid axes; identical at 0, 45 and 90 degrees)
+  // band 0.25 (scaling seed): nearly aligned fiber bonds (0.5, the nearest node of every
+  // column, is far too stiff in shear off the grid axes; identical at 0, 45 and 90 degrees)
   Lamina l{true, true, 0, 0, 0, 0, 0.0, 0.25, pdfrac::find_kernel("conical"),
            pdfrac::LaminaConstants{}};
-  bool band_given = false;
   const std::string cmd = "Pair coeff pd/bond lamina";
   // moduli in pressure units, kept in energy/volume (see coeff())
   const double p_unit = force->nktv2p;
@@ -66,6 +65,26 @@ void PairPDBond::coeff_lamina(int narg, char **arg, int ilo, int ihi, int jlo, i
   if (!(horizon > 0.0))
     error->all(FLERR, "Pair coeff pd/bond lamina: horizon delta must be > 0, got {}", arg[7]);
   double nu12_asked = -1.0, g12_asked = -1.0;
+  parse_lamina_keywords(narg, arg, l, nu12_asked, g12_asked);
+
+  for (int i = ilo; i <= ihi; i++) {
+    lamina[i] = l;
+    delta[i][i] = horizon;
+    alpha[i][i] = 0.0;
+    setflag[i][i] = 1;
+    pair_kernel[(size_t) i * (atom->ntypes + 1) + i] = l.kernel;
+    set_lamina_constants(i);
+  }
+  any_lamina = true;
+  log_lamina_constants(arg[0], lamina[ilo], nu12_asked, g12_asked);
+}
+
+// the keywords after delta; nu12 and G12 only to compare with the model's
+void PairPDBond::parse_lamina_keywords(int narg, char **arg, Lamina &l, double &nu12_asked,
+                                       double &g12_asked)
+{
+  const std::string cmd = "Pair coeff pd/bond lamina";
+  bool band_given = false;
   for (int iarg = 8; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];
     if (iarg + 1 >= narg)
@@ -99,7 +118,8 @@ void PairPDBond::coeff_lamina(int narg, char **arg, int ilo, int ihi, int jlo, i
         error->all(FLERR, "Pair coeff pd/bond lamina: nu12 must be in (0,1), got {}",
                    arg[iarg + 1]);
     } else if (key == "G12") {
-      g12_asked = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "G12") / p_unit;
+      g12_asked = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "G12") /
+          force->nktv2p;
       if (!(g12_asked > 0.0))
         error->all(FLERR, "Pair coeff pd/bond lamina: G12 must be > 0, got {}", arg[iarg + 1]);
     } else
@@ -112,41 +132,37 @@ void PairPDBond::coeff_lamina(int narg, char **arg, int ilo, int ihi, int jlo, i
     error->all(FLERR,
                "Pair coeff pd/bond lamina: band {} applies to 'scaling seed' (the fiber bonds of "
                "the seed are the nodes within band spacings of the fiber line); the default "
-               "'scaling moments' chooses them by angle: add 'scaling seed' or drop band",
+               "'scaling moments' chooses each node's band itself: add 'scaling seed' or drop "
+               "band",
                l.band);
+}
 
-  for (int i = ilo; i <= ihi; i++) {
-    lamina[i] = l;
-    delta[i][i] = horizon;
-    alpha[i][i] = 0.0;
-    setflag[i][i] = 1;
-    pair_kernel[(size_t) i * (atom->ntypes + 1) + i] = l.kernel;
-    set_lamina_constants(i);
-  }
-  any_lamina = true;
-
-  const pdfrac::LaminaConstants &lc = lamina[ilo].constants;
-  if (comm->me == 0)
-    utils::logmesg(lmp,
-                   "pd/bond: type {}: lamina E11 = {:.6g}, E22 = {:.6g} (Q11 = {:.6g}, Q22 = "
-                   "{:.6g}); bond-based homogenization forces nu12 = 1/3 and G12 = Q22/3 = "
-                   "{:.6g}\n"
-                   "pd/bond:   matrix bonds: isotropic E = 8 Q22/9 = {:.6g}, c0 = {:.8g}, "
-                   "s0 = {:.8g} (Gm = {:.6g}); fiber bonds: Q11 - Q22 = {:.6g}, c0 A = {:.8g}, "
-                   "s0 = {:.8g} (Gf - Gm = {:.6g}); {} kernel, fiber angle {:.6g} deg, {}\n",
-                   arg[0], l.e11 * p_unit, l.e22 * p_unit, lc.q11 * p_unit, lc.q22 * p_unit,
-                   lc.g12 * p_unit, lc.matrix_youngs * p_unit, lc.c_matrix, lc.s0_matrix, l.gm,
-                   lc.q_fiber * p_unit, lc.c_fiber_line, lc.s0_fiber, lc.g_fiber_bonds,
-                   l.kernel->name, l.angle,
-                   l.fit_moments ? std::string("scaling moments")
-                                 : fmt::format("scaling seed, band {:.3g} spacing", l.band));
-  // what the model cannot give is used as forced, and said so
-  if (nu12_asked > 0.0 && std::fabs(nu12_asked - lc.nu12) > 1.0e-3 * lc.nu12 && comm->me == 0)
+// what the type's lamina is, and what the model cannot give (used as forced, and said so)
+void PairPDBond::log_lamina_constants(const char *type_arg, const Lamina &l, double nu12_asked,
+                                      double g12_asked)
+{
+  if (comm->me != 0) return;
+  const double p_unit = force->nktv2p;
+  const pdfrac::LaminaConstants &lc = l.constants;
+  utils::logmesg(lmp,
+                 "pd/bond: type {}: lamina E11 = {:.6g}, E22 = {:.6g} (Q11 = {:.6g}, Q22 = "
+                 "{:.6g}); bond-based homogenization forces nu12 = 1/3 and G12 = Q22/3 = "
+                 "{:.6g}\n"
+                 "pd/bond:   matrix bonds: isotropic E = 8 Q22/9 = {:.6g}, c0 = {:.8g}, "
+                 "s0 = {:.8g} (Gm = {:.6g}); fiber bonds: Q11 - Q22 = {:.6g}, c0 A = {:.8g}, "
+                 "s0 = {:.8g} (Gf - Gm = {:.6g}); {} kernel, fiber angle {:.6g} deg, {}\n",
+                 type_arg, l.e11 * p_unit, l.e22 * p_unit, lc.q11 * p_unit, lc.q22 * p_unit,
+                 lc.g12 * p_unit, lc.matrix_youngs * p_unit, lc.c_matrix, lc.s0_matrix, l.gm,
+                 lc.q_fiber * p_unit, lc.c_fiber_line, lc.s0_fiber, lc.g_fiber_bonds,
+                 l.kernel->name, l.angle,
+                 l.fit_moments ? std::string("scaling moments")
+                               : fmt::format("scaling seed, band {:.3g} spacing", l.band));
+  if (nu12_asked > 0.0 && std::fabs(nu12_asked - lc.nu12) > 1.0e-3 * lc.nu12)
     error->warning(FLERR,
                    "Pair coeff pd/bond lamina: nu12 = {:.6g} cannot be modelled by bond-based "
                    "peridynamics; the model has nu12 = 1/3",
                    nu12_asked);
-  if (g12_asked > 0.0 && std::fabs(g12_asked - lc.g12) > 1.0e-3 * lc.g12 && comm->me == 0)
+  if (g12_asked > 0.0 && std::fabs(g12_asked - lc.g12) > 1.0e-3 * lc.g12)
     error->warning(FLERR,
                    "Pair coeff pd/bond lamina: G12 = {:.6g} cannot be modelled by bond-based "
                    "peridynamics; the model has G12 = Q22/3 = {:.6g} ({:+.1f}%)",
