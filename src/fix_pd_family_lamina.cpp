@@ -73,18 +73,17 @@ bool FixPDFamily::lamina_targets(PDBondModel *model, bool fitted_only,
 
 /* ----------------------------------------------------------------------
    the bulk nodes of every lamina class, before any scaling: nodes whose family is as full
-   as their class allows. The matrix family: on a grid (a tenth or more of the class share
-   the largest stiffness sum) the fullest families; on an irregular node set a sum within
-   kBulkSumShare of the largest and a stiffness-weighted mean direction near zero (a node
-   near a surface misses one side). The fiber family: every neighbour in the candidate
-   window is of the node's class (no ply border or other type cuts its fiber line).
+   as their class allows. A full family: on a grid (a tenth or more of the class share the
+   largest sum of w r V) the fullest families; on an irregular node set a sum within
+   kBulkSumShare of the largest and a weighted mean direction near zero (a node near a
+   surface misses one side). Best: the whole family is of the node's class; else: its fiber
+   line is (no ply border or other type cuts it); else: the fullest families of the class.
 ------------------------------------------------------------------------- */
 
 void FixPDFamily::find_lamina_bulk(PDBondModel *model)
 {
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
-  const int *type = atom->type;
   const double *vfrac = atom->vfrac;
   lamina_bulk.assign(nall, 0.0);
   std::vector<pdfrac::LaminaTarget> target;
@@ -94,46 +93,55 @@ void FixPDFamily::find_lamina_bulk(PDBondModel *model)
     return;
   }
   const int nclass = model->scale_classes();
-  std::vector<double> ssum(nall, 0.0), dipx(nall, 0.0), dipy(nall, 0.0), cut(nall, 0.0);
+  auto cls = [&](int i) { return model->scale_class(i); };
+  // geometry only (w r V): a node next to another type has a full family too
+  std::vector<double> ssum(nall, 0.0), dipx(nall, 0.0), dipy(nall, 0.0);
+  std::vector<double> cut_fiber(nall, 0.0), cut_any(nall, 0.0);
   for_each_bond_end(PDBondModel::BOND_MATRIX, [&](const BondEnd &e, int i, int b) {
     if (!lamina[e.node]) return;
     const double r = r0(i, b);
-    const double k = model->bond_stiffness(type[e.node], type[e.other], PDBondModel::BOND_MATRIX) *
-                     weight(i, b) * r * vfrac[e.other];
+    const double k = weight(i, b) * r * vfrac[e.other];
     ssum[e.node] += k;
     dipx[e.node] += k * e.dx / r;
     dipy[e.node] += k * e.dy / r;
+    if (lamina[e.other] && cls(e.other) == cls(e.node)) return;
+    cut_any[e.node] += 1.0;
     const auto &t = target[e.node];
     if (std::fabs(pdfrac::fiber_deviation(e.dx, e.dy, t.cos_phi, t.sin_phi)) <=
-            pdfrac::kFiberCandidateWindow &&
-        (!lamina[e.other] || model->scale_class(e.other) != model->scale_class(e.node)))
-      cut[e.node] += 1.0;
+        pdfrac::kFiberCandidateWindow)
+      cut_fiber[e.node] += 1.0;
   });
-  reverse_sum_array(ssum.data());
-  reverse_sum_array(dipx.data());
-  reverse_sum_array(dipy.data());
-  reverse_sum_array(cut.data());
+  for (auto *v : {&ssum, &dipx, &dipy, &cut_fiber, &cut_any}) reverse_sum_array(v->data());
   std::vector<double> smax(nclass, 0.0), smax_all(nclass, 0.0);
   for (int i = 0; i < nlocal; i++)
-    if (lamina[i]) smax[model->scale_class(i)] = MAX(smax[model->scale_class(i)], ssum[i]);
+    if (lamina[i]) smax[cls(i)] = MAX(smax[cls(i)], ssum[i]);
   MPI_Allreduce(smax.data(), smax_all.data(), nclass, MPI_DOUBLE, MPI_MAX, world);
   std::vector<double> count(2 * nclass, 0.0), count_all(2 * nclass, 0.0);
   for (int i = 0; i < nlocal; i++)
     if (lamina[i]) {
-      const int c = model->scale_class(i);
-      count[2 * c] += 1.0;
-      if (ssum[i] >= (1.0 - 1.0e-9) * smax_all[c]) count[2 * c + 1] += 1.0;
+      count[2 * cls(i)] += 1.0;
+      if (ssum[i] >= (1.0 - 1.0e-9) * smax_all[cls(i)]) count[2 * cls(i) + 1] += 1.0;
     }
   MPI_Allreduce(count.data(), count_all.data(), 2 * nclass, MPI_DOUBLE, MPI_SUM, world);
+  // each node's level: 3 a full family all in its class, 2 a full family whose fiber line
+  // no other class cuts, 1 the fullest of its class; a class takes its highest level found
+  // (plies narrower than two horizons have no level 3 node)
+  std::vector<int> level(nlocal, 0);
+  std::vector<double> best(nclass, 0.0), best_all(nclass, 0.0);
   for (int i = 0; i < nlocal; i++) {
-    if (!lamina[i] || cut[i] > 0.0) continue;
-    const int c = model->scale_class(i);
+    if (!lamina[i]) continue;
+    const int c = cls(i);
     const bool grid = count_all[2 * c + 1] >= 0.1 * count_all[2 * c];
-    const bool full = grid ? ssum[i] >= (1.0 - 1.0e-9) * smax_all[c]
+    const bool fullest = ssum[i] >= (1.0 - 1.0e-9) * smax_all[c];
+    const bool full = grid ? fullest
                            : ssum[i] >= kBulkSumShare * smax_all[c] &&
                                  std::hypot(dipx[i], dipy[i]) <= kBulkDipole * ssum[i];
-    if (full) lamina_bulk[i] = 1.0;
+    level[i] = full && cut_any[i] == 0.0 ? 3 : full && cut_fiber[i] == 0.0 ? 2 : fullest ? 1 : 0;
+    best[c] = MAX(best[c], (double) level[i]);
   }
+  MPI_Allreduce(best.data(), best_all.data(), nclass, MPI_DOUBLE, MPI_MAX, world);
+  for (int i = 0; i < nlocal; i++)
+    if (lamina[i] && level[i] > 0 && level[i] >= (int) best_all[cls(i)]) lamina_bulk[i] = 1.0;
   forward_array(lamina_bulk.data(), 1);
 }
 
