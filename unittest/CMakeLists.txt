@@ -87,3 +87,13 @@ if(TARGET test_misuse_table)
     PDFRAC_MISUSE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/lammps/misuse")
   set_property(TARGET test_misuse_table APPEND PROPERTY LINK_DEPENDS ${PDFRAC_MISUSE_CASES})
 endif()
+
+# the HTML documentation: Sphinx with warnings as errors, then every local link and image of
+# the built tree (tools/build-docs.sh, tools/check_doc_links.py); only where Sphinx is installed
+find_program(SPHINX_BUILD sphinx-build)
+if(SPHINX_BUILD)
+  add_test(NAME docs.html_builds_and_links_resolve COMMAND ${BASH_PROGRAM}
+    ${PDFRAC_DIR}/tools/build-docs.sh ${CMAKE_CURRENT_BINARY_DIR}/doc-html)
+  set_tests_properties(docs.html_builds_and_links_resolve PROPERTIES TIMEOUT 300
+    ENVIRONMENT "SPHINX_BUILD=${SPHINX_BUILD}")
+endif()
