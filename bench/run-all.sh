@@ -7,7 +7,7 @@
 #   --quick: growth --quick, and short runs of the others (block -n 50 -r 1, scene -n 200 -r 1,
 #   mpi -var tend 5 -r 1, ideal -n 50 -r 1).
 # Output: bench/out/all-<stamp>/ (each part's output, parts.tsv) and
-#   bench/out/summary-<stamp>.md (markdown tables for doc/performance.md). LMP=/path/to/lmp
+#   bench/out/summary-<stamp>.md (markdown tables for doc/performance.rst). LMP=/path/to/lmp
 #   overrides the binary. Exit status: 0 if every part passed, 1 if any failed (named at the end).
 set -u
 HERE="$(dirname "$(readlink -f "$0")")"

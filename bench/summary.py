@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """PDFRAC bench/run-all.sh's summary: the key numbers of one run of every benchmark as markdown
-tables (for doc/performance.md).
+tables (for doc/performance.rst).
 
 Reads the folder that bench/run-all.sh wrote: parts.tsv (one line per part: name, exit
 status, wall seconds, load average before and after, the command) and each part's captured

@@ -6,7 +6,7 @@ master_doc = "index"
 extensions = ["sphinx.ext.mathjax"]
 exclude_patterns = ["_build", "w_ratio_table.rst", "j_integral_study.rst", "lamina_qbar_table_seed.rst"]    # included
 html_theme = "alabaster"
-exclude_patterns += ["performance.md"]   # a pointer to performance.rst for readers of the repository
+
 
 
 def setup(app):

@@ -15,7 +15,7 @@ so the grid spacing is 1 length unit, on which the reference bond lengths are ex
 without round-off (this matters for volume pmb, whose cut r0^2 <= delta^2 has no slack).
 
 Prints the table, compares it with the published 2D values (pd-reference.md section 1)
-and writes it as RST (default doc/w_ratio_table.rst, included by doc/pair_pd_bond.rst).
+and writes it as RST (default doc/w_ratio_table.rst, included by doc/pd_bond_model.rst).
 LAMMPS runs through its executable: the one named by $LMP, else the lmp that tools/find-lmp
 prints.
 
