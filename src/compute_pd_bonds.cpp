@@ -48,6 +48,6 @@ void ComputePDBonds::compute_vector()
   values[1] = family->compute_vector(1);
   values[2] = values[0] > 0.0 ? values[1] / values[0] : 0.0;
   // the bound grows as bonds break: recomputed from the intact bonds when asked
-  auto model = dynamic_cast<PDFRAC_NS::PDBondModel *>(force->pair);
+  auto model = dynamic_cast<pdfrac::PDBondModel *>(force->pair);
   values[3] = model ? model->stable_timestep(true) : 0.0;
 }

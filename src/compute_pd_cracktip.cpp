@@ -41,7 +41,7 @@ ComputePDCrackTip::ComputePDCrackTip(LAMMPS *lmp, int narg, char **arg) :
   int iarg = 3;
   auto value = [&](const char *key) {
     if (iarg + 1 >= narg) error->all(FLERR, "Compute pd/cracktip: keyword '{}' needs a value", key);
-    return PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, "Compute pd/cracktip", key);
+    return pdfrac::finite_numeric(FLERR, arg[iarg + 1], lmp, "Compute pd/cracktip", key);
   };
   while (iarg < narg) {
     const std::string key = arg[iarg];
@@ -49,9 +49,9 @@ ComputePDCrackTip::ComputePDCrackTip(LAMMPS *lmp, int narg, char **arg) :
       if (iarg + 2 >= narg)
         error->all(FLERR, "Compute pd/cracktip: keyword 'seed' needs 2 values: x y");
       options.seed_x =
-          PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, "Compute pd/cracktip", "seed x");
+          pdfrac::finite_numeric(FLERR, arg[iarg + 1], lmp, "Compute pd/cracktip", "seed x");
       options.seed_y =
-          PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 2], lmp, "Compute pd/cracktip", "seed y");
+          pdfrac::finite_numeric(FLERR, arg[iarg + 2], lmp, "Compute pd/cracktip", "seed y");
       seed_set = true;
       iarg += 3;
       continue;
@@ -135,7 +135,7 @@ ComputePDCrackTip::~ComputePDCrackTip()
 void ComputePDCrackTip::init()
 {
   family = FixPDFamily::find(modify);
-  auto model = dynamic_cast<PDFRAC_NS::PDBondModel *>(force->pair);
+  auto model = dynamic_cast<pdfrac::PDBondModel *>(force->pair);
   if (!family || !model)
     error->all(FLERR, "Compute pd/cracktip requires pair_style pd/bond defined before the run");
   if (!spacing_set) {
@@ -176,7 +176,7 @@ void ComputePDCrackTip::find_tips()
   double **x = atom->x;
   for (int i = 0; i < atom->nlocal; i++)
     if ((mask[i] & groupbit) && damage[i] >= threshold) mine.insert(mine.end(), {x[i][0], x[i][1]});
-  const std::vector<double> all = PDFRAC_NS::gather_on_all(world, mine);
+  const std::vector<double> all = pdfrac::gather_on_all(world, mine);
   std::vector<pdfrac::Point2> cracked;
   for (size_t k = 0; k + 1 < all.size(); k += 2) cracked.push_back({all[k], all[k + 1]});
 

@@ -32,9 +32,9 @@ ComputePDDamageAtom::ComputePDDamageAtom(LAMMPS *lmp, int narg, char **arg) :
     if (strcmp(arg[4], "all") == 0)
       bond_kind = -1;
     else if (strcmp(arg[4], "matrix") == 0)
-      bond_kind = PDFRAC_NS::PDBondModel::BOND_MATRIX;
+      bond_kind = pdfrac::PDBondModel::BOND_MATRIX;
     else if (strcmp(arg[4], "fiber") == 0)
-      bond_kind = PDFRAC_NS::PDBondModel::BOND_FIBER;
+      bond_kind = pdfrac::PDBondModel::BOND_FIBER;
     else
       error->all(FLERR, "Compute pd/damage/atom: unknown bonds '{}', expected all, matrix or fiber",
                  arg[4]);
@@ -71,7 +71,7 @@ void ComputePDDamageAtom::compute_peratom()
   }
 
   // fiber damage of a model without fiber bonds would be zeros that look like data
-  if (bond_kind == PDFRAC_NS::PDBondModel::BOND_FIBER && family->built() && !family->has_fibers())
+  if (bond_kind == pdfrac::PDBondModel::BOND_FIBER && family->built() && !family->has_fibers())
     error->all(FLERR,
                "Compute pd/damage/atom {}: bonds fiber, but the families hold no fiber bonds "
                "(no lamina type, pair_coeff I I lamina ...)",

@@ -42,7 +42,7 @@ ComputePDEnergyAtom::~ComputePDEnergyAtom()
 void ComputePDEnergyAtom::init()
 {
   family = FixPDFamily::find(modify);
-  if (!family || !dynamic_cast<PDFRAC_NS::PDBondModel *>(force->pair))
+  if (!family || !dynamic_cast<pdfrac::PDBondModel *>(force->pair))
     error->all(FLERR, "Compute pd/energy/atom requires a PDFRAC pair style (pd/bond) defined "
                       "before the run");
 }
@@ -57,7 +57,7 @@ void ComputePDEnergyAtom::compute_peratom()
     vector_atom = energy;
   }
   const int nlocal = atom->nlocal;
-  auto model = dynamic_cast<PDFRAC_NS::PDBondModel *>(force->pair);
+  auto model = dynamic_cast<pdfrac::PDBondModel *>(force->pair);
   if (family->built() && model) {
     double **x = atom->x;
     const int *type = atom->type;
@@ -66,7 +66,7 @@ void ComputePDEnergyAtom::compute_peratom()
       const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
       const double r0 = family->r0(i, b);
       const double s = (sqrt(dx * dx + dy * dy + dz * dz) - r0) / r0;
-      return 0.25 * PDFRAC_NS::bond_coefficient(*model, *family, type, i, j, b) * s * s * r0;
+      return 0.25 * pdfrac::bond_coefficient(*model, *family, type, i, j, b) * s * s * r0;
     });
   } else
     for (int i = 0; i < nlocal; i++) energy[i] = 0.0;

@@ -80,7 +80,7 @@ ComputePDJIntegral::ComputePDJIntegral(LAMMPS *lmp, int narg, char **arg) :
   auto number = [&](int k, const char *key) {
     if (iarg + k >= narg)
       error->all(FLERR, "Compute pd/jintegral: keyword '{}' needs {} value(s)", key, k);
-    return PDFRAC_NS::finite_numeric(FLERR, arg[iarg + k], lmp, "Compute pd/jintegral", key);
+    return pdfrac::finite_numeric(FLERR, arg[iarg + k], lmp, "Compute pd/jintegral", key);
   };
   while (iarg < narg) {
     const std::string key = arg[iarg];
@@ -167,7 +167,7 @@ ComputePDJIntegral::~ComputePDJIntegral()
 void ComputePDJIntegral::init()
 {
   family = FixPDFamily::find(modify);
-  model = dynamic_cast<PDFRAC_NS::PDBondModel *>(force->pair);
+  model = dynamic_cast<pdfrac::PDBondModel *>(force->pair);
   if (!family || !model)
     error->all(FLERR,
                "Compute pd/jintegral requires pair_style pd/bond (the bond forces of the domain "
@@ -292,7 +292,7 @@ void ComputePDJIntegral::bond_sums()
       const double r0 = family->r0(i, b);
       const double s = (r - r0) / r0;
       const double w = family->weight(i, b);
-      const double c = PDFRAC_NS::bond_coefficient(*model, *family, type, i, j, b);
+      const double c = pdfrac::bond_coefficient(*model, *family, type, i, j, b);
       double v[NSUMS] = {0.25 * c * s * s * r0};
       const double xi1 = xi[0] * e1[0] + xi[1] * e1[1];
       const double xi2 = xi[1] * e1[0] - xi[0] * e1[1];
@@ -429,7 +429,7 @@ double ComputePDJIntegral::domain_term(int k)
       const double r = std::sqrt(d[0] * d[0] + d[1] * d[1]);
       const double r0 = family->r0(i, b);
       const double fs =
-          PDFRAC_NS::bond_coefficient(*model, *family, type, i, j, b) * (r - r0) / (r0 * r);
+          pdfrac::bond_coefficient(*model, *family, type, i, j, b) * (r - r0) / (r0 * r);
       // force density on i from j
       const double fi[2] = {fs * d[0], fs * d[1]};
       if (inside_i)

@@ -17,7 +17,7 @@ ComputeStyle(pd/jintegral,ComputePDJIntegral);
 
 #include <vector>
 
-namespace PDFRAC_NS {
+namespace pdfrac {
 class PDBondModel;
 }
 
@@ -45,7 +45,7 @@ class ComputePDJIntegral : public Compute {
   bool warned_no_gradient;
 
   class FixPDFamily *family;
-  PDFRAC_NS::PDBondModel *model;
+  pdfrac::PDBondModel *model;
   double thickness;
   double node_spacing, horizon, band;
   std::vector<std::vector<pdfrac::ContourPoint>> points;

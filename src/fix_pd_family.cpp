@@ -26,7 +26,7 @@
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
-using PDFRAC_NS::PDBondModel;
+using pdfrac::PDBondModel;
 
 /* ---------------------------------------------------------------------- */
 

@@ -29,7 +29,7 @@ FixStyle(PD_FAMILY,FixPDFamily);
 
 #include "core/lamina_fit.h"
 
-namespace PDFRAC_NS {
+namespace pdfrac {
 class PDBondModel;
 }
 
@@ -231,33 +231,33 @@ class FixPDFamily : public Fix {
 
   void build_families(bool from_reference = false);
   std::vector<double> move_to_reference_positions();
-  std::vector<double> count_partners(PDFRAC_NS::PDBondModel *model);
-  void store_bonds(PDFRAC_NS::PDBondModel *model);
-  void log_build(PDFRAC_NS::PDBondModel *model);
+  std::vector<double> count_partners(pdfrac::PDBondModel *model);
+  void store_bonds(pdfrac::PDBondModel *model);
+  void log_build(pdfrac::PDBondModel *model);
   // visit(i, j, r0, weight, kind) for each bond; each(i, j, r0^2) for every pair of the list
   template <class Visit, class Each>
-  void scan_candidate_bonds(PDFRAC_NS::PDBondModel *model, Visit visit, Each each);
-  template <class Visit> void scan_candidate_bonds(PDFRAC_NS::PDBondModel *model, Visit visit)
+  void scan_candidate_bonds(pdfrac::PDBondModel *model, Visit visit, Each each);
+  template <class Visit> void scan_candidate_bonds(pdfrac::PDBondModel *model, Visit visit)
   {
     scan_candidate_bonds(model, visit, [](int, int, double) {});
   }
 
   // checks of the input before and after a build, each an ERROR (or WARNING) on all ranks
   // that names the cause; see the .cpp
-  void check_2d_plane(PDFRAC_NS::PDBondModel *model);
-  void check_neighbor_bins(PDFRAC_NS::PDBondModel *model);
+  void check_2d_plane(pdfrac::PDBondModel *model);
+  void check_neighbor_bins(pdfrac::PDBondModel *model);
   void box_after_reset(double *all, double *vall, double *box, bool *shrunk);
-  void check_node_volumes(PDFRAC_NS::PDBondModel *model);
-  void check_build_memory(PDFRAC_NS::PDBondModel *model);
+  void check_node_volumes(pdfrac::PDBondModel *model);
+  void check_build_memory(pdfrac::PDBondModel *model);
   std::vector<double> build_memory_samples(double &vmin_all);
   void count_sample_neighbors(const std::vector<double> &picked, double &neigh_max,
                               double &neigh_mean, double &stored_max);
   void check_build_memory_room(double list_bytes, double row_bytes, double neigh_max,
                                double stored_max);
-  void check_nearest_nodes(PDFRAC_NS::PDBondModel *model, const std::vector<double> &nearest,
+  void check_nearest_nodes(pdfrac::PDBondModel *model, const std::vector<double> &nearest,
                            tagint dup_lo, tagint dup_hi);
-  void check_families_not_empty(PDFRAC_NS::PDBondModel *model, const std::vector<double> &nearest);
-  double largest_horizon(PDFRAC_NS::PDBondModel *model, int itype) const;
+  void check_families_not_empty(pdfrac::PDBondModel *model, const std::vector<double> &nearest);
+  double largest_horizon(pdfrac::PDBondModel *model, int itype) const;
 
   // the horizon of every type pair at the build ((ntypes + 1)^2, empty: unknown, from a
   // restart file written before it was kept), to tell a horizon changed between runs
@@ -266,16 +266,16 @@ class FixPDFamily : public Fix {
   bigint precrack_cut;     // bonds cut by pre-cracks since the build (cut again at a rebuild)
   bool rebuild_pending;    // the horizon changed before any bond broke: rebuild at setup
   std::vector<std::string> horizon_changes;    // what changed, logged at the rebuild
-  void record_build_horizons(PDFRAC_NS::PDBondModel *model);
-  bool horizons_changed(PDFRAC_NS::PDBondModel *model);
-  void correct_grid_anisotropy(PDFRAC_NS::PDBondModel *model);
+  void record_build_horizons(pdfrac::PDBondModel *model);
+  bool horizons_changed(pdfrac::PDBondModel *model);
+  void correct_grid_anisotropy(pdfrac::PDBondModel *model);
   // lamina types fitted to Qbar (fix_pd_family_lamina.cpp, core/lamina_fit.h)
-  bool lamina_targets(PDFRAC_NS::PDBondModel *model, bool fitted_only,
+  bool lamina_targets(pdfrac::PDBondModel *model, bool fitted_only,
                       std::vector<pdfrac::LaminaTarget> &target, std::vector<char> &flag);
-  void find_lamina_bulk(PDFRAC_NS::PDBondModel *model);
-  void fit_lamina_moments(PDFRAC_NS::PDBondModel *model);
-  void report_lamina(PDFRAC_NS::PDBondModel *model);
-  std::vector<double> measure_lamina_bulk(PDFRAC_NS::PDBondModel *model,
+  void find_lamina_bulk(pdfrac::PDBondModel *model);
+  void fit_lamina_moments(pdfrac::PDBondModel *model);
+  void report_lamina(pdfrac::PDBondModel *model);
+  std::vector<double> measure_lamina_bulk(pdfrac::PDBondModel *model,
                                           const std::vector<pdfrac::LaminaTarget> &target);
   struct BondEnd {
     int node, other;    // the node the bond is seen from, and its partner
@@ -284,7 +284,7 @@ class FixPDFamily : public Fix {
   template <class Visit> void for_each_bond_end(int kind_only, Visit visit);
   // what fit_lamina_moments' steps pass on
   struct LaminaFit {
-    PDFRAC_NS::PDBondModel *model;
+    pdfrac::PDBondModel *model;
     std::vector<pdfrac::LaminaTarget> target;    // per node (local + ghost)
     std::vector<char> fitted;                    // per node: a lamina node fitted to Qbar
     int nclass;
@@ -312,7 +312,7 @@ class FixPDFamily : public Fix {
   std::vector<double> lamina_bulk;           // per node (local + ghost): 1 in a lamina's bulk
   std::vector<double> lamina_fit_factors;    // per class: smallest and largest matrix factor
   std::vector<double> lamina_fit_window;     // per class: widest fiber window (radians)
-  void scale_bond_stiffness(PDFRAC_NS::PDBondModel *model);
+  void scale_bond_stiffness(pdfrac::PDBondModel *model);
   void compress_geometry();
   bool distinct_local_geometries(std::vector<Geometry> &mine);
   void set_nofail(int i, int b, bool on);

@@ -29,7 +29,7 @@
 #include <cmath>
 
 using namespace LAMMPS_NS;
-using PDFRAC_NS::PDBondModel;
+using pdfrac::PDBondModel;
 
 namespace {
 // two nodes closer than this fraction of the node spacing are one node given twice

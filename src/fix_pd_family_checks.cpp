@@ -30,7 +30,7 @@
 
 using namespace LAMMPS_NS;
 using MathConst::MY_PI;
-using PDFRAC_NS::PDBondModel;
+using pdfrac::PDBondModel;
 
 namespace {
 // LAMMPS's bins (nbin_standard.cpp, 29 Sep 2021 to 4 Jul 2026): "Cannot use neighbor bins -
@@ -447,7 +447,7 @@ std::vector<double> FixPDFamily::build_memory_samples(double &vmin_all)
     }
     for (int i : {central, top, densest}) mine.insert(mine.end(), {x[i][0], x[i][1], x[i][2]});
   }
-  std::vector<double> samples = PDFRAC_NS::gather_on_all(world, mine);
+  std::vector<double> samples = pdfrac::gather_on_all(world, mine);
   // at most 64 samples, spread over the ranks
   const int ncand = (int) samples.size() / 3;
   const int stride = (ncand + 63) / 64;
@@ -514,7 +514,7 @@ void FixPDFamily::check_build_memory_room(double list_bytes, double row_bytes, d
   const double room = address_space_room();
   const std::vector<double> me = {(double) host_hash(), bytes,    room, available, physical,
                                   list_bytes,           row_bytes};
-  const std::vector<double> ranks = PDFRAC_NS::gather_on_all(world, me);
+  const std::vector<double> ranks = pdfrac::gather_on_all(world, me);
   const int nrec = (int) me.size(), nprocs = (int) ranks.size() / nrec;
   for (int p = 0; p < nprocs; p++) {
     const double *r = &ranks[nrec * p];

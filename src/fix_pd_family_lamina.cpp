@@ -20,7 +20,7 @@
 #include <vector>
 
 using namespace LAMMPS_NS;
-using PDFRAC_NS::PDBondModel;
+using pdfrac::PDBondModel;
 
 namespace {
 

@@ -23,7 +23,7 @@
 #include <set>
 
 using namespace LAMMPS_NS;
-using PDFRAC_NS::PDBondModel;
+using pdfrac::PDBondModel;
 
 namespace {
 bool geometry_less(const FixPDFamily::Geometry &a, const FixPDFamily::Geometry &b)
@@ -315,7 +315,7 @@ bigint FixPDFamily::remove_bonds_to_deleted(const std::vector<std::pair<int, int
   // every rank says which of all the lost IDs it holds
   std::vector<double> mine;
   for (const tagint t : lost_tags) mine.push_back(ubuf(t).d);
-  const std::vector<double> all = PDFRAC_NS::gather_on_all(world, mine);
+  const std::vector<double> all = pdfrac::gather_on_all(world, mine);
   std::vector<int> held(all.size(), 0), held_all(all.size(), 0);
   for (size_t k = 0; k < all.size(); k++) {
     const int j = atom->map((tagint) ubuf(all[k]).i);
@@ -373,7 +373,7 @@ void FixPDFamily::compress_geometry()
   std::vector<double> send;
   for (const auto &g : mine)
     send.insert(send.end(), {(double) g.itype, (double) g.jtype, g.r0, g.weight, (double) g.kind});
-  const std::vector<double> recv = PDFRAC_NS::gather_on_all(world, send);
+  const std::vector<double> recv = pdfrac::gather_on_all(world, send);
   std::vector<Geometry> all;
   for (size_t k = 0; k + 4 < recv.size(); k += 5)
     all.push_back({(int) recv[k], (int) recv[k + 1], recv[k + 2], recv[k + 3], (int) recv[k + 4]});

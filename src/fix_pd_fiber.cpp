@@ -26,14 +26,14 @@ FixPDFiber::FixPDFiber(LAMMPS *lmp, int narg, char **arg) :
                "Illegal fix pd/fiber command: expected 'fix ID group pd/fiber angle phi' "
                "(phi in degrees), got {} arguments{}",
                narg - 3, narg > 3 ? fmt::format(" starting with '{}'", arg[3]) : std::string());
-  angle = PDFRAC_NS::finite_numeric(FLERR, arg[4], lmp, "Fix pd/fiber", "angle (degrees)");
+  angle = pdfrac::finite_numeric(FLERR, arg[4], lmp, "Fix pd/fiber", "angle (degrees)");
 }
 
 // the angle acts on lamina nodes when the families are built: a fix that cannot act is an
 // ERROR, not a silent no-op
 void FixPDFiber::init()
 {
-  auto model = dynamic_cast<PDFRAC_NS::PDBondModel *>(force->pair);
+  auto model = dynamic_cast<pdfrac::PDBondModel *>(force->pair);
   if (!model) error->all(FLERR, "Fix pd/fiber {}: needs pair_style pd/bond with a lamina type", id);
   int mine = 0, any = 0;
   for (int i = 0; i < atom->nlocal; i++)

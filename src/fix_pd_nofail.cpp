@@ -22,6 +22,6 @@ FixPDNofail::FixPDNofail(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
 
 void FixPDNofail::init()
 {
-  if (!dynamic_cast<PDFRAC_NS::PDBondModel *>(force->pair))
+  if (!dynamic_cast<pdfrac::PDBondModel *>(force->pair))
     error->all(FLERR, "Fix pd/nofail requires a PDFRAC pair style (pd/bond)");
 }

@@ -29,7 +29,7 @@ FixPDPrecrack::FixPDPrecrack(LAMMPS *lmp, int narg, char **arg) :
 
   // "1e400" is infinity to utils::numeric, and would cut every bond or none
   auto number = [&](const char *str, const std::string &what) {
-    return PDFRAC_NS::finite_numeric(FLERR, str, lmp, "Fix pd/precrack", what);
+    return pdfrac::finite_numeric(FLERR, str, lmp, "Fix pd/precrack", what);
   };
   const bool is2d = domain->dimension == 2;
   int iarg = 3;
@@ -77,7 +77,7 @@ FixPDPrecrack::FixPDPrecrack(LAMMPS *lmp, int narg, char **arg) :
 
 void FixPDPrecrack::init()
 {
-  if (!dynamic_cast<PDFRAC_NS::PDBondModel *>(force->pair))
+  if (!dynamic_cast<pdfrac::PDBondModel *>(force->pair))
     error->all(FLERR, "Fix pd/precrack requires a PDFRAC pair style (pd/bond)");
 }
 

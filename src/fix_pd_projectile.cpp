@@ -113,7 +113,7 @@ FixPDProjectile::FixPDProjectile(LAMMPS *lmp, int narg, char **arg) :
   auto number = [&](const char *str, const std::string &what) {
     if (!std::isfinite(strtod(str, nullptr)))
       error->all(FLERR, "{}: {} must be a finite number, got {}", kCommand, what, str);
-    return PDFRAC_NS::finite_numeric(FLERR, str, lmp, kCommand, what);
+    return pdfrac::finite_numeric(FLERR, str, lmp, kCommand, what);
   };
   radius = number(arg[3], "radius R");
   if (!(radius > 0.0))
@@ -179,14 +179,14 @@ FixPDProjectile::FixPDProjectile(LAMMPS *lmp, int narg, char **arg) :
               pdfrac::find_contact_law(pdfrac::QuadraticContact::name()), {k, 0.0}};
           iarg += 4;
         } else {
-          iarg += 2 + PDFRAC_NS::parse_contact_law(FLERR, lmp, kCommand, "contact penalty",
-                                                   iarg + 2, narg, arg, false, pen_law);
+          iarg += 2 + pdfrac::parse_contact_law(FLERR, lmp, kCommand, "contact penalty", iarg + 2,
+                                                narg, arg, false, pen_law);
           if (iarg >= narg)
             error->all(FLERR,
                        "Illegal fix pd/projectile command: contact penalty {} needs the shell "
                        "thickness h after its coefficients ('penalty {} {} h')",
                        pen_law.law->name, pen_law.law->name,
-                       PDFRAC_NS::contact_coeff_list(*pen_law.law));
+                       pdfrac::contact_coeff_list(*pen_law.law));
           hpenalty = number(arg[iarg], "contact penalty shell thickness h");
           if (!(hpenalty > 0.0))
             error->all(FLERR,

@@ -179,10 +179,10 @@ void PairPDBond::coeff(int narg, char **arg)
                  "arguments",
                  narg);
     const std::string cmd = "Pair coeff pd/bond raw";
-    c_one = PDFRAC_NS::finite_numeric(FLERR, arg[3], lmp, cmd, "c");
-    delta_one = PDFRAC_NS::finite_numeric(FLERR, arg[4], lmp, cmd, "horizon delta");
-    s0_one = PDFRAC_NS::finite_numeric(FLERR, arg[5], lmp, cmd, "s0");
-    if (narg == 7) alpha_one = PDFRAC_NS::finite_numeric(FLERR, arg[6], lmp, cmd, "alpha");
+    c_one = pdfrac::finite_numeric(FLERR, arg[3], lmp, cmd, "c");
+    delta_one = pdfrac::finite_numeric(FLERR, arg[4], lmp, cmd, "horizon delta");
+    s0_one = pdfrac::finite_numeric(FLERR, arg[5], lmp, cmd, "s0");
+    if (narg == 7) alpha_one = pdfrac::finite_numeric(FLERR, arg[6], lmp, cmd, "alpha");
     if (!(c_one > 0.0)) error->all(FLERR, "Pair coeff pd/bond raw: c must be > 0, got {}", arg[3]);
     if (!(s0_one > 0.0))
       error->all(FLERR, "Pair coeff pd/bond raw: s0 must be > 0, got {}", arg[5]);
@@ -200,10 +200,9 @@ void PairPDBond::coeff(int narg, char **arg)
     if (narg != 5)
       error->all(FLERR, "Pair coeff pd/bond: expected 'I J E G0 delta', got {} arguments", narg);
     const std::string cmd = "Pair coeff pd/bond";
-    const double youngs_in =
-        PDFRAC_NS::finite_numeric(FLERR, arg[2], lmp, cmd, "Young's modulus E");
-    const double g0_in = PDFRAC_NS::finite_numeric(FLERR, arg[3], lmp, cmd, "fracture energy G0");
-    delta_one = PDFRAC_NS::finite_numeric(FLERR, arg[4], lmp, cmd, "horizon delta");
+    const double youngs_in = pdfrac::finite_numeric(FLERR, arg[2], lmp, cmd, "Young's modulus E");
+    const double g0_in = pdfrac::finite_numeric(FLERR, arg[3], lmp, cmd, "fracture energy G0");
+    delta_one = pdfrac::finite_numeric(FLERR, arg[4], lmp, cmd, "horizon delta");
     // E in pressure units: c0 in force/volume^2 needs it in energy/volume
     const double youngs = youngs_in / force->nktv2p;
     if (!(youngs_in > 0.0))
@@ -640,7 +639,7 @@ double PairPDBond::elastic_energy()
     const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
     const double r0 = family->r0(i, b);
     const double s = (sqrt(dx * dx + dy * dy + dz * dz) - r0) / r0;
-    return 0.25 * PDFRAC_NS::bond_coefficient(*this, *family, type, i, j, b) * s * s * r0;
+    return 0.25 * pdfrac::bond_coefficient(*this, *family, type, i, j, b) * s * s * r0;
   });
   double sum = 0.0;
   for (int i = 0; i < nlocal; i++) sum += half[i] * atom->vfrac[i];

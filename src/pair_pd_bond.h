@@ -28,7 +28,7 @@ PairStyle(pd/bond,PairPDBond);
 
 namespace LAMMPS_NS {
 
-class PairPDBond : public Pair, public PDFRAC_NS::PDBondModel {
+class PairPDBond : public Pair, public pdfrac::PDBondModel {
  public:
   PairPDBond(class LAMMPS *);
   ~PairPDBond() override;

@@ -53,11 +53,11 @@ void PairPDBond::coeff_lamina(int narg, char **arg, int ilo, int ihi, int jlo, i
   const std::string cmd = "Pair coeff pd/bond lamina";
   // moduli in pressure units, kept in energy/volume (see coeff())
   const double p_unit = force->nktv2p;
-  l.e11 = PDFRAC_NS::finite_numeric(FLERR, arg[3], lmp, cmd, "E11") / p_unit;
-  l.e22 = PDFRAC_NS::finite_numeric(FLERR, arg[4], lmp, cmd, "E22") / p_unit;
-  l.gm = PDFRAC_NS::finite_numeric(FLERR, arg[5], lmp, cmd, "Gm");
-  l.gf = PDFRAC_NS::finite_numeric(FLERR, arg[6], lmp, cmd, "Gf");
-  const double horizon = PDFRAC_NS::finite_numeric(FLERR, arg[7], lmp, cmd, "horizon delta");
+  l.e11 = pdfrac::finite_numeric(FLERR, arg[3], lmp, cmd, "E11") / p_unit;
+  l.e22 = pdfrac::finite_numeric(FLERR, arg[4], lmp, cmd, "E22") / p_unit;
+  l.gm = pdfrac::finite_numeric(FLERR, arg[5], lmp, cmd, "Gm");
+  l.gf = pdfrac::finite_numeric(FLERR, arg[6], lmp, cmd, "Gf");
+  const double horizon = pdfrac::finite_numeric(FLERR, arg[7], lmp, cmd, "horizon delta");
   const char *problem = pdfrac::lamina_input_problem(l.e11, l.e22, l.gm, l.gf);
   if (problem)
     error->all(FLERR, "Pair coeff pd/bond lamina: {} (E11 {} E22 {} Gm {} Gf {})", problem, arg[3],
@@ -90,7 +90,7 @@ void PairPDBond::parse_lamina_keywords(int narg, char **arg, Lamina &l, double &
     if (iarg + 1 >= narg)
       error->all(FLERR, "Pair coeff pd/bond lamina: keyword '{}' needs a value", key);
     if (key == "angle")
-      l.angle = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "angle");
+      l.angle = pdfrac::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "angle");
     else if (key == "scaling") {
       const std::string how = arg[iarg + 1];
       if (how == "moments")
@@ -104,7 +104,7 @@ void PairPDBond::parse_lamina_keywords(int narg, char **arg, Lamina &l, double &
                    how);
     } else if (key == "band") {
       band_given = true;
-      l.band = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "band");
+      l.band = pdfrac::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "band");
       if (!(l.band > 0.0 && l.band <= 1.0))
         error->all(FLERR, "Pair coeff pd/bond lamina: band must be in (0,1] node spacings, got {}",
                    arg[iarg + 1]);
@@ -113,13 +113,12 @@ void PairPDBond::parse_lamina_keywords(int narg, char **arg, Lamina &l, double &
       if (!l.kernel)
         error->all(FLERR, "Pair coeff pd/bond lamina: unknown kernel '{}'", arg[iarg + 1]);
     } else if (key == "nu12") {
-      nu12_asked = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "nu12");
+      nu12_asked = pdfrac::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "nu12");
       if (!(nu12_asked > 0.0 && nu12_asked < 1.0))
         error->all(FLERR, "Pair coeff pd/bond lamina: nu12 must be in (0,1), got {}",
                    arg[iarg + 1]);
     } else if (key == "G12") {
-      g12_asked = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "G12") /
-          force->nktv2p;
+      g12_asked = pdfrac::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "G12") / force->nktv2p;
       if (!(g12_asked > 0.0))
         error->all(FLERR, "Pair coeff pd/bond lamina: G12 must be > 0, got {}", arg[iarg + 1]);
     } else

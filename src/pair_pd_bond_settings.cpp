@@ -49,7 +49,7 @@ int PairPDBond::parse_setting(const std::string &key, int iarg, int narg, char *
                  val);
     model_set = true;
   } else if (key == "thickness") {
-    thickness = PDFRAC_NS::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "thickness");
+    thickness = pdfrac::finite_numeric(FLERR, arg[iarg + 1], lmp, cmd, "thickness");
     if (!(thickness > 0.0))
       error->all(FLERR, "Pair style pd/bond: thickness must be > 0, got {}", val);
     thickness_set = true;
@@ -103,9 +103,9 @@ int PairPDBond::parse_setting(const std::string &key, int iarg, int narg, char *
     } else {
       if (!pdfrac::find_contact_law(val))
         error->all(FLERR, "Pair style pd/bond: unknown contact law '{}', expected none, {}", val,
-                   PDFRAC_NS::contact_law_list(true));
-      const int used = PDFRAC_NS::parse_contact_law(FLERR, lmp, cmd, key, iarg + 1, narg, arg, true,
-                                                    contact_law);
+                   pdfrac::contact_law_list(true));
+      const int used =
+          pdfrac::parse_contact_law(FLERR, lmp, cmd, key, iarg + 1, narg, arg, true, contact_law);
       set_contact_law(contact_law.law);
       return 1 + used;
     }
@@ -171,7 +171,7 @@ int PairPDBond::parse_damage(int iarg, int narg, char **arg)
     if (!utils::is_double(given[k]))
       error->all(FLERR, "Pair style pd/bond: {} must be {}, got {}", name,
                  p.integer ? expected : "a number " + expected, given[k]);
-    values[k] = PDFRAC_NS::finite_numeric(FLERR, given[k], lmp, cmd, name);
+    values[k] = pdfrac::finite_numeric(FLERR, given[k], lmp, cmd, name);
     if (!pdfrac::damage_value_ok(p, values[k]))
       error->all(FLERR, "Pair style pd/bond: {} must be {}, got {}", name, expected, given[k]);
   }

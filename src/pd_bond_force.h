@@ -7,7 +7,7 @@
 #include "fix_pd_family.h"
 #include "pd_bond_model.h"
 
-namespace PDFRAC_NS {
+namespace pdfrac {
 
 // c w of bond b of node i with partner j: the micromodulus of its kind (matrix or fiber)
 // times its weight
@@ -17,6 +17,6 @@ inline double bond_coefficient(const PDBondModel &model, const LAMMPS_NS::FixPDF
   return model.bond_stiffness(type[i], type[j], family.kind(i, b)) * family.weight(i, b);
 }
 
-}    // namespace PDFRAC_NS
+}    // namespace pdfrac
 
 #endif

@@ -4,11 +4,9 @@
 #define PDFRAC_PD_BOND_MODEL_H
 
 namespace pdfrac {
+
 struct LaminaFitReport;
 struct LaminaTarget;
-}
-
-namespace PDFRAC_NS {
 
 class PDBondModel {
  protected:
@@ -67,7 +65,7 @@ class PDBondModel {
   using LaminaTarget = pdfrac::LaminaTarget;
   virtual bool lamina_target(int /*i*/, LaminaTarget &) const { return false; }
   // what the scaled bulk families of a class have, once after each build
-  virtual void report_lamina(int /*cls*/, const pdfrac::LaminaFitReport &) {}
+  virtual void report_lamina(int /*cls*/, const LaminaFitReport &) {}
   // is the type a lamina (fix pd/fiber's angle acts on its nodes)
   virtual bool is_lamina(int /*itype*/) const { return false; }
 
@@ -102,6 +100,6 @@ class PDBondModel {
   virtual bool keeps_atom_x0() const { return false; }
 };
 
-}    // namespace PDFRAC_NS
+}    // namespace pdfrac
 
 #endif

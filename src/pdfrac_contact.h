@@ -12,14 +12,14 @@
 #include <string>
 #include <vector>
 
-namespace PDFRAC_NS {
+namespace pdfrac {
 
 // the laws a command takes, "a, b or c" (without the micromodulus laws unless pair_laws)
 inline std::string contact_law_list(bool pair_laws)
 {
   std::vector<std::string> names;
-  for (const auto &n : pdfrac::contact_law_names())
-    if (pair_laws || !pdfrac::find_contact_law(n)->from_micromodulus) names.push_back(n);
+  for (const auto &n : contact_law_names())
+    if (pair_laws || !find_contact_law(n)->from_micromodulus) names.push_back(n);
   std::string list;
   for (size_t k = 0; k < names.size(); k++)
     list += (k == 0 ? "" : (k + 1 == names.size() ? " or " : ", ")) + names[k];
@@ -27,7 +27,7 @@ inline std::string contact_law_list(bool pair_laws)
 }
 
 // the coefficients of a law for messages: "E* (effective modulus, pressure)"
-inline std::string contact_coeff_list(const pdfrac::ContactLaw &law)
+inline std::string contact_coeff_list(const ContactLaw &law)
 {
   std::string list;
   for (int k = 0; k < law.ncoeffs; k++)
@@ -40,10 +40,10 @@ inline std::string contact_coeff_list(const pdfrac::ContactLaw &law)
 // Returns the number of arguments used, 1 + the law's coefficients
 inline int parse_contact_law(const char *file, int line, LAMMPS_NS::LAMMPS *lmp,
                              const std::string &command, const std::string &keyword, int iarg,
-                             int narg, char **arg, bool pair_laws, pdfrac::ContactChoice &choice)
+                             int narg, char **arg, bool pair_laws, ContactChoice &choice)
 {
   const std::string name = arg[iarg];
-  const pdfrac::ContactLaw *law = pdfrac::find_contact_law(name);
+  const ContactLaw *law = find_contact_law(name);
   if (!law)
     lmp->error->all(file, line, "{}: unknown {} law '{}', expected {}", command, keyword, name,
                     contact_law_list(pair_laws));
@@ -56,7 +56,7 @@ inline int parse_contact_law(const char *file, int line, LAMMPS_NS::LAMMPS *lmp,
     lmp->error->all(file, line, "{}: {} law '{}' needs {} coefficient{}: {}", command, keyword,
                     name, law->ncoeffs, law->ncoeffs == 1 ? "" : "s", contact_coeff_list(*law));
   choice.law = law;
-  for (int k = 0; k < pdfrac::kMaxContactCoeffs; k++) choice.coeff[k] = 0.0;
+  for (int k = 0; k < kMaxContactCoeffs; k++) choice.coeff[k] = 0.0;
   for (int k = 0; k < law->ncoeffs; k++) {
     const std::string what = keyword + " " + name + " " + law->coeff_name[k];
     const char *str = arg[iarg + 1 + k];
@@ -66,7 +66,7 @@ inline int parse_contact_law(const char *file, int line, LAMMPS_NS::LAMMPS *lmp,
       lmp->error->all(file, line, "{}: {} ({}) must be a number, got {}", command, what,
                       law->coeff_meaning[k], str);
     const double value = finite_numeric(file, line, str, lmp, command, what);
-    if (!pdfrac::contact_coeff_valid(*law, k, value))
+    if (!contact_coeff_valid(*law, k, value))
       lmp->error->all(file, line, "{}: {} ({}) must be > 0, got {}", command, what,
                       law->coeff_meaning[k], str);
     choice.coeff[k] = value;
@@ -74,6 +74,6 @@ inline int parse_contact_law(const char *file, int line, LAMMPS_NS::LAMMPS *lmp,
   return 1 + law->ncoeffs;
 }
 
-}    // namespace PDFRAC_NS
+}    // namespace pdfrac
 
 #endif

@@ -5,7 +5,7 @@
 #include <mpi.h>
 #include <vector>
 
-namespace PDFRAC_NS {
+namespace pdfrac {
 
 // every rank's values, concatenated in rank order, on every rank
 inline std::vector<double> gather_on_all(MPI_Comm comm, const std::vector<double> &mine)
@@ -22,6 +22,6 @@ inline std::vector<double> gather_on_all(MPI_Comm comm, const std::vector<double
   return all;
 }
 
-}    // namespace PDFRAC_NS
+}    // namespace pdfrac
 
 #endif

@@ -10,7 +10,7 @@
 #include <cstdlib>
 #include <string>
 
-namespace PDFRAC_NS {
+namespace pdfrac {
 
 // the number in str, or an ERROR "<command>: <what> must be a finite number, got <str>"
 inline double finite_numeric(const char *file, int line, const std::string &str,
@@ -28,6 +28,6 @@ inline double finite_numeric(const char *file, int line, const std::string &str,
   return value;
 }
 
-}    // namespace PDFRAC_NS
+}    // namespace pdfrac
 
 #endif
