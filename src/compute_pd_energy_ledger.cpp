@@ -32,7 +32,7 @@ ComputePDEnergyLedger::ComputePDEnergyLedger(LAMMPS *lmp, int narg, char **arg) 
   vector = values;
   for (double &v : values) v = 0.0;
   // the ledger books every step from now on
-  if (!PDFRAC_COMPAT::fix_by_id(modify, "PD_LEDGER")) modify->add_fix("PD_LEDGER all PD_LEDGER");
+  if (!pdfrac::compat::fix_by_id(modify, "PD_LEDGER")) modify->add_fix("PD_LEDGER all PD_LEDGER");
 }
 
 void ComputePDEnergyLedger::init()
@@ -46,7 +46,7 @@ void ComputePDEnergyLedger::init()
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "Compute pd/energy/ledger: requires run_style verlet, got run_style {}",
                update->integrate_style);
-  ledger = dynamic_cast<FixPDLedger *>(PDFRAC_COMPAT::fix_by_id(modify, "PD_LEDGER"));
+  ledger = dynamic_cast<FixPDLedger *>(pdfrac::compat::fix_by_id(modify, "PD_LEDGER"));
   if (!ledger)
     error->all(FLERR,
                "Compute pd/energy/ledger: the internal fix PD_LEDGER is missing or of another "

@@ -318,7 +318,7 @@ void ComputePDJIntegral::bond_sums()
     }
   }
   comm_mode = COMM_SUMS;
-  PDFRAC_COMPAT::reverse_comm(comm, this);
+  pdfrac::compat::reverse_comm(comm, this);
 }
 
 /* ----------------------------------------------------------------------
@@ -364,7 +364,7 @@ void ComputePDJIntegral::gradients()
     warned_no_gradient = true;
   }
   comm_mode = COMM_GRAD;
-  PDFRAC_COMPAT::forward_comm(comm, this);
+  pdfrac::compat::forward_comm(comm, this);
 }
 
 /* ----------------------------------------------------------------------

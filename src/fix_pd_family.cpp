@@ -32,7 +32,7 @@ using pdfrac::PDBondModel;
 
 FixPDFamily *FixPDFamily::find(Modify *modify)
 {
-  return dynamic_cast<FixPDFamily *>(PDFRAC_COMPAT::fix_by_id(modify, family_id()));
+  return dynamic_cast<FixPDFamily *>(pdfrac::compat::fix_by_id(modify, family_id()));
 }
 
 /* ---------------------------------------------------------------------- */
@@ -119,7 +119,7 @@ void FixPDFamily::init()
     }
   }
   if (!built_flag || rebuild_pending)
-    PDFRAC_COMPAT::request_occasional_full_list(neighbor, this, instance_me);
+    pdfrac::compat::request_occasional_full_list(neighbor, this, instance_me);
 }
 
 void FixPDFamily::init_list(int, NeighList *ptr)
@@ -456,14 +456,14 @@ void FixPDFamily::forward_array(double *values, int width)
 {
   comm_array = values;
   comm_width = width;
-  PDFRAC_COMPAT::forward_comm(comm, this);
+  pdfrac::compat::forward_comm(comm, this);
 }
 
 void FixPDFamily::reverse_sum_array(double *values)
 {
   comm_array = values;
   comm_width = 1;
-  PDFRAC_COMPAT::reverse_comm(comm, this);
+  pdfrac::compat::reverse_comm(comm, this);
 }
 
 void FixPDFamily::reverse_min_array(double *values)
@@ -471,7 +471,7 @@ void FixPDFamily::reverse_min_array(double *values)
   comm_array = values;
   comm_width = 1;
   comm_reverse_min = true;
-  PDFRAC_COMPAT::reverse_comm(comm, this);
+  pdfrac::compat::reverse_comm(comm, this);
   comm_reverse_min = false;
 }
 

@@ -106,7 +106,7 @@ std::vector<double> FixPDFamily::move_to_reference_positions()
   for (int i = 0; i < nall; i++) {
     const double d[3] = {x[i][0] - x0[i][0], x[i][1] - x0[i][1], x[i][2] - x0[i][2]};
     double u[3] = {d[0], d[1], d[2]};
-    PDFRAC_COMPAT::minimum_image(domain, u[0], u[1], u[2]);
+    pdfrac::compat::minimum_image(domain, u[0], u[1], u[2]);
     if (i < atom->nlocal) umax = MAX(umax, sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
     // x0 of this image (a ghost's x0 is its owner's): exactly x0 without a periodic shift
     for (int k = 0; k < 3; k++) x[i][k] = x0[i][k] + (d[k] - u[k]);
@@ -397,7 +397,7 @@ void FixPDFamily::compute_family_volumes()
 void FixPDFamily::apply_precracks_and_nofail(bool built_now)
 {
   std::vector<FixPDPrecrack *> cracks;
-  for (auto f : PDFRAC_COMPAT::fixes_by_style(modify, "pd/precrack"))
+  for (auto f : pdfrac::compat::fixes_by_style(modify, "pd/precrack"))
     cracks.push_back(static_cast<FixPDPrecrack *>(f));
   // a fix applied for the first time counts the bonds of each of its cracks (each crack on
   // its own, so that one behind another is not idle)
@@ -405,7 +405,7 @@ void FixPDFamily::apply_precracks_and_nofail(bool built_now)
   for (size_t c = 0; c < cracks.size(); c++)
     if (cracks[c]->needs_report()) counts[c].assign(cracks[c]->ngeometries(), 0);
   int nofail_bits = 0;
-  for (auto f : PDFRAC_COMPAT::fixes_by_style(modify, "pd/nofail")) nofail_bits |= f->groupbit;
+  for (auto f : pdfrac::compat::fixes_by_style(modify, "pd/nofail")) nofail_bits |= f->groupbit;
 
   const int nlocal = atom->nlocal;
   int *mask = atom->mask;
@@ -422,7 +422,7 @@ void FixPDFamily::apply_precracks_and_nofail(bool built_now)
       set_nofail(i, b, protect);
       if (cracks.empty()) continue;
       double xi[3] = {x0[j][0] - x0[i][0], x0[j][1] - x0[i][1], x0[j][2] - x0[i][2]};
-      PDFRAC_COMPAT::minimum_image(domain, xi[0], xi[1], xi[2]);
+      pdfrac::compat::minimum_image(domain, xi[0], xi[1], xi[2]);
       const double q[3] = {x0[i][0] + xi[0], x0[i][1] + xi[1], x0[i][2] + xi[2]};
       bool cut_here = false;
       for (size_t c = 0; c < cracks.size(); c++) {

@@ -321,7 +321,7 @@ void FixPDFamily::check_node_volumes(PDBondModel *model)
   for (int i = 0; i < nlocal; i++) {
     if (atom->tag[i] == first) continue;
     double d[3] = {x[i][0] - all[0], x[i][1] - all[1], x[i][2] - all[2]};
-    PDFRAC_COMPAT::minimum_image(domain, d[0], d[1], d[2]);
+    pdfrac::compat::minimum_image(domain, d[0], d[1], d[2]);
     near = MIN(near, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
   }
   MPI_Allreduce(&near, &near_all, 1, MPI_DOUBLE, MPI_MIN, world);
@@ -478,7 +478,7 @@ void FixPDFamily::count_sample_neighbors(const std::vector<double> &picked, doub
     double full = 0.0, owned = 0.0;
     for (int i = 0; i < nlocal; i++) {
       double xi[3] = {x[i][0] - p[0], x[i][1] - p[1], x[i][2] - p[2]};
-      PDFRAC_COMPAT::minimum_image(domain, xi[0], xi[1], xi[2]);
+      pdfrac::compat::minimum_image(domain, xi[0], xi[1], xi[2]);
       if (dim == 2) xi[2] = 0.0;
       const double r2 = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
       if (r2 > cut2) continue;

@@ -43,7 +43,7 @@ namespace {
 std::vector<FixPDProjectile *> projectiles(Modify *modify)
 {
   std::vector<FixPDProjectile *> found;
-  for (Fix *f : PDFRAC_COMPAT::fixes_by_style(modify, "pd/projectile"))
+  for (Fix *f : pdfrac::compat::fixes_by_style(modify, "pd/projectile"))
     if (auto p = dynamic_cast<FixPDProjectile *>(f)) found.push_back(p);
   return found;
 }
@@ -227,7 +227,7 @@ void FixPDLedger::snapshot_pair_forces()
   const int nlocal = atom->nlocal;
   if ((int) fpair.size() < 3 * nlocal) fpair.resize(3 * (size_t) atom->nmax);
   if (nlocal > 0) memcpy(fpair.data(), atom->f[0], 3 * (size_t) nlocal * sizeof(double));
-  PDFRAC_COMPAT::reverse_comm(comm, this);
+  pdfrac::compat::reverse_comm(comm, this);
   fpair_nlocal = atom->nlocal;
   fpair_valid = true;
 }

@@ -103,7 +103,7 @@ PairPDBond::PairPDBond(LAMMPS *lmp) :
 PairPDBond::~PairPDBond()
 {
   if (copymode) return;
-  if (PDFRAC_COMPAT::fix_by_id(modify, kFamilyId)) modify->delete_fix(kFamilyId);
+  if (pdfrac::compat::fix_by_id(modify, kFamilyId)) modify->delete_fix(kFamilyId);
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -324,7 +324,7 @@ void PairPDBond::init_style()
   // whose cutoff would be the contact distance plus the whole skin
   contact_cut = contact != CONTACT_NONE ? 1.35 * max_spacing : 0.0;
 
-  Fix *holder = PDFRAC_COMPAT::fix_by_id(modify, kFamilyId);
+  Fix *holder = pdfrac::compat::fix_by_id(modify, kFamilyId);
   if (holder && !dynamic_cast<FixPDFamily *>(holder))
     error->all(FLERR,
                "Pair style pd/bond: fix {} (style {}) is not the internal fix of the bond "
@@ -349,7 +349,7 @@ void PairPDBond::init_style()
                kFamilyId, kFamilyId);
   // the energy ledger: idle unless a compute pd/energy/ledger asks or the time step exceeds
   // the stable bound (then it stops a run that goes unstable)
-  if (!PDFRAC_COMPAT::fix_by_id(modify, kLedgerId))
+  if (!pdfrac::compat::fix_by_id(modify, kLedgerId))
     modify->add_fix(fmt::format("{} all PD_LEDGER", kLedgerId));
 }
 

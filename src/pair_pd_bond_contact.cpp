@@ -129,7 +129,7 @@ void PairPDBond::find_contact_pairs()
   // the ghosts that are no image of a local node; when a fix changes the box, an image
   // moves differently from its node and is counted too
   const int nlocal = atom->nlocal;
-  contact_box_fixed = !PDFRAC_COMPAT::fix_changes_box(modify);
+  contact_box_fixed = !pdfrac::compat::fix_changes_box(modify);
   contact_counted_ghosts.clear();
   if (contact_box_fixed)
     for (int k = nlocal; k < nall; k++) {
@@ -169,7 +169,7 @@ double PairPDBond::contact_distance(int i, int j) const
   double **x0 = atom->x0;
   double dx0 = x0[i][0] - x0[j][0], dy0 = x0[i][1] - x0[j][1], dz0 = x0[i][2] - x0[j][2];
   if (domain->xperiodic || domain->yperiodic || domain->zperiodic)
-    PDFRAC_COMPAT::minimum_image(domain, dx0, dy0, dz0);
+    pdfrac::compat::minimum_image(domain, dx0, dy0, dz0);
   return MIN(0.9 * sqrt(dx0 * dx0 + dy0 * dy0 + dz0 * dz0), contact_cut);
 }
 

@@ -205,7 +205,7 @@ void PairPDBond::prepare_bonds()
   fiber_angles.clear();
   if (!any_lamina) return;
   std::vector<FixPDFiber *> fixes;
-  for (auto f : PDFRAC_COMPAT::fixes_by_style(modify, "pd/fiber")) {
+  for (auto f : pdfrac::compat::fixes_by_style(modify, "pd/fiber")) {
     fixes.push_back(static_cast<FixPDFiber *>(f));
     fiber_angles.push_back(fixes.back()->angle);
   }

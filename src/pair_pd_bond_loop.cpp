@@ -137,13 +137,13 @@ void PairPDBond::end_step(const LoopOutput &total)
 
   if (step_law->tracks_node_s0) {
     // each node's critical stretch for the next step: max over both ends of its bonds
-    PDFRAC_COMPAT::reverse_comm(comm, this);
+    pdfrac::compat::reverse_comm(comm, this);
     double *s0 = atom->s0;
     // the compute right after the families were built is peri/pmb's setup, when its
     // bonds do not exist yet: s0 stays unset (DBL_MAX), nothing breaks at step 1
     if (!family->fresh && pmb_per_bond) {
       // s0_new holds the largest -s of each node's intact bonds
-      double *smin = PDFRAC_COMPAT::pmb_node_min_stretch(atom);
+      double *smin = pdfrac::compat::pmb_node_min_stretch(atom);
       for (int i = 0; i < atom->nlocal; i++)
         smin[i] = s0_new[i] == -DBL_MAX ? -DBL_MAX : -s0_new[i];
       s0_from_bonds = true;
@@ -447,7 +447,7 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
   // break only above s00_min - alpha_max max(0, smin_i, largest smin of any node)
   const bool per_bond = exact_s0_later && pmb_per_bond;
   const double *__restrict const sminnode =
-      per_bond ? PDFRAC_COMPAT::pmb_node_min_stretch(atom) : nullptr;
+      per_bond ? pdfrac::compat::pmb_node_min_stretch(atom) : nullptr;
   double s0_floor = DBL_MAX, smin_ceiling = 0.0;
   if (per_bond) {
     for (int j = 0; j < nall; j++) smin_ceiling = MAX(smin_ceiling, sminnode[j]);
@@ -684,6 +684,6 @@ void PairPDBond::gather_broken_forces(bool any_broke)
   }
   broken_events.clear();
   reverse_broken = true;
-  PDFRAC_COMPAT::reverse_comm(comm, this);
+  pdfrac::compat::reverse_comm(comm, this);
   reverse_broken = false;
 }

@@ -262,6 +262,6 @@ void PairPDBond::settings(int narg, char **arg)
                    "positions at the next run\n",
                    FixPDFamily::family_id());
   if (!existing) families_were_built = false;
-  if (domain->box_exist && !PDFRAC_COMPAT::fix_by_id(modify, FixPDFamily::family_id()))
+  if (domain->box_exist && !pdfrac::compat::fix_by_id(modify, FixPDFamily::family_id()))
     modify->add_fix(fmt::format("{} all PD_FAMILY", FixPDFamily::family_id()));
 }

@@ -1,7 +1,7 @@
 /* PDFRAC: the one place where LAMMPS API differences between versions are handled.
    LAMMPS_VERSION_NUMBER (yyyymmdd) is computed by the build from src/version.h. */
-#ifndef PDFRAC_COMPAT_H
-#define PDFRAC_COMPAT_H
+#ifndef PDFRAC_LAMMPS_COMPAT_H
+#define PDFRAC_LAMMPS_COMPAT_H
 
 #include "atom.h"
 #include "comm.h"
@@ -43,117 +43,119 @@
 #endif
 #endif
 
-namespace PDFRAC_COMPAT {
+namespace pdfrac {
+namespace compat {
 
-// the node's smallest bond stretch of the previous step (per-bond rule), or nullptr
-inline double *pmb_node_min_stretch(LAMMPS_NS::Atom *atom)
-{
+  // the node's smallest bond stretch of the previous step (per-bond rule), or nullptr
+  inline double *pmb_node_min_stretch(LAMMPS_NS::Atom *atom)
+  {
 #if PDFRAC_PMB_PER_BOND_S0
-  return atom->smin;
+    return atom->smin;
 #else
-  (void) atom;
-  return nullptr;
+    (void) atom;
+    return nullptr;
 #endif
-}
+  }
 
-// a fix's occasional full neighbour list (the families are built from it once)
-template <class Style>
-inline void request_occasional_full_list(LAMMPS_NS::Neighbor *neighbor, Style *fix, int instance)
-{
+  // a fix's occasional full neighbour list (the families are built from it once)
+  template <class Style>
+  inline void request_occasional_full_list(LAMMPS_NS::Neighbor *neighbor, Style *fix, int instance)
+  {
 #if LAMMPS_VERSION_NUMBER < 20220324
-  // (request() may grow the requests array: index it afterwards)
-  const int irequest = neighbor->request(fix, instance);
-  auto *req = neighbor->requests[irequest];
-  req->pair = 0;
-  req->fix = 1;
-  req->half = 0;
-  req->full = 1;
-  req->occasional = 1;
+    // (request() may grow the requests array: index it afterwards)
+    const int irequest = neighbor->request(fix, instance);
+    auto *req = neighbor->requests[irequest];
+    req->pair = 0;
+    req->fix = 1;
+    req->half = 0;
+    req->full = 1;
+    req->occasional = 1;
 #else
-  auto *req = neighbor->add_request(fix, LAMMPS_NS::NeighConst::REQ_FULL |
-                                             LAMMPS_NS::NeighConst::REQ_OCCASIONAL);
-  req->set_id(instance);
+    auto *req = neighbor->add_request(fix, LAMMPS_NS::NeighConst::REQ_FULL |
+                                               LAMMPS_NS::NeighConst::REQ_OCCASIONAL);
+    req->set_id(instance);
 #endif
-}
+  }
 
 // ghost communication of a style's own per-atom data
 #if LAMMPS_VERSION_NUMBER < 20220324
-inline void forward_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Fix *f)
-{
-  comm->forward_comm_fix(f);
-}
-inline void reverse_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Fix *f)
-{
-  comm->reverse_comm_fix(f);
-}
-inline void forward_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Pair *p)
-{
-  comm->forward_comm_pair(p);
-}
-inline void reverse_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Pair *p)
-{
-  comm->reverse_comm_pair(p);
-}
-inline void forward_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Compute *c)
-{
-  comm->forward_comm_compute(c);
-}
-inline void reverse_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Compute *c)
-{
-  comm->reverse_comm_compute(c);
-}
+  inline void forward_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Fix *f)
+  {
+    comm->forward_comm_fix(f);
+  }
+  inline void reverse_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Fix *f)
+  {
+    comm->reverse_comm_fix(f);
+  }
+  inline void forward_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Pair *p)
+  {
+    comm->forward_comm_pair(p);
+  }
+  inline void reverse_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Pair *p)
+  {
+    comm->reverse_comm_pair(p);
+  }
+  inline void forward_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Compute *c)
+  {
+    comm->forward_comm_compute(c);
+  }
+  inline void reverse_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Compute *c)
+  {
+    comm->reverse_comm_compute(c);
+  }
 #else
-// the newer Comm overloads forward_comm/reverse_comm on Fix, Pair and Compute itself
-template <class Style> inline void forward_comm(LAMMPS_NS::Comm *comm, Style *style)
-{
-  comm->forward_comm(style);
-}
-template <class Style> inline void reverse_comm(LAMMPS_NS::Comm *comm, Style *style)
-{
-  comm->reverse_comm(style);
-}
+  // the newer Comm overloads forward_comm/reverse_comm on Fix, Pair and Compute itself
+  template <class Style> inline void forward_comm(LAMMPS_NS::Comm *comm, Style *style)
+  {
+    comm->forward_comm(style);
+  }
+  template <class Style> inline void reverse_comm(LAMMPS_NS::Comm *comm, Style *style)
+  {
+    comm->reverse_comm(style);
+  }
 #endif
 
-// all fixes of a given style (exact match)
-inline std::vector<LAMMPS_NS::Fix *> fixes_by_style(LAMMPS_NS::Modify *modify, const char *style)
-{
-  std::vector<LAMMPS_NS::Fix *> found;
-  for (int i = 0; i < modify->nfix; ++i)
-    if (strcmp(modify->fix[i]->style, style) == 0) found.push_back(modify->fix[i]);
-  return found;
-}
+  // all fixes of a given style (exact match)
+  inline std::vector<LAMMPS_NS::Fix *> fixes_by_style(LAMMPS_NS::Modify *modify, const char *style)
+  {
+    std::vector<LAMMPS_NS::Fix *> found;
+    for (int i = 0; i < modify->nfix; ++i)
+      if (strcmp(modify->fix[i]->style, style) == 0) found.push_back(modify->fix[i]);
+    return found;
+  }
 
-// does a fix change the box's size or shape during a run, and so the shifts of the periodic
-// images? (Domain's own flag is also set by shrink-wrapped boundaries, which leave those
-// shifts alone, and by sub-domains that fix balance moves)
-inline bool fix_changes_box(LAMMPS_NS::Modify *modify)
-{
-  for (int i = 0; i < modify->nfix; ++i)
-    if (modify->fix[i]->box_change &
-        (LAMMPS_NS::Fix::BOX_CHANGE_SIZE | LAMMPS_NS::Fix::BOX_CHANGE_SHAPE))
-      return true;
-  return false;
-}
+  // does a fix change the box's size or shape during a run, and so the shifts of the periodic
+  // images? (Domain's own flag is also set by shrink-wrapped boundaries, which leave those
+  // shifts alone, and by sub-domains that fix balance moves)
+  inline bool fix_changes_box(LAMMPS_NS::Modify *modify)
+  {
+    for (int i = 0; i < modify->nfix; ++i)
+      if (modify->fix[i]->box_change &
+          (LAMMPS_NS::Fix::BOX_CHANGE_SIZE | LAMMPS_NS::Fix::BOX_CHANGE_SHAPE))
+        return true;
+    return false;
+  }
 
-inline LAMMPS_NS::Fix *fix_by_id(LAMMPS_NS::Modify *modify, const char *id)
-{
+  inline LAMMPS_NS::Fix *fix_by_id(LAMMPS_NS::Modify *modify, const char *id)
+  {
 #if LAMMPS_VERSION_NUMBER < 20211214
-  int ifix = modify->find_fix(id);
-  return ifix < 0 ? nullptr : modify->fix[ifix];
+    int ifix = modify->find_fix(id);
+    return ifix < 0 ? nullptr : modify->fix[ifix];
 #else
-  return modify->get_fix_by_id(id);
+    return modify->get_fix_by_id(id);
 #endif
-}
+  }
 
-inline void minimum_image(LAMMPS_NS::Domain *domain, double &dx, double &dy, double &dz)
-{
+  inline void minimum_image(LAMMPS_NS::Domain *domain, double &dx, double &dy, double &dz)
+  {
 #if LAMMPS_VERSION_NUMBER < 20250612
-  domain->minimum_image(dx, dy, dz);
+    domain->minimum_image(dx, dy, dz);
 #else
-  domain->minimum_image(FLERR, dx, dy, dz);
+    domain->minimum_image(FLERR, dx, dy, dz);
 #endif
-}
+  }
 
-}    // namespace PDFRAC_COMPAT
+}    // namespace compat
+}    // namespace pdfrac
 
 #endif

@@ -29,7 +29,8 @@ using pdtest::run;
 namespace {
 LAMMPS_NS::FixPDFamily *family_of(LAMMPS *lmp)
 {
-  return dynamic_cast<LAMMPS_NS::FixPDFamily *>(PDFRAC_COMPAT::fix_by_id(lmp->modify, "PD_FAMILY"));
+  return dynamic_cast<LAMMPS_NS::FixPDFamily *>(
+      pdfrac::compat::fix_by_id(lmp->modify, "PD_FAMILY"));
 }
 
 // a plate with a pre-crack pulled apart: bonds break along a growing crack
