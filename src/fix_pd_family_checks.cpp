@@ -30,7 +30,7 @@
 
 using namespace LAMMPS_NS;
 using MathConst::MY_PI;
-using PDFRAC_NS::PDBondModel;
+using pdfrac::PDBondModel;
 
 namespace {
 // LAMMPS's bins (nbin_standard.cpp, 29 Sep 2021 to 4 Jul 2026): "Cannot use neighbor bins -
@@ -321,7 +321,7 @@ void FixPDFamily::check_node_volumes(PDBondModel *model)
   for (int i = 0; i < nlocal; i++) {
     if (atom->tag[i] == first) continue;
     double d[3] = {x[i][0] - all[0], x[i][1] - all[1], x[i][2] - all[2]};
-    PDFRAC_COMPAT::minimum_image(domain, d[0], d[1], d[2]);
+    pdfrac::compat::minimum_image(domain, d[0], d[1], d[2]);
     near = MIN(near, d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
   }
   MPI_Allreduce(&near, &near_all, 1, MPI_DOUBLE, MPI_MIN, world);
@@ -447,7 +447,7 @@ std::vector<double> FixPDFamily::build_memory_samples(double &vmin_all)
     }
     for (int i : {central, top, densest}) mine.insert(mine.end(), {x[i][0], x[i][1], x[i][2]});
   }
-  std::vector<double> samples = PDFRAC_NS::gather_on_all(world, mine);
+  std::vector<double> samples = pdfrac::gather_on_all(world, mine);
   // at most 64 samples, spread over the ranks
   const int ncand = (int) samples.size() / 3;
   const int stride = (ncand + 63) / 64;
@@ -478,7 +478,7 @@ void FixPDFamily::count_sample_neighbors(const std::vector<double> &picked, doub
     double full = 0.0, owned = 0.0;
     for (int i = 0; i < nlocal; i++) {
       double xi[3] = {x[i][0] - p[0], x[i][1] - p[1], x[i][2] - p[2]};
-      PDFRAC_COMPAT::minimum_image(domain, xi[0], xi[1], xi[2]);
+      pdfrac::compat::minimum_image(domain, xi[0], xi[1], xi[2]);
       if (dim == 2) xi[2] = 0.0;
       const double r2 = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
       if (r2 > cut2) continue;
@@ -514,7 +514,7 @@ void FixPDFamily::check_build_memory_room(double list_bytes, double row_bytes, d
   const double room = address_space_room();
   const std::vector<double> me = {(double) host_hash(), bytes,    room, available, physical,
                                   list_bytes,           row_bytes};
-  const std::vector<double> ranks = PDFRAC_NS::gather_on_all(world, me);
+  const std::vector<double> ranks = pdfrac::gather_on_all(world, me);
   const int nrec = (int) me.size(), nprocs = (int) ranks.size() / nrec;
   for (int p = 0; p < nprocs; p++) {
     const double *r = &ranks[nrec * p];
