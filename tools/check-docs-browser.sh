@@ -6,7 +6,7 @@
 #   bash tools/build-docs.sh && bash tools/check-docs-browser.sh [build/doc-html]
 #
 # Exits 77 (skipped) when chromium is not installed (apt-get install chromium), 1 when an
-# image did not load or a page did not render, 0 otherwise. Not part of ctest.
+# image did not load or a page did not render, 0 otherwise. ctest runs it (docs.pages_render_in_a_browser) where chromium is installed.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 tree=$(cd "${1:-$here/build/doc-html}" && pwd)

@@ -34,7 +34,7 @@ if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; fi
 pkgs="build-essential cmake ccache git pkg-config dpkg-dev xz-utils \
   libopenmpi-dev openmpi-bin libfftw3-dev libpng-dev libjpeg-dev zlib1g-dev \
   libgtest-dev libgmock-dev python3 python3-dev python3-numpy python3-matplotlib \
-  python3-sphinx"
+  python3-sphinx chromium"
 missing=""
 for p in $pkgs; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

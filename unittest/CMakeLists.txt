@@ -95,5 +95,14 @@ if(SPHINX_BUILD)
   add_test(NAME docs.html_builds_and_links_resolve COMMAND ${BASH_PROGRAM}
     ${PDFRAC_DIR}/tools/build-docs.sh ${CMAKE_CURRENT_BINARY_DIR}/doc-html)
   set_tests_properties(docs.html_builds_and_links_resolve PROPERTIES TIMEOUT 300
-    ENVIRONMENT "SPHINX_BUILD=${SPHINX_BUILD}")
+    ENVIRONMENT "SPHINX_BUILD=${SPHINX_BUILD}" FIXTURES_SETUP doc_html)
+  # three pages in a real headless browser (Debian's chromium): each renders with its title
+  # and every image loads (tools/check-docs-browser.sh)
+  find_program(CHROMIUM NAMES chromium chromium-browser)
+  if(CHROMIUM)
+    add_test(NAME docs.pages_render_in_a_browser COMMAND ${BASH_PROGRAM}
+      ${PDFRAC_DIR}/tools/check-docs-browser.sh ${CMAKE_CURRENT_BINARY_DIR}/doc-html)
+    set_tests_properties(docs.pages_render_in_a_browser PROPERTIES TIMEOUT 300
+      FIXTURES_REQUIRED doc_html SKIP_RETURN_CODE 77 ENVIRONMENT "CHROMIUM=${CHROMIUM}")
+  endif()
 endif()
