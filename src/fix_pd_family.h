@@ -287,8 +287,9 @@ class FixPDFamily : public Fix {
     pdfrac::PDBondModel *model;
     std::vector<pdfrac::LaminaTarget> target;    // per node (local + ghost)
     std::vector<char> fitted;                    // per node: a lamina node fitted to Qbar
+    std::vector<double> bulk;                    // per node: 1 in the bulk of a fitted class
     int nclass;
-    std::vector<double> window, mu;                   // per node: fiber window, its tilt
+    std::vector<double> band, mu;                   // per node: fiber band, its tilt
     std::vector<double> bulk_volume, along;           // per class: bulk volume, fiber sum
     std::vector<double> q_fiber, qbar, rest, a;       // per class (qbar, rest, a: 5 each)
     std::vector<std::pair<int, int>> unused_fiber;    // fiber bonds of weight 0 (row, bond)
@@ -299,7 +300,7 @@ class FixPDFamily : public Fix {
     double matrix_end(int node, double n1, double n2) const;
   };
   double fit_stiffness(const LaminaFit &f, const BondEnd &e, int i, int b, int kind) const;
-  void fit_fiber_windows(LaminaFit &f);
+  void fit_fiber_bands(LaminaFit &f);
   void fit_fiber_weights(LaminaFit &f);
   void fit_class_targets(LaminaFit &f);
   void fit_fiber_factor(LaminaFit &f);
@@ -311,7 +312,7 @@ class FixPDFamily : public Fix {
   void drop_build_bonds(const std::vector<std::pair<int, int>> &bonds);
   std::vector<double> lamina_bulk;           // per node (local + ghost): 1 in a lamina's bulk
   std::vector<double> lamina_fit_factors;    // per class: smallest and largest matrix factor
-  std::vector<double> lamina_fit_window;     // per class: widest fiber window (radians)
+  std::vector<double> lamina_fit_band;     // per class: widest fiber band (node spacings)
   void scale_bond_stiffness(pdfrac::PDBondModel *model);
   void compress_geometry();
   bool distinct_local_geometries(std::vector<Geometry> &mine);

@@ -16,6 +16,7 @@
 #include "core/lamina_fit.h"
 #include "pd_bond_model.h"
 
+#include <cfloat>
 #include <cmath>
 #include <vector>
 
@@ -146,7 +147,7 @@ void FixPDFamily::find_lamina_bulk(PDBondModel *model)
 }
 
 /* ----------------------------------------------------------------------
-   the fit, in the order of its dependencies: bulk nodes, fiber windows, fiber tilts,
+   the fit, in the order of its dependencies: bulk nodes, fiber bands, fiber tilts,
    fiber weights and their class factor, then the matrix factors by Newton's method
 ------------------------------------------------------------------------- */
 
@@ -158,12 +159,14 @@ void FixPDFamily::fit_lamina_moments(PDBondModel *model)
   if (!lamina_targets(model, true, f.target, f.fitted)) return;
   f.nclass = model->scale_classes();
 
-  // bulk nodes: found before any scaling (find_lamina_bulk)
-  const std::vector<double> &bulk = lamina_bulk;
-  if ((int) bulk.size() < nall)
+  // bulk nodes: found before any scaling (find_lamina_bulk), of the fitted classes only (a
+  // type with the seed's scaling keeps its own factors)
+  if ((int) lamina_bulk.size() < nall)
     error->all(FLERR, "Fix PD_FAMILY: lamina bulk nodes not found before the fit");
+  f.bulk.assign(nall, 0.0);
+  for (int i = 0; i < nall; i++) f.bulk[i] = f.fitted[i] ? lamina_bulk[i] : 0.0;
 
-  fit_fiber_windows(f);
+  fit_fiber_bands(f);
   fit_fiber_weights(f);
   fit_class_targets(f);
   fit_fiber_factor(f);
@@ -171,7 +174,7 @@ void FixPDFamily::fit_lamina_moments(PDBondModel *model)
   set_matrix_weights(f);
   if (model->surface_correction()) raise_surface_families(f);
 
-  // the fiber candidates outside both ends' windows are no bonds
+  // the fiber candidates outside both ends' bands are no bonds
   drop_build_bonds(f.unused_fiber);
   record_lamina_fit(f);
 }
@@ -197,7 +200,7 @@ double FixPDFamily::LaminaFit::offset(const BondEnd &e) const
 double FixPDFamily::LaminaFit::fiber_end(const BondEnd &e) const
 {
   return fitted[e.node]
-             ? pdfrac::fiber_end_factor(deviation(e), offset(e), window[e.node], mu[e.node])
+             ? pdfrac::fiber_end_factor(deviation(e), offset(e), band[e.node], mu[e.node])
              : 1.0;
 }
 
@@ -217,8 +220,8 @@ double FixPDFamily::fit_stiffness(const LaminaFit &f, const BondEnd &e, int i, i
   return f.model->bond_stiffness(type[e.node], type[e.other], kind) * weight(i, b) * r0(i, b);
 }
 
-// each fitted node's fiber window and the tilt of its window weights
-void FixPDFamily::fit_fiber_windows(LaminaFit &f)
+// each fitted node's fiber band and the tilt of its band weights
+void FixPDFamily::fit_fiber_bands(LaminaFit &f)
 {
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
@@ -241,21 +244,21 @@ void FixPDFamily::fit_fiber_windows(LaminaFit &f)
   reverse_min_array(above.data());
   reverse_min_array(below.data());
   reverse_min_array(off.data());
-  std::vector<double> &window = f.window;
-  window.assign(nall, -1.0);
+  std::vector<double> &band = f.band;
+  band.assign(nall, -1.0);
   for (int i = 0; i < nlocal; i++)
     if (fitted[i])
-      window[i] = pdfrac::fiber_window(above[i] < kNoOffset ? above[i] : -1.0,
+      band[i] = pdfrac::fiber_band(above[i] < kNoOffset ? above[i] : -1.0,
                                        below[i] < kNoOffset ? below[i] : -1.0, off[i] == 0.0);
-  forward_array(window.data(), 1);
+  forward_array(band.data(), 1);
 
-  // the tilt of each node's window weights that cancels its odd moment n1^3 n2
+  // the tilt of each node's band weights that cancels its odd moment n1^3 n2
   std::vector<double> s0(nall, 0.0), s1(nall, 0.0);
   if (fibers)
     for_each_bond_end(PDBondModel::BOND_FIBER, [&](const BondEnd &e, int i, int b) {
       if (!fitted[e.node]) return;
       const double d = f.deviation(e);
-      if (pdfrac::fiber_end_factor(d, f.offset(e), window[e.node], 0.0) == 0.0) return;
+      if (pdfrac::fiber_end_factor(d, f.offset(e), band[e.node], 0.0) == 0.0) return;
       const double odd = std::pow(std::cos(d), 3) * std::sin(d);
       const double k = fit_stiffness(f, e, i, b, PDBondModel::BOND_FIBER) * vfrac[e.other];
       s0[e.node] += k * odd;
@@ -274,7 +277,7 @@ void FixPDFamily::fit_fiber_windows(LaminaFit &f)
   forward_array(f.mu.data(), 1);
 }
 
-// fiber weights: the mean of the two ends' window factors; per class the bulk volume and
+// fiber weights: the mean of the two ends' band factors; per class the bulk volume and
 // the bulk nodes' sum k r V n1^4 along the fibers
 void FixPDFamily::fit_fiber_weights(LaminaFit &f)
 {
@@ -282,7 +285,7 @@ void FixPDFamily::fit_fiber_weights(LaminaFit &f)
   const int nclass = f.nclass;
   const double *vfrac = atom->vfrac;
   double **x = atom->x;
-  const std::vector<double> &bulk = lamina_bulk;
+  const std::vector<double> &bulk = f.bulk;
 
   std::vector<double> along(nclass, 0.0);
   std::vector<double> bulk_volume(nclass, 0.0);
@@ -319,37 +322,19 @@ void FixPDFamily::fit_class_targets(LaminaFit &f)
   const std::vector<pdfrac::LaminaTarget> &target = f.target;
 
   std::vector<double> q_fiber(nclass, 0.0);
-  std::vector<double> qbar(5 * nclass, 0.0);
+  // every node of a class has the class's values: the largest over ranks is theirs (ranks
+  // without nodes of the class give the lowest double; Qbar16, Qbar26 may be negative)
+  std::vector<double> qbar(5 * nclass, -DBL_MAX);
   f.q_fiber.assign(nclass, 0.0);
   f.qbar.assign(5 * nclass, 0.0);
-  std::vector<double> &qbar_all = f.qbar;
   for (int i = 0; i < nlocal; i++)
     if (fitted[i]) {
       q_fiber[f.cls(i)] = target[i].q_fiber;
       for (int k = 0; k < 5; k++) qbar[5 * f.cls(i) + k] = target[i].qbar[k];
     }
   MPI_Allreduce(q_fiber.data(), f.q_fiber.data(), nclass, MPI_DOUBLE, MPI_MAX, world);
-  MPI_Allreduce(qbar.data(), qbar_all.data(), 5 * nclass, MPI_DOUBLE, MPI_MAX, world);
-  // Qbar16 and Qbar26 may be negative: the max over ranks of 0 and the value is wrong
-  std::vector<double> qbar_min(5 * nclass, 0.0), qbar_min_all(5 * nclass, 0.0);
-  for (int i = 0; i < nlocal; i++)
-    if (fitted[i])
-      for (int k = 0; k < 5; k++) qbar_min[5 * f.cls(i) + k] = target[i].qbar[k];
-  MPI_Allreduce(qbar_min.data(), qbar_min_all.data(), 5 * nclass, MPI_DOUBLE, MPI_MIN, world);
-  for (int k = 0; k < 5 * nclass; k++)
-    if (qbar_min_all[k] < 0.0) qbar_all[k] = qbar_min_all[k];
+  MPI_Allreduce(qbar.data(), f.qbar.data(), 5 * nclass, MPI_DOUBLE, MPI_MAX, world);
 
-  std::vector<int> has_nodes(nclass, 0), has_nodes_all(nclass, 0);
-  for (int i = 0; i < nlocal; i++)
-    if (fitted[i]) has_nodes[f.cls(i)] = 1;
-  MPI_Allreduce(has_nodes.data(), has_nodes_all.data(), nclass, MPI_INT, MPI_MAX, world);
-  for (int c = 0; c < nclass; c++)
-    if (has_nodes_all[c] && !(f.bulk_volume[c] > 0.0))
-      error->all(FLERR,
-                 "Pair coeff pd/bond lamina: lamina type {} has no node with a full family (the "
-                 "body is narrower than about two horizons); 'scaling moments' fits the bond "
-                 "weights on bulk nodes: use a larger body or 'scaling seed'",
-                 c % atom->ntypes + 1);
 }
 
 // the class factor of the fiber weights, that gives the bulk nodes sum k r V n1^4 =
@@ -360,7 +345,7 @@ void FixPDFamily::fit_fiber_factor(LaminaFit &f)
   const int nlocal = atom->nlocal;
   const int nclass = f.nclass;
   const double *vfrac = atom->vfrac;
-  const std::vector<double> &bulk = lamina_bulk;
+  const std::vector<double> &bulk = f.bulk;
   const std::vector<double> &bulk_volume_all = f.bulk_volume;
 
   std::vector<double> alpha(nclass, 0.0);
@@ -400,7 +385,7 @@ void FixPDFamily::fit_matrix_factors(LaminaFit &f)
 {
   const int nclass = f.nclass;
   const double *vfrac = atom->vfrac;
-  const std::vector<double> &bulk = lamina_bulk;
+  const std::vector<double> &bulk = f.bulk;
   const std::vector<double> &bulk_volume_all = f.bulk_volume;
   const std::vector<double> &rest_all = f.rest;
 
@@ -527,7 +512,7 @@ void FixPDFamily::raise_surface_families(LaminaFit &f)
   const int nall = nlocal + atom->nghost;
   const int nclass = f.nclass;
   const double *vfrac = atom->vfrac;
-  const std::vector<double> &bulk = lamina_bulk;
+  const std::vector<double> &bulk = f.bulk;
   for (int kind_now : {PDBondModel::BOND_MATRIX, PDBondModel::BOND_FIBER}) {
     if (kind_now == PDBondModel::BOND_FIBER && !fibers) continue;
     std::vector<double> sum(nall, 0.0);
@@ -557,13 +542,13 @@ void FixPDFamily::record_lamina_fit(const LaminaFit &f)
   const int nlocal = atom->nlocal;
   const int nclass = f.nclass;
   const double *vfrac = atom->vfrac;
-  const std::vector<double> &bulk = lamina_bulk;
+  const std::vector<double> &bulk = f.bulk;
   lamina_fit_factors.assign(2 * nclass, 0.0);
-  lamina_fit_window.assign(nclass, 0.0);
+  lamina_fit_band.assign(nclass, 0.0);
   std::vector<double> fmin(nclass, 1.0e300), fmax(nclass, -1.0e300), wmax(nclass, 0.0);
   for (int i = 0; i < nlocal; i++)
     if (bulk[i] > 0.0)
-      wmax[f.cls(i)] = MAX(wmax[f.cls(i)], f.window[i] / f.model->node_spacing(vfrac[i]));
+      wmax[f.cls(i)] = MAX(wmax[f.cls(i)], f.band[i] / f.model->node_spacing(vfrac[i]));
   for_each_bond_end(PDBondModel::BOND_MATRIX, [&](const BondEnd &e, int i, int b) {
     if (bulk[e.node] <= 0.0) return;
     const double r = r0(i, b);
@@ -574,7 +559,7 @@ void FixPDFamily::record_lamina_fit(const LaminaFit &f)
   std::vector<double> fmin_all(nclass), fmax_all(nclass);
   MPI_Allreduce(fmin.data(), fmin_all.data(), nclass, MPI_DOUBLE, MPI_MIN, world);
   MPI_Allreduce(fmax.data(), fmax_all.data(), nclass, MPI_DOUBLE, MPI_MAX, world);
-  MPI_Allreduce(wmax.data(), lamina_fit_window.data(), nclass, MPI_DOUBLE, MPI_MAX, world);
+  MPI_Allreduce(wmax.data(), lamina_fit_band.data(), nclass, MPI_DOUBLE, MPI_MAX, world);
   for (int c = 0; c < nclass; c++) {
     lamina_fit_factors[2 * c] = fmin_all[c];
     lamina_fit_factors[2 * c + 1] = fmax_all[c];
@@ -621,7 +606,7 @@ void FixPDFamily::report_lamina(PDBondModel *model)
   std::vector<char> lamina;
   if (!lamina_targets(model, false, target, lamina)) {
     lamina_fit_factors.clear();
-    lamina_fit_window.clear();
+    lamina_fit_band.clear();
     return;
   }
   const int nclass = model->scale_classes();
@@ -661,7 +646,7 @@ void FixPDFamily::report_lamina(PDBondModel *model)
     const bool fit_known = r.fitted && (int) lamina_fit_factors.size() == 2 * nclass;
     r.matrix_factor_min = fit_known ? lamina_fit_factors[2 * c] : 0.0;
     r.matrix_factor_max = fit_known ? lamina_fit_factors[2 * c + 1] : 0.0;
-    r.fiber_window_max = fit_known ? lamina_fit_window[c] : 0.0;
+    r.fiber_band_max = fit_known ? lamina_fit_band[c] : 0.0;
     r.fiber_bonds_per_node = a[7] / a[1];
     r.fiber_energy_across = v[7] > 0.0 ? a[8] / a[0] / v[7] : 0.0;
     r.fiber_energy_along = v[6] > 0.0 ? a[9] / a[0] / v[6] : 0.0;

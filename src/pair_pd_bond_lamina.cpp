@@ -363,7 +363,7 @@ void PairPDBond::log_lamina_report(int itype, double phi, const std::string &whe
     utils::logmesg(lmp,
                    "pd/bond:   matrix weight factors {:.3f} to {:.3f}; fiber band up to {:.3g} "
                    "node spacings, {:.3g} fiber bonds per node\n",
-                   r.matrix_factor_min, r.matrix_factor_max, r.fiber_window_max,
+                   r.matrix_factor_min, r.matrix_factor_max, r.fiber_band_max,
                    r.fiber_bonds_per_node);
   utils::logmesg(lmp,
                  "pd/bond:   fracture energy bond by bond: crack across the fibers {:.4g} Gm + "

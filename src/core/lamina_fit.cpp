@@ -44,7 +44,7 @@ double fiber_deviation(double dx, double dy, double c, double s)
   return d <= -kHalfPi ? d + 2.0 * kHalfPi : d;
 }
 
-double fiber_window(double above, double below, bool on_line)
+double fiber_band(double above, double below, bool on_line)
 {
   if (on_line) return 0.0;
   const bool has_above = above > 0.0, has_below = below > 0.0;

@@ -58,14 +58,14 @@ double fiber_deviation(double dx, double dy, double cos_phi, double sin_phi);
 // candidates on each side (negative: none on that side) and whether one lies on the line:
 // the wider side's bound, so that both sides are in it; 0: the line only; < 0: no bond
 constexpr double kOnFiberLine = 1.0e-9;    // |sin d| of a bond that counts as on the line
-double fiber_window(double smallest_above, double smallest_below, bool on_line);
+double fiber_band(double smallest_above, double smallest_below, bool on_line);
 inline bool on_fiber_line(double deviation) { return std::fabs(std::sin(deviation)) <= kOnFiberLine; }
 
 // a bond end's fiber factor: 0 outside the band (offset: the partner's distance from the
 // line), else max(0, 1 + mu tan(deviation))
-inline double fiber_end_factor(double deviation, double offset, double window, double mu);
+inline double fiber_end_factor(double deviation, double offset, double band, double mu);
 
-// candidate fiber bonds at the build: the windows are chosen among them
+// candidate fiber bonds at the build: the bands are chosen among them
 constexpr double kFiberCandidateWindow = 0.5235987755982988;    // 30 degrees
 
 // the tilt mu from the node's band sums S0 = sum k r V n1^3 n2 and S1 = sum k r V tan(d)
@@ -127,7 +127,7 @@ struct LaminaFitReport {
   double bulk_nodes;    // nodes with a full family (the fit's and the report's)
   double target[kMoments], achieved[kMoments];
   double matrix_factor_min, matrix_factor_max;    // of the fitted matrix weights
-  double fiber_window_max;                        // widest fiber band, in node spacings
+  double fiber_band_max;                        // widest fiber band, in node spacings
   double fiber_bonds_per_node;
   double fiber_energy_across;    // crack across the fibers, fiber bonds: / (Gf - Gm)
   double fiber_energy_along;     // crack along the fibers, fiber bonds: / Gm
@@ -135,9 +135,9 @@ struct LaminaFitReport {
 };
 
 // ---- inline definitions
-inline double fiber_end_factor(double deviation, double offset, double window, double mu)
+inline double fiber_end_factor(double deviation, double offset, double band, double mu)
 {
-  const bool in = window > 0.0 ? offset <= window : window == 0.0 && on_fiber_line(deviation);
+  const bool in = band > 0.0 ? offset <= band : band == 0.0 && on_fiber_line(deviation);
   if (!in) return 0.0;
   const double f = 1.0 + mu * std::tan(deviation);
   return f > 0.0 ? f : 0.0;

@@ -1,5 +1,5 @@
 /* core/lamina_fit: the rotated Qbar against the classical transformation formulas, the
-   fiber deviation and window, the tilt that cancels the odd moment, and the damped Newton
+   fiber deviation and band, the tilt that cancels the odd moment, and the damped Newton
    fit of the matrix factors on a bulk family of a rotated grid (the same algebra FixPDFamily
    runs over bond ends). */
 
@@ -66,11 +66,11 @@ TEST(FiberDeviation, SameFromBothEndsAndSignedAcrossTheLine)
 
 TEST(FiberWindow, NarrowestBandWithBothSides)
 {
-  EXPECT_NEAR(pdfrac::fiber_window(0.1, 0.3, false), 0.3, 1e-8);
-  EXPECT_NEAR(pdfrac::fiber_window(0.3, 0.1, false), 0.3, 1e-8);
-  EXPECT_EQ(pdfrac::fiber_window(0.3, 0.1, true), 0.0);               // the line only
-  EXPECT_NEAR(pdfrac::fiber_window(-1.0, 0.2, false), 0.2, 1e-8);    // one side only
-  EXPECT_LT(pdfrac::fiber_window(-1.0, -1.0, false), 0.0);            // no candidate
+  EXPECT_NEAR(pdfrac::fiber_band(0.1, 0.3, false), 0.3, 1e-8);
+  EXPECT_NEAR(pdfrac::fiber_band(0.3, 0.1, false), 0.3, 1e-8);
+  EXPECT_EQ(pdfrac::fiber_band(0.3, 0.1, true), 0.0);               // the line only
+  EXPECT_NEAR(pdfrac::fiber_band(-1.0, 0.2, false), 0.2, 1e-8);    // one side only
+  EXPECT_LT(pdfrac::fiber_band(-1.0, -1.0, false), 0.0);            // no candidate
   EXPECT_EQ(pdfrac::fiber_end_factor(0.1, 0.31, 0.3, 0.0), 0.0);       // outside the band
   EXPECT_EQ(pdfrac::fiber_end_factor(0.1, 0.2, 0.3, 0.0), 1.0);
   EXPECT_EQ(pdfrac::fiber_end_factor(0.2, 0.1, 0.3, -100.0), 0.0);    // never negative
@@ -104,7 +104,7 @@ TEST(MomentFit, FiberTiltCancelsTheOddMomentAndNewtonReachesQbar)
   const auto family = rotated_family(4);
   for (int deg = 0; deg <= 90; deg += 5) {
     const double phi = deg * kPi / 180.0, c = std::cos(phi), s = std::sin(phi);
-    // window and tilt of the node (its family is symmetric: both ends alike)
+    // band and tilt of the node (its family is symmetric: both ends alike)
     double above = -1.0, below = -1.0;
     bool on = false;
     auto offset = [&](const Bond &b) { return std::fabs(-b.x * s + b.y * c); };
@@ -118,13 +118,13 @@ TEST(MomentFit, FiberTiltCancelsTheOddMomentAndNewtonReachesQbar)
       else
         below = below < 0 ? p : std::fmin(below, p);
     }
-    const double window = pdfrac::fiber_window(above, below, on);
-    ASSERT_GE(window, 0.0) << deg;
+    const double band = pdfrac::fiber_band(above, below, on);
+    ASSERT_GE(band, 0.0) << deg;
     double s0 = 0.0, s1 = 0.0;
     for (const auto &b : family) {
       const double d = pdfrac::fiber_deviation(b.x, b.y, c, s);
       if (std::fabs(d) > pdfrac::kFiberCandidateWindow ||
-          pdfrac::fiber_end_factor(d, offset(b), window, 0.0) == 0.0)
+          pdfrac::fiber_end_factor(d, offset(b), band, 0.0) == 0.0)
         continue;
       const double odd = std::pow(std::cos(d), 3) * std::sin(d);
       s0 += b.w * b.r * odd;
@@ -136,7 +136,7 @@ TEST(MomentFit, FiberTiltCancelsTheOddMomentAndNewtonReachesQbar)
       const double d = pdfrac::fiber_deviation(b.x, b.y, c, s);
       const double f = std::fabs(d) > pdfrac::kFiberCandidateWindow
                            ? 0.0
-                           : pdfrac::fiber_end_factor(d, offset(b), window, mu);
+                           : pdfrac::fiber_end_factor(d, offset(b), band, mu);
       odd += f * b.w * b.r * std::pow(std::cos(d), 3) * std::sin(d);
       along += f * b.w * b.r * std::pow(std::cos(d), 4);
     }
@@ -147,7 +147,7 @@ TEST(MomentFit, FiberTiltCancelsTheOddMomentAndNewtonReachesQbar)
       const double d = pdfrac::fiber_deviation(b.x, b.y, c, s);
       const double f = std::fabs(d) > pdfrac::kFiberCandidateWindow
                            ? 0.0
-                           : pdfrac::fiber_end_factor(d, offset(b), window, mu);
+                           : pdfrac::fiber_end_factor(d, offset(b), band, mu);
       pdfrac::direction_moments(b.x / b.r, b.y / b.r, m);
       for (int q = 0; q < 5; q++) fiber[q] += 0.5 * alpha * f * b.w * b.r * m[q];
     }
