@@ -394,8 +394,14 @@ void FixPDFamily::compute_family_volumes()
   if (state_sums) {
     auto model = dynamic_cast<PDBondModel *>(force->pair);
     const int *type = atom->type;
+    double **x0 = atom->x0;
     sum_over_bonds(sum0, [&](int i, int j, int b) {
-      return model->family_sum_term(type[i], type[j], r0(i, b), weight(i, b));
+      double stored = r0(i, b);
+      if (x0) {
+        const double d[3] = {x0[i][0] - x0[j][0], x0[i][1] - x0[j][1], x0[i][2] - x0[j][2]};
+        stored = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      }
+      return model->family_sum_term(type[i], type[j], r0(i, b), weight(i, b), stored);
     });
   }
   if (fibers)

@@ -12,6 +12,7 @@
 #include "citeme.h"
 #include "comm.h"
 #include "core/cell_overlap.h"
+#include "core/contact_law.h"
 #include "core/kernel.h"
 #include "domain.h"
 #include "error.h"
@@ -40,7 +41,9 @@ static const char cite_pd_lps[] =
 PairPDLPS::PairPDLPS(LAMMPS *lmp) :
     PairPD(lmp, "pd/lps"), influence(pdfrac::find_influence("inverse")),
     fracture_rule(pdfrac::LpsFractureRule::MadenciOterkus), poisson(nullptr), s00(nullptr),
-    c_equivalent(nullptr), ntypes_plus_one(1), theta(nullptr), nmax_theta(0)
+    c_equivalent(nullptr), compat_lps(false), alpha(nullptr), contact_pmb_c0(nullptr),
+    ntypes_plus_one(1), theta(nullptr), nmax_theta(0), coef_version(-1),
+    build_prd{0.0, 0.0, 0.0}, coef_box_version(-1)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pd_lps);
   build_settings_names = "model, influence, volume rule, thickness, surface and storage";
@@ -53,6 +56,8 @@ PairPDLPS::~PairPDLPS()
     memory->destroy(poisson);
     memory->destroy(s00);
     memory->destroy(c_equivalent);
+    memory->destroy(alpha);
+    memory->destroy(contact_pmb_c0);
   }
   memory->destroy(theta);
 }
@@ -64,6 +69,10 @@ void PairPDLPS::allocate()
   memory->create(poisson, n + 1, n + 1, "pair:poisson");
   memory->create(s00, n + 1, n + 1, "pair:s00");
   memory->create(c_equivalent, n + 1, n + 1, "pair:c_equivalent");
+  memory->create(alpha, n + 1, n + 1, "pair:alpha");
+  memory->create(contact_pmb_c0, n + 1, n + 1, "pair:contact_pmb_c0");
+  for (int i = 0; i <= n; i++)
+    for (int j = 0; j <= n; j++) alpha[i][j] = contact_pmb_c0[i][j] = 0.0;
   contact_c0 = c_equivalent;
   ntypes_plus_one = n + 1;
   moduli.assign((size_t) (n + 1) * (n + 1), pdfrac::LpsModuli{model, 3, 0.0, 0.0});
@@ -75,8 +84,8 @@ void PairPDLPS::allocate()
 
 std::vector<std::string> PairPDLPS::setting_keywords() const
 {
-  return {"model",   "thickness", "volume", "influence", "fracture",
-          "contact", "surface",   "damage", "storage",   "unstable"};
+  return {"model",   "thickness", "volume",  "influence", "fracture", "contact",
+          "surface", "damage",    "storage", "unstable",  "compat"};
 }
 
 void PairPDLPS::reset_settings()
@@ -84,6 +93,7 @@ void PairPDLPS::reset_settings()
   PairPD::reset_settings();
   influence = pdfrac::find_influence("inverse");
   fracture_rule = pdfrac::LpsFractureRule::MadenciOterkus;
+  compat_lps = false;
 }
 
 // the bonds break at the critical stretch (Silling's law); the other laws of pd/bond are
@@ -95,6 +105,43 @@ void PairPDLPS::check_settings()
                "Pair style pd/lps: damage {} is not available for the state-based model; its "
                "bonds break at the critical stretch of pair_coeff",
                damage_law->name);
+  check_compat_lps();
+}
+
+// compat lps: peri/lps's model (3D, its volume rule and influence function, its
+// short-range force, the critical stretch of pair_coeff raw)
+void PairPDLPS::check_compat_lps()
+{
+  if (!compat_lps) return;
+  if (domain->dimension != 3)
+    error->all(FLERR, "Pair style pd/lps: compat lps needs a 3D box (peri/lps has no 2D model)");
+  if (model_set && model != pdfrac::Model::ThreeD)
+    error->all(FLERR, "Pair style pd/lps: compat lps is 3D (peri/lps has no 2D model), not {}",
+               pdfrac::model_name(model));
+  if (volume_set && volume_rule != pdfrac::VolumeRule::PMB)
+    error->all(FLERR, "Pair style pd/lps: compat lps uses volume pmb, not {}",
+               pdfrac::volume_rule_name(volume_rule));
+  if (std::string(influence->name) != "inverse")
+    error->all(FLERR, "Pair style pd/lps: compat lps uses influence inverse, not {}",
+               influence->name);
+  if (surface)
+    error->all(FLERR, "Pair style pd/lps: compat lps has no surface correction (peri/lps has "
+                      "none); use surface none");
+  volume_rule = pdfrac::VolumeRule::PMB;
+  // peri/lps always has its short-range contact forces
+  if (!contact_set) set_contact_law(pdfrac::find_contact_law(pdfrac::PmbContact::name()));
+}
+
+// peri/lps's weighted volume on a periodic box is not the model's: said once per run
+void PairPDLPS::init_model()
+{
+  const bool periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
+  if (compat_lps && periodic && comm->me == 0)
+    error->warning(FLERR,
+                   "Pair style pd/lps compat lps: on a periodic box peri/lps's weighted volume m "
+                   "takes each bond across a periodic boundary at its unwrapped reference "
+                   "length, so the nodes within delta of that boundary get a wrong m and "
+                   "dilatation; compat lps reproduces this, compat none does not");
 }
 
 std::vector<double> PairPDLPS::build_settings() const
@@ -108,7 +155,7 @@ std::vector<double> PairPDLPS::build_settings() const
 
 int PairPDLPS::parse_setting(const std::string &key, int iarg, int narg, char **arg)
 {
-  if (key != "influence" && key != "fracture") {
+  if (key != "influence" && key != "fracture" && key != "compat") {
     if (key == "surface" && iarg + 1 < narg && std::string(arg[iarg + 1]) == "energy")
       error->all(FLERR, "Pair style pd/lps: surface energy is not available for the state-based "
                         "model (the weighted volume of a cut family already accounts for the "
@@ -125,6 +172,13 @@ int PairPDLPS::parse_setting(const std::string &key, int iarg, int narg, char **
       error->all(FLERR, "Pair style pd/lps: unknown influence function '{}', expected one of: {}",
                  val, names);
     }
+  } else if (key == "compat") {
+    if (val == "lps")
+      compat_lps = true;
+    else if (val == "none")
+      compat_lps = false;
+    else
+      error->all(FLERR, "Pair style pd/lps: unknown compat mode '{}', expected lps or none", val);
   } else {
     if (val == "madenci")
       fracture_rule = pdfrac::LpsFractureRule::MadenciOterkus;
@@ -140,7 +194,8 @@ int PairPDLPS::parse_setting(const std::string &key, int iarg, int narg, char **
 
 /* ----------------------------------------------------------------------
    pair_coeff I J E nu G0 delta
-   pair_coeff I J raw K G delta s0   (peri/lps's numbers: bulk and shear modulus)
+   pair_coeff I J raw K G delta s0 [alpha]   (peri/lps's numbers: bulk and shear modulus;
+                                              alpha needs compat lps)
 ------------------------------------------------------------------------- */
 
 void PairPDLPS::coeff(int narg, char **arg)
@@ -155,15 +210,16 @@ void PairPDLPS::coeff(int narg, char **arg)
   utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
   const bool raw = narg > 2 && strcmp(arg[2], "raw") == 0;
-  if ((raw && narg != 7) || (!raw && narg != 6))
+  if ((raw && narg != 7 && narg != 8) || (!raw && narg != 6))
     error->all(FLERR,
-               "Pair coeff pd/lps: expected 'I J E nu G0 delta' or 'I J raw K G delta s0', "
-               "got {} arguments",
+               "Pair coeff pd/lps: expected 'I J E nu G0 delta' or 'I J raw K G delta s0 "
+               "[alpha]', got {} arguments",
                narg);
   check_model_fits_dimension();
   const std::string cmd = raw ? "Pair coeff pd/lps raw" : "Pair coeff pd/lps";
   pdfrac::LpsModuli m;
   double nu = 0.0, delta_one = 0.0, s0_one = 0.0, youngs_one = 0.0, g0_one = 0.0;
+  double alpha_one = 0.0;
   if (raw) {
     const double bulk = pdfrac::finite_numeric(FLERR, arg[3], lmp, cmd, "bulk modulus K");
     const double shear = pdfrac::finite_numeric(FLERR, arg[4], lmp, cmd, "shear modulus G");
@@ -172,6 +228,10 @@ void PairPDLPS::coeff(int narg, char **arg)
     if (!(bulk > 0.0)) error->all(FLERR, "{}: bulk modulus K must be > 0, got {}", cmd, arg[3]);
     if (!(shear > 0.0)) error->all(FLERR, "{}: shear modulus G must be > 0, got {}", cmd, arg[4]);
     if (!(s0_one > 0.0)) error->all(FLERR, "{}: s0 must be > 0, got {}", cmd, arg[6]);
+    if (narg == 8) alpha_one = pdfrac::finite_numeric(FLERR, arg[7], lmp, cmd, "alpha");
+    if (alpha_one != 0.0 && !compat_lps)
+      error->all(FLERR, "{}: alpha = {} needs pair_style pd/lps compat lps", cmd, arg[7]);
+    if (alpha_one < 0.0) error->all(FLERR, "{}: alpha must be >= 0, got {}", cmd, arg[7]);
     m = pdfrac::lps_moduli_from_bulk_shear(model, bulk / force->nktv2p, shear / force->nktv2p);
     nu = (3.0 * bulk - 2.0 * shear) / (2.0 * (3.0 * bulk + shear));
   } else {
@@ -209,6 +269,7 @@ void PairPDLPS::coeff(int narg, char **arg)
       youngs[i][j] = youngs_one;
       g0[i][j] = g0_one;
       c_equivalent[i][j] = equivalent_micromodulus(m, g0_one, delta_one);
+      alpha[i][j] = alpha_one;
       setflag[i][j] = 1;
       count++;
     }
@@ -256,6 +317,15 @@ void PairPDLPS::mix(int i, int j)
 double PairPDLPS::init_one(int i, int j)
 {
   if (setflag[i][j] == 0) mix(i, j);
+  alpha[j][i] = alpha[i][j];
+  // peri/lps's short-range force constant 18 K / (pi delta^4) with the first node's K
+  auto pmb_c = [&](int a, int b) {
+    const double d2 = delta[a][b] * delta[a][b];
+    return 18.0 * moduli_of(a, a).kappa / (MY_PI * d2 * d2);
+  };
+  contact_pmb_c0[i][j] = pmb_c(i, j);
+  contact_pmb_c0[j][i] = pmb_c(j, i);
+  contact_c0 = compat_lps ? contact_pmb_c0 : c_equivalent;
   moduli[(size_t) j * (atom->ntypes + 1) + i] = moduli_of(i, j);
   poisson[j][i] = poisson[i][j];
   s00[j][i] = s00[i][j];
@@ -293,9 +363,13 @@ double PairPDLPS::bulk_stiffness(int itype) const
   return MY_PI * c_equivalent[itype][itype] * d * d * d * d;
 }
 
-double PairPDLPS::family_sum_term(int itype, int jtype, double r0, double weight) const
+double PairPDLPS::family_sum_term(int itype, int jtype, double r0, double weight,
+                                  double r0_stored) const
 {
-  return pdfrac::lps_weighted_volume_term(influence->value(r0, delta[itype][jtype]), r0, weight);
+  // compat lps: peri/lps's m takes |xi| from the stored x0 without the periodic image, so
+  // that a bond across a periodic boundary counts with the box length (init_model warns)
+  const double r = compat_lps ? r0_stored : r0;
+  return pdfrac::lps_weighted_volume_term(influence->value(r, delta[itype][jtype]), r, weight);
 }
 
 void PairPDLPS::add_stable_bound_inputs(std::vector<double> &in) const
@@ -307,218 +381,21 @@ void PairPDLPS::add_stable_bound_inputs(std::vector<double> &in) const
 
 /* ---------------------------------------------------------------------- */
 
-void PairPDLPS::setup()
-{
-  find_uniform_volume();
-  setup_stable_step();
-  check_timestep();
-}
-
-void PairPDLPS::grow_node_arrays()
-{
-  if (atom->nmax <= nmax_theta) return;
-  memory->destroy(theta);
-  nmax_theta = atom->nmax;
-  memory->create(theta, nmax_theta, "pair:theta");
-}
-
-// every stored bond of the local rows with its geometry now, and whether it breaks now
-// (stretch past s0, not a no-fail bond). The first pass of a step keeps each bond's length
-// and influence (KEEP), the second reads them back (REUSE) instead of computing them again
-enum { BOND_KEEP = 1, BOND_REUSE = 2 };
-template <int PASS, class Visit> void PairPDLPS::for_each_bond(Visit visit)
-{
-  double **x = atom->x;
-  const int *type = atom->type;
-  Bond d;
-  size_t k = 0;
-  if (PASS == BOND_KEEP) {
-    bond_length.clear();
-    bond_omega.clear();
-  }
-  for (d.i = 0; d.i < atom->nlocal; d.i++)
-    for (d.b = 0; d.b < family->nbond[d.i]; d.b++, k++) {
-      const int i = d.i;
-      d.j = (int) family->partner[i][d.b];
-      d.r0 = family->r0(i, d.b);
-      d.w = family->weight(i, d.b);
-      d.dx = x[d.j][0] - x[i][0];
-      d.dy = x[d.j][1] - x[i][1];
-      d.dz = x[d.j][2] - x[i][2];
-      if (PASS == BOND_REUSE) {
-        d.r = bond_length[k];
-        d.omega = bond_omega[k];
-      } else {
-        d.r = sqrt(d.dx * d.dx + d.dy * d.dy + d.dz * d.dz);
-        d.omega = influence->value(d.r0, delta[type[i]][type[d.j]]);
-      }
-      if (PASS == BOND_KEEP) {
-        bond_length.push_back(d.r);
-        bond_omega.push_back(d.omega);
-      }
-      d.e = d.r - d.r0;
-      d.breaks = d.e > s00[type[i]][type[d.j]] * d.r0 && !family->nofail(i, d.b);
-      visit(d);
-    }
-}
-
-/* ----------------------------------------------------------------------
-   one step: the bonds that break (s > s0, before they carry force, as pd/bond), the
-   dilatation theta_i = (d / m_i) sum_j omega |xi| e V_j w over the intact bonds (both
-   ends of each stored bond, the ghosts' shares sent to their owners, then theta to the
-   ghosts), then the bond forces V_i V_j w (t_ij + t_ji) along the bond
-------------------------------------------------------------------------- */
-
-void PairPDLPS::compute(int eflag, int vflag)
-{
-  ev_init(eflag, vflag);
-  family->ensure_local();
-  grow_node_arrays();
-  begin_contact_step(true);
-  grow_partner_rows(1);
-  std::vector<std::pair<int, int>> broken;
-  compute_dilatation(broken);
-  LoopOutput out = serial_output();
-  compute_forces(out);
-  // broken bonds leave their rows, ascending per row
-  for (size_t k = 0; k < broken.size();) {
-    const int i = broken[k].first;
-    std::vector<int> bonds;
-    for (; k < broken.size() && broken[k].first == i; k++) bonds.push_back(broken[k].second);
-    family->remove_bonds(i, bonds.data(), (int) bonds.size());
-  }
-  out.nbreak = (std::int64_t) broken.size();
-  contact_loop(0, (int) contact_pairs.size(), out);
-  eng_vdwl += out.eng;
-  for (int k = 0; k < 6; k++) virial[k] += out.virial[k];
-  check_step(out);
-  family->fresh = false;
-}
-
-void PairPDLPS::compute_dilatation(std::vector<std::pair<int, int>> &broken)
-{
-  double *m = family->family_sum0_mutable();
-  if (!m) error->all(FLERR, "Pair style pd/lps: the families hold no weighted volumes");
-  family->forward_array(m, 1);
-  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
-  const double *vfrac = atom->vfrac;
-  const int *type = atom->type;
-  for (int i = 0; i < nall; i++) theta[i] = 0.0;
-  for_each_bond<BOND_KEEP>([&](const Bond &d) {
-    if (d.breaks) {
-      broken.emplace_back(d.i, d.b);
-      return;
-    }
-    theta[d.i] += pdfrac::lps_dilatation_term(d.omega, d.r0, d.e, vfrac[d.j] * d.w);
-    theta[d.j] += pdfrac::lps_dilatation_term(d.omega, d.r0, d.e, vfrac[d.i] * d.w);
-  });
-  family->reverse_sum_array(theta);
-  for (int i = 0; i < nlocal; i++)
-    theta[i] = pdfrac::lps_dilatation_from_sum(moduli_of(type[i], type[i]), m[i], theta[i]);
-  family->forward_array(theta, 1);
-}
-
-void PairPDLPS::compute_forces(LoopOutput &out)
-{
-  const double *m = family->family_sum0();
-  double **f = atom->f;
-  const double *vfrac = atom->vfrac;
-  const int *type = atom->type;
-  if (eflag_either)
-    for (int i = 0; i < atom->nlocal; i++) {
-      const double wi = pdfrac::lps_dilatation_energy(moduli_of(type[i], type[i]), theta[i]);
-      if (eflag_global) out.eng += wi;
-      if (eflag_atom) eatom[i] += wi;
-    }
-  // (the bonds that break this step carry no force: the same test as in compute_dilatation)
-  for_each_bond<BOND_REUSE>([&](const Bond &d) {
-    if (d.breaks) return;
-    const int i = d.i, j = d.j;
-    const pdfrac::LpsModuli &mij = moduli_of(type[i], type[j]);
-    const double t =
-        pdfrac::lps_bond_force(mij, theta[i], theta[j], m[i], m[j], d.omega, d.r0, d.e);
-    const double a = d.r > 0.0 ? t * d.w / d.r : 0.0;
-    f[i][0] += a * vfrac[j] * d.dx;
-    f[i][1] += a * vfrac[j] * d.dy;
-    f[i][2] += a * vfrac[j] * d.dz;
-    f[j][0] -= a * vfrac[i] * d.dx;
-    f[j][1] -= a * vfrac[i] * d.dy;
-    f[j][2] -= a * vfrac[i] * d.dz;
-    if (!std::isfinite(a) && !out.nonfinite) out.nonfinite = (std::int64_t) atom->tag[i];
-    if (eflag_either) {
-      // each end's deviatoric share with its own theta and m, per its own volume
-      const double wi = pdfrac::lps_deviatoric_energy_term(mij, m[i], theta[i], d.omega, d.r0, d.e,
-                                                           vfrac[j] * d.w);
-      const double wj = pdfrac::lps_deviatoric_energy_term(mij, m[j], theta[j], d.omega, d.r0, d.e,
-                                                           vfrac[i] * d.w);
-      if (eflag_global) out.eng += wi + wj;
-      if (eflag_atom) {
-        eatom[i] += wi;
-        eatom[j] += wj;
-      }
-    }
-    if (vflag_either) {
-      // the pair force on i is a V_i V_j (dx, dy, dz); virial (x_i - x_j) F_i
-      const double fv = -a * vfrac[i] * vfrac[j];
-      const double v[6] = {d.dx * d.dx * fv, d.dy * d.dy * fv, d.dz * d.dz * fv,
-                           d.dx * d.dy * fv, d.dx * d.dz * fv, d.dy * d.dz * fv};
-      if (vflag_global)
-        for (int k = 0; k < 6; k++) virial[k] += v[k];
-      if (vflag_atom)
-        for (int k = 0; k < 6; k++) {
-          vatom[i][k] += 0.5 * v[k];
-          vatom[j][k] += 0.5 * v[k];
-        }
-    }
-  });
-}
-
-// V_i W_i summed over this rank's nodes, at the current positions
-double PairPDLPS::elastic_energy()
-{
-  if (!family || !family->built()) return 0.0;
-  const double *m = family->family_sum0();
-  if (!m) return 0.0;
-  grow_node_arrays();
-  std::vector<std::pair<int, int>> broken;
-  // the energy of the intact bonds now: theta of the current positions (nothing removed)
-  compute_dilatation(broken);
-  const int nlocal = atom->nlocal;
-  const double *vfrac = atom->vfrac;
-  const int *type = atom->type;
-  std::vector<double> w(atom->nmax, 0.0);
-  for (int i = 0; i < nlocal; i++)
-    w[i] = pdfrac::lps_dilatation_energy(moduli_of(type[i], type[i]), theta[i]);
-  for_each_bond<BOND_REUSE>([&](const Bond &d) {
-    const pdfrac::LpsModuli &mij = moduli_of(type[d.i], type[d.j]);
-    w[d.i] += pdfrac::lps_deviatoric_energy_term(mij, m[d.i], theta[d.i], d.omega, d.r0, d.e,
-                                                 vfrac[d.j] * d.w);
-    w[d.j] += pdfrac::lps_deviatoric_energy_term(mij, m[d.j], theta[d.j], d.omega, d.r0, d.e,
-                                                 vfrac[d.i] * d.w);
-  });
-  // (the ghosts' deviatoric shares belong to their owners)
-  family->reverse_sum_array(w.data());
-  double sum = 0.0;
-  for (int i = 0; i < nlocal; i++) sum += w[i] * vfrac[i];
-  return sum;
-}
-
-/* ---------------------------------------------------------------------- */
-
 void PairPDLPS::write_restart_settings(FILE *fp)
 {
   const auto names = pdfrac::influence_names();
   int influence_index = 0;
   for (size_t k = 0; k < names.size(); k++)
     if (names[k] == influence->name) influence_index = (int) k;
-  const int flags[7] = {static_cast<int>(model),
+  const int flags[8] = {static_cast<int>(model),
                         static_cast<int>(volume_rule),
                         influence_index,
                         static_cast<int>(fracture_rule),
                         contact,
                         storage + (unstable_warn ? 32 : 0),
-                        surface ? 1 : 0};
-  fwrite(flags, sizeof(int), 7, fp);
+                        surface ? 1 : 0,
+                        compat_lps ? 1 : 0};
+  fwrite(flags, sizeof(int), 8, fp);
   fwrite(&thickness, sizeof(double), 1, fp);
   write_damage_law(fp);
   write_contact_restart(fp);
@@ -526,12 +403,12 @@ void PairPDLPS::write_restart_settings(FILE *fp)
 
 void PairPDLPS::read_restart_settings(FILE *fp)
 {
-  int flags[7];
+  int flags[8];
   if (comm->me == 0) {
-    utils::sfread(FLERR, flags, sizeof(int), 7, fp, nullptr, error);
+    utils::sfread(FLERR, flags, sizeof(int), 8, fp, nullptr, error);
     utils::sfread(FLERR, &thickness, sizeof(double), 1, fp, nullptr, error);
   }
-  MPI_Bcast(flags, 7, MPI_INT, 0, world);
+  MPI_Bcast(flags, 8, MPI_INT, 0, world);
   MPI_Bcast(&thickness, 1, MPI_DOUBLE, 0, world);
   model = static_cast<pdfrac::Model>(flags[0]);
   model_set = true;
@@ -547,6 +424,7 @@ void PairPDLPS::read_restart_settings(FILE *fp)
   storage = flags[5] % 32;
   unstable_warn = flags[5] >= 32;
   surface = flags[6] != 0;
+  compat_lps = flags[7] != 0;
   read_damage_law(fp);
   read_contact_restart(fp);
 }
@@ -559,9 +437,9 @@ void PairPDLPS::write_restart(FILE *fp)
       fwrite(&setflag[i][j], sizeof(int), 1, fp);
       if (!setflag[i][j]) continue;
       const pdfrac::LpsModuli &m = moduli_of(i, j);
-      const double v[8] = {m.kappa,     m.shear,      poisson[i][j], s00[i][j],
-                           delta[i][j], youngs[i][j], g0[i][j],      c_equivalent[i][j]};
-      fwrite(v, sizeof(double), 8, fp);
+      const double v[9] = {m.kappa,      m.shear,  poisson[i][j],      s00[i][j],  delta[i][j],
+                           youngs[i][j], g0[i][j], c_equivalent[i][j], alpha[i][j]};
+      fwrite(v, sizeof(double), 9, fp);
     }
 }
 
@@ -574,9 +452,9 @@ void PairPDLPS::read_restart(FILE *fp)
       if (comm->me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
       MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
       if (!setflag[i][j]) continue;
-      double v[8];
-      if (comm->me == 0) utils::sfread(FLERR, v, sizeof(double), 8, fp, nullptr, error);
-      MPI_Bcast(v, 8, MPI_DOUBLE, 0, world);
+      double v[9];
+      if (comm->me == 0) utils::sfread(FLERR, v, sizeof(double), 9, fp, nullptr, error);
+      MPI_Bcast(v, 9, MPI_DOUBLE, 0, world);
       pdfrac::LpsModuli m{model, pdfrac::model_dimension(model), v[0], v[1]};
       moduli[(size_t) i * (atom->ntypes + 1) + j] = m;
       poisson[i][j] = v[2];
@@ -585,6 +463,7 @@ void PairPDLPS::read_restart(FILE *fp)
       youngs[i][j] = v[5];
       g0[i][j] = v[6];
       c_equivalent[i][j] = v[7];
+      alpha[i][j] = v[8];
     }
 }
 
@@ -600,6 +479,8 @@ void *PairPDLPS::extract(const char *str, int &dim)
 
 double PairPDLPS::memory_usage()
 {
-  return PairPD::memory_usage() + (double) nmax_theta * sizeof(double) +
-         (double) (bond_length.capacity() + bond_omega.capacity()) * sizeof(double);
+  return PairPD::memory_usage() + 3.0 * nmax_theta * sizeof(double) +
+         (double) (bond_length.capacity() + neg_s0_next.capacity() + smin_next.capacity()) *
+             sizeof(double) +
+         (double) coefs.capacity() * sizeof(pdfrac::LpsBondCoef);
 }

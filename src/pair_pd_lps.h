@@ -15,6 +15,7 @@ PairStyle(pd/lps,PairPDLPS);
 #define LMP_PAIR_PD_LPS_H
 
 #include "core/lps.h"
+#include "core/lps_loop.h"
 #include "pair_pd.h"
 
 #include <string>
@@ -45,7 +46,11 @@ class PairPDLPS : public PairPD {
   double bulk_stiffness(int itype) const override;
   bool bond_based() const override { return false; }
   bool keeps_family_sum() const override { return true; }
-  double family_sum_term(int itype, int jtype, double r0, double weight) const override;
+  double family_sum_term(int itype, int jtype, double r0, double weight,
+                         double r0_stored) const override;
+  // compat lps: peri/lps's reference positions and order (bonds break after their force)
+  bool keeps_atom_x0() const override { return compat_lps; }
+  bool breaks_before_force() const override { return !compat_lps; }
   // PDEnergyModel
   double elastic_energy() override;
 
@@ -57,6 +62,11 @@ class PairPDLPS : public PairPD {
   // step's estimate and the contact laws' scale)
   std::vector<pdfrac::LpsModuli> moduli;    // (ntypes + 1)^2
   double **poisson, **s00, **c_equivalent;
+  // compat lps: peri/lps's node critical stretch s0 = s00 - alpha s_min (Parks et al. 2008),
+  // its short-range force from 18 K / (pi delta^4), and the moduli of each end's own type
+  bool compat_lps;
+  double **alpha, **contact_pmb_c0;
+  bool contact_same_density() const override { return compat_lps; }
   int ntypes_plus_one;
   const pdfrac::LpsModuli &moduli_of(int itype, int jtype) const
   {
@@ -69,26 +79,47 @@ class PairPDLPS : public PairPD {
   void add_stable_bound_inputs(std::vector<double> &in) const override;
   std::vector<double> build_settings() const override;
 
-  // per node: the dilatation (local and ghost), its sums, and the node energy densities
+  // per node: the dilatation (local and ghost), theta / m and 1 / m
   double *theta;
   int nmax_theta;
+  std::vector<double> node_u, node_v;
   void grow_node_arrays();
   void allocate();
   void mix(int i, int j);
   double equivalent_micromodulus(const pdfrac::LpsModuli &m, double g0, double delta) const;
+  void check_compat_lps();
+  void init_model() override;
 
-  // a stored bond of a local row as the loops see it
-  struct Bond {
-    int i, b, j;
-    double r0, w, dx, dy, dz, r, e, omega;
-    bool breaks;
-  };
-  template <int PASS, class Visit> void for_each_bond(Visit visit);
-  std::vector<double> bond_length, bond_omega;    // per stored bond, this step
+  // the loops' constants per entry of the family's geometry table (2 x entry + no-fail)
+  std::vector<pdfrac::LpsBondCoef> coefs;
+  int coef_version;
+  pdfrac::LpsBondCoef bond_coef(int itype, int jtype, double r0, double weight,
+                                bool nofail) const;
+  void update_bond_coefficients();
+  struct DirectGeometry;
+  template <class Base> struct PeriImageGeometry;
+  double build_prd[3];
+  int coef_box_version;
+  bool box_changed_since_build();
 
-  // one step: the dilatation of every node, then the bond forces
-  void compute_dilatation(std::vector<std::pair<int, int>> &broken);
-  void compute_forces(LoopOutput &out);
+  // one step: the dilatation of every node, then the bond forces (core/lps_loop.h)
+  std::vector<double> bond_length;    // per stored bond, this step; -1: broken
+  std::vector<std::pair<int, int>> broken_now;
+  std::vector<double> neg_s0_next, smin_next;    // compat lps: the next node state
+  template <class Geometry> void run_loops(LoopOutput &out, const Geometry &geometry);
+  template <class Geometry> void dilatation_loop(const Geometry &geometry);
+  void finish_dilatation();
+  template <class Geometry>
+  void force_loop(const Geometry &geometry, pdfrac::LpsLoopOutput &lout, bool evflag_now);
+  void begin_peri_breaking(pdfrac::LpsPeriBreaking &peri);
+  void end_peri_breaking();
+  void remove_broken_bonds();
+  void tally_dilatation_energy(pdfrac::LpsLoopOutput &lout) const;
+  template <class Visit> void with_geometry(Visit visit);
+  struct StepVisit;
+  struct EnergyVisit;
+  template <class Geometry> void energy_loops(const Geometry &geometry, double *w, double *fscratch);
+  pdfrac::LpsLoopInput<tagint> loop_input() const;
 };
 
 }    // namespace LAMMPS_NS

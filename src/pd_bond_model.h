@@ -63,8 +63,10 @@ class PDBondModel {
   // solid): the family fix sums family_sum_term(...) V_j over each node's bonds at the build
   // and carries the sums with the atoms (FixPDFamily::family_sum0)
   virtual bool keeps_family_sum() const { return false; }
-  virtual double family_sum_term(int /*itype*/, int /*jtype*/, double /*r0*/,
-                                 double /*weight*/) const
+  // r0_stored: the distance of the two nodes' stored reference positions x0 without the
+  // periodic image (what peri/lps's weighted volume uses); r0 otherwise
+  virtual double family_sum_term(int /*itype*/, int /*jtype*/, double /*r0*/, double /*weight*/,
+                                 double /*r0_stored*/) const
   {
     return 0.0;
   }

@@ -34,7 +34,7 @@ class PairPDBondWithSum : public LAMMPS_NS::PairPDBond {
  public:
   explicit PairPDBondWithSum(LAMMPS *lmp) : PairPDBond(lmp) {}
   bool keeps_family_sum() const override { return true; }
-  double family_sum_term(int, int, double r0, double weight) const override
+  double family_sum_term(int, int, double r0, double weight, double) const override
   {
     return r0 * r0 * weight;
   }

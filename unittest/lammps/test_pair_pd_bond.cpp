@@ -3,6 +3,7 @@
    conservation, peri/pmb compatibility, restart round trip, and the plugin. */
 
 #include "colliding_plates.h"
+#include "deformed_block.h"
 #include "lmp_fixture.h"
 
 #include "core/material.h"
@@ -409,48 +410,15 @@ TEST(ElasticPlate, ConservesEnergyOver2000StepsWithSecondOrderError)
    compat pmb against LAMMPS's own peri/pmb on identical input
 ------------------------------------------------------------------------- */
 
-namespace {
-std::string block_input(const std::string &pair_lines, double stretch)
-{
-  return std::string(R"(
-units si
-boundary p p p
-atom_style peri
-atom_modify map array
-lattice sc 0.0005
-region box block 0 10 0 10 0 10
-create_box 1 box
-create_atoms 1 box
-set group all volume 1.25e-10
-set group all density 2200
-)") + pair_lines +
-         R"(
-neighbor 0.0001 bin
-thermo_style custom step pe press
-run 0
-variable ux atom 0.00001*sin(2*PI*x/lx)+0.000003*cos(2*PI*y/ly)*sin(4*PI*z/lz)
-variable uy atom 0.000004*sin(2*PI*z/lz)
-variable uz atom 0.000002*cos(2*PI*x/lx)
-displace_atoms all move v_ux v_uy v_uz units box
-change_box all x scale )" +
-         format("%.17g", 1.0 + stretch) +
-         R"( y scale 1.0001 remap
-variable vx atom 5.0*sin(2*PI*y/ly)
-velocity all set v_vx 0 0 units box
-run 0
-)";
-}
-
-}    // namespace
 
 TEST(CompatPMB, ForcesEnergyAndPressureMatchPeriPmb)
 {
   LAMMPS *pmb = pdtest::open_lammps();
   LAMMPS *pd = pdtest::open_lammps();
   run(pmb,
-      block_input("pair_style peri/pmb\npair_coeff * * 1.6863e22 0.0015001 0.0005 0.0", 0.0002));
+      pdtest::deformed_block("pair_style peri/pmb\npair_coeff * * 1.6863e22 0.0015001 0.0005 0.0", 0.0002));
   run(pd,
-      block_input("pair_style pd/bond compat pmb\npair_coeff * * raw 1.6863e22 0.0015001 0.0005",
+      pdtest::deformed_block("pair_style pd/bond compat pmb\npair_coeff * * raw 1.6863e22 0.0015001 0.0005",
                   0.0002));
   const auto fa = pdtest::forces(pmb), fb = pdtest::forces(pd);
   ASSERT_EQ(fa.size(), 1000u);
@@ -472,10 +440,10 @@ TEST(CompatPMB, ContactForcesMatchPeriPmbUnderCompression)
   LAMMPS *pd = pdtest::open_lammps();
   LAMMPS *nocontact = pdtest::open_lammps();
   const std::string coeff = "1.6863e22 0.0015001 0.05";
-  run(pmb, block_input("pair_style peri/pmb\npair_coeff * * " + coeff + " 0.0", -0.12));
-  run(pd, block_input("pair_style pd/bond compat pmb\npair_coeff * * raw " + coeff, -0.12));
+  run(pmb, pdtest::deformed_block("pair_style peri/pmb\npair_coeff * * " + coeff + " 0.0", -0.12));
+  run(pd, pdtest::deformed_block("pair_style pd/bond compat pmb\npair_coeff * * raw " + coeff, -0.12));
   run(nocontact,
-      block_input("pair_style pd/bond compat pmb contact none\npair_coeff * * raw " + coeff,
+      pdtest::deformed_block("pair_style pd/bond compat pmb contact none\npair_coeff * * raw " + coeff,
                   -0.12));
   const auto fa = pdtest::forces(pmb), fb = pdtest::forces(pd), fc = pdtest::forces(nocontact);
   EXPECT_LT(pdtest::max_relative_difference(fa, fb), 1e-10);
@@ -497,10 +465,10 @@ TEST(CompatPMB, TrajectoryWithBreakingMatchesPeriPmb)
   LAMMPS *pd = pdtest::open_lammps();
   const std::string tail = "fix nve all nve\ntimestep 1.0e-8\nrun 60\n";
   run(pmb,
-      block_input("pair_style peri/pmb\npair_coeff * * 1.6863e22 0.0015001 0.0004 0.0", 0.0005) +
+      pdtest::deformed_block("pair_style peri/pmb\npair_coeff * * 1.6863e22 0.0015001 0.0004 0.0", 0.0005) +
           "compute dmg all damage/atom\n" + tail);
   run(pd,
-      block_input("pair_style pd/bond compat pmb\npair_coeff * * raw 1.6863e22 0.0015001 0.0004",
+      pdtest::deformed_block("pair_style pd/bond compat pmb\npair_coeff * * raw 1.6863e22 0.0015001 0.0004",
                   0.0005) +
           tail);
   EXPECT_GT(evaluate(pd, "f_PD_FAMILY[2]"), 0.0) << "the test needs broken bonds";
