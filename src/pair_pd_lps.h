@@ -111,6 +111,12 @@ class PairPDLPS : public PairPD {
   void finish_dilatation();
   template <class Geometry>
   void force_loop(const Geometry &geometry, pdfrac::LpsLoopOutput &lout, bool evflag_now);
+  template <pdfrac::LpsBreakOrder ORDER, pdfrac::LpsPeriTracking PERI, class Geometry>
+  void force_loop_as(const Geometry &geometry, pdfrac::LpsLoopOutput &lout, bool evflag_now,
+                     const pdfrac::LpsPeriBreaking *peri);
+  bool after_fresh = false;    // compat lps: the last step was the one after the build
+  pdfrac::LpsPeriTracking peri_tracking() const;
+  void uniform_node_s0();
   void begin_peri_breaking(pdfrac::LpsPeriBreaking &peri);
   void end_peri_breaking();
   void remove_broken_bonds();

@@ -266,34 +266,47 @@ void PairPDLPS::tally_dilatation_energy(pdfrac::LpsLoopOutput &lout) const
   }
 }
 
+template <pdfrac::LpsBreakOrder ORDER, pdfrac::LpsPeriTracking PERI, class Geometry>
+void PairPDLPS::force_loop_as(const Geometry &geometry, pdfrac::LpsLoopOutput &lout,
+                              bool evflag_now, const pdfrac::LpsPeriBreaking *peri)
+{
+  const auto in = loop_input();
+  const pdfrac::LpsNodeState node{node_u.data(), node_v.data(), theta};
+  if (evflag_now)
+    pdfrac::lps_force_loop<ORDER, 1, PERI>(in, geometry, 0, atom->nlocal, 0, bond_length.data(),
+                                           node, peri, lout);
+  else
+    pdfrac::lps_force_loop<ORDER, 0, PERI>(in, geometry, 0, atom->nlocal, 0, bond_length.data(),
+                                           node, peri, lout);
+}
+
 template <class Geometry>
 void PairPDLPS::force_loop(const Geometry &geometry, pdfrac::LpsLoopOutput &lout, bool evflag_now)
 {
   using pdfrac::LpsBreakOrder;
-  const auto in = loop_input();
-  const pdfrac::LpsNodeState node{node_u.data(), node_v.data(), theta};
-  const int nlocal = atom->nlocal;
+  using pdfrac::LpsPeriTracking;
   if (!compat_lps) {
-    if (evflag_now)
-      pdfrac::lps_force_loop<LpsBreakOrder::BeforeForce, 1>(in, geometry, 0, nlocal, 0,
-                                                             bond_length.data(), node, nullptr,
-                                                             lout);
-    else
-      pdfrac::lps_force_loop<LpsBreakOrder::BeforeForce, 0>(in, geometry, 0, nlocal, 0,
-                                                             bond_length.data(), node, nullptr,
-                                                             lout);
+    force_loop_as<LpsBreakOrder::BeforeForce, LpsPeriTracking::None>(geometry, lout, evflag_now,
+                                                                      nullptr);
     return;
   }
-  pdfrac::LpsPeriBreaking peri;
-  begin_peri_breaking(peri);
   lout.broken = &broken_now;
-  if (evflag_now)
-    pdfrac::lps_force_loop<LpsBreakOrder::AfterForce, 1>(in, geometry, 0, nlocal, 0,
-                                                          bond_length.data(), node, &peri, lout);
-  else
-    pdfrac::lps_force_loop<LpsBreakOrder::AfterForce, 0>(in, geometry, 0, nlocal, 0,
-                                                          bond_length.data(), node, &peri, lout);
-  if (peri.track) end_peri_breaking();
+  const LpsPeriTracking tracking = peri_tracking();
+  if (tracking == LpsPeriTracking::Full) {
+    pdfrac::LpsPeriBreaking peri;
+    begin_peri_breaking(peri);
+    force_loop_as<LpsBreakOrder::AfterForce, LpsPeriTracking::Full>(geometry, lout, evflag_now,
+                                                                     &peri);
+    end_peri_breaking();
+  } else if (tracking == LpsPeriTracking::Uniform) {
+    force_loop_as<LpsBreakOrder::AfterForce, LpsPeriTracking::Uniform>(geometry, lout,
+                                                                        evflag_now, nullptr);
+  } else {
+    force_loop_as<LpsBreakOrder::AfterForce, LpsPeriTracking::None>(geometry, lout, evflag_now,
+                                                                     nullptr);
+  }
+  if (tracking != LpsPeriTracking::Full) uniform_node_s0();
+  after_fresh = family->fresh;
 }
 
 /* ----------------------------------------------------------------------
@@ -301,8 +314,35 @@ void PairPDLPS::force_loop(const Geometry &geometry, pdfrac::LpsLoopOutput &lout
    s > min(s0_i, s0_j), s0 of the previous step; from 4 Jul 2026 on when
    s > s00_ij - alpha_ij max(smin_i, smin_j), smin the smallest stretch of the previous step
    (pdfrac_compat.h picks the rule of the tree). The step right after the build is
-   peri/lps's setup, when its bonds do not exist yet: the node state stays as it is.
+   peri/lps's setup, when its bonds do not exist yet: the node state stays as it is, and
+   nothing breaks in the next step by the older rule (its s0 are still unset).
+   With alpha = 0 and one s00 for all type pairs, either rule is s > s00 from then on, and
+   the node state need not be tracked bond by bond.
 ------------------------------------------------------------------------- */
+
+pdfrac::LpsPeriTracking PairPDLPS::peri_tracking() const
+{
+  using pdfrac::LpsPeriTracking;
+  if (family->fresh) return LpsPeriTracking::None;
+  const int n = atom->ntypes;
+  bool uniform = true;
+  for (int i = 1; i <= n; i++)
+    for (int j = 1; j <= n; j++) uniform = uniform && alpha[i][j] == 0.0 && s00[i][j] == s00[1][1];
+  if (!uniform) return LpsPeriTracking::Full;
+  if (after_fresh && !PDFRAC_PMB_PER_BOND_S0) return LpsPeriTracking::None;
+  return LpsPeriTracking::Uniform;
+}
+
+// the node s0 the tracking would give with alpha = 0: s00 at every node that has a family
+// (peri/lps keeps a node's last s0 when its bonds are gone)
+void PairPDLPS::uniform_node_s0()
+{
+  if (family->fresh) return;
+  const double *m = family->family_sum0();
+  double *s0 = atom->s0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (m[i] > 0.0) s0[i] = s00[1][1];
+}
 
 void PairPDLPS::begin_peri_breaking(pdfrac::LpsPeriBreaking &peri)
 {
@@ -313,7 +353,6 @@ void PairPDLPS::begin_peri_breaking(pdfrac::LpsPeriBreaking &peri)
   peri.smin = pdfrac::compat::pmb_node_min_stretch(atom);
   peri.neg_s0_next = neg_s0_next.data();
   peri.smin_next = smin_next.data();
-  peri.track = !family->fresh;
 }
 
 void PairPDLPS::end_peri_breaking()

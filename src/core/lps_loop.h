@@ -109,15 +109,21 @@ struct LpsNodeState {
   const double *u, *v, *theta;
 };
 
-// peri/lps's breaking after the force: node state of the previous step, and the running
-// extremes of this one (both ends of every bond, ghosts included)
+// peri/lps's breaking after the force, how much of it a step needs
+enum class LpsPeriTracking {
+  None,       // the step right after the build (peri/lps's setup): nothing breaks
+  Uniform,    // alpha = 0 and one s00: every bond's threshold is s00 (e > s00 r0)
+  Full        // the node state below
+};
+
+// node state of the previous step, and the running extremes of this one (both ends of
+// every bond, ghosts included)
 struct LpsPeriBreaking {
   bool per_bond;             // s > s00 - alpha max(smin_i, smin_j) (LAMMPS 4 Jul 2026 on)
   const double *s0node;      // else s > min(s0_i, s0_j)
   const double *smin;        // the per-bond rule's node state
   double *neg_s0_next;       // running min of -(s00 - alpha s): max of the next s0
   double *smin_next;         // running min of s
-  bool track;                // false: the step right after the build (peri/lps's setup)
 };
 
 struct LpsLoopOutput {
@@ -133,7 +139,8 @@ struct LpsLoopOutput {
   std::vector<std::pair<int, int>> *broken = nullptr;    // AfterForce: the bonds that broke
 };
 
-template <LpsBreakOrder ORDER, int EVFLAG, class Tag, class Geometry>
+template <LpsBreakOrder ORDER, int EVFLAG, LpsPeriTracking PERI = LpsPeriTracking::None,
+          class Tag, class Geometry>
 void lps_force_loop(const LpsLoopInput<Tag> &in, const Geometry &geometry, int ifrom, int ito,
                     std::size_t k0, const double *length, const LpsNodeState &node,
                     const LpsPeriBreaking *peri, LpsLoopOutput &out)
@@ -169,7 +176,9 @@ void lps_force_loop(const LpsLoopInput<Tag> &in, const Geometry &geometry, int i
       f[3 * j] -= fj * dx;
       f[3 * j + 1] -= fj * dy;
       f[3 * j + 2] -= fj * dz;
-      if (ORDER == LpsBreakOrder::AfterForce && peri->track) {
+      if (ORDER == LpsBreakOrder::AfterForce && PERI == LpsPeriTracking::Uniform) {
+        if (e > c.e_crit) out.broken->emplace_back(i, b);
+      } else if (ORDER == LpsBreakOrder::AfterForce && PERI == LpsPeriTracking::Full) {
         const double s = e / c.r0;
         const double s0 = peri->per_bond
                               ? c.s00 - c.alpha * std::fmax(peri->smin[i], peri->smin[j])

@@ -116,14 +116,16 @@ TEST(CompatLPS, ShortRangeForcesArePeriLpsUnderCompression)
   pdtest::close_lammps(nocontact);
 }
 
-// s00 below the imposed stretch, alpha > 0: bonds break during the run by the node rule
-TEST(CompatLPS, TrajectoryWithBreakingIsPeriLps)
+// s00 below the imposed stretch: bonds break during the run by the node rule (alpha > 0:
+// each node's s0 tracked bond by bond; alpha = 0: the uniform threshold)
+void expect_trajectory_is_peri_lps(double alpha)
 {
   LAMMPS *lps = pdtest::open_lammps();
   LAMMPS *pd = pdtest::open_lammps();
   const std::string tail = "fix nve all nve\ntimestep 1.0e-8\nrun 60\n";
-  run(lps, pdtest::deformed_block(peri(0.0004, 0.25), 0.0005) + "compute dmg all damage/atom\n" + tail);
-  run(pd, pdtest::deformed_block(compat(0.0004, 0.25), 0.0005) + tail);
+  run(lps, pdtest::deformed_block(peri(0.0004, alpha), 0.0005) + "compute dmg all damage/atom\n" +
+               tail);
+  run(pd, pdtest::deformed_block(compat(0.0004, alpha), 0.0005) + tail);
   const double broken = evaluate(pd, "f_PD_FAMILY[2]");
   EXPECT_GT(broken, 0.0) << "the test needs broken bonds";
   const auto dmg = pdtest::per_atom_compute(lps, "dmg");
@@ -138,9 +140,19 @@ TEST(CompatLPS, TrajectoryWithBreakingIsPeriLps)
   for (const auto &kv : xa)
     for (int d = 0; d < 3; d++) dx = std::max(dx, std::fabs(kv.second[d] - xb.at(kv.first)[d]));
   EXPECT_LT(dx, 1e-12);    // metres; the spacing is 5e-4
-  pdtest::report(format("compat lps against peri/lps, 60 steps with %g bonds broken: forces "
-                        "%.3g, positions %.3g m",
-                        broken, df, dx));
+  pdtest::report(format("compat lps against peri/lps, alpha %g, 60 steps with %g bonds broken: "
+                        "forces %.3g, positions %.3g m",
+                        alpha, broken, df, dx));
   pdtest::close_lammps(lps);
   pdtest::close_lammps(pd);
+}
+
+TEST(CompatLPS, TrajectoryWithBreakingIsPeriLps)
+{
+  expect_trajectory_is_peri_lps(0.25);
+}
+
+TEST(CompatLPS, TrajectoryWithBreakingAtAUniformThresholdIsPeriLps)
+{
+  expect_trajectory_is_peri_lps(0.0);
 }
