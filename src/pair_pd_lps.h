@@ -96,36 +96,51 @@ class PairPDLPS : public PairPD {
   pdfrac::LpsBondCoef bond_coef(int itype, int jtype, double r0, double weight,
                                 bool nofail) const;
   void update_bond_coefficients();
+
+  // one step: the dilatation of every node, then the bond forces (core/lps_loop.h), on
+  // rows [ifrom, ito) whose bonds are bond_length[k0...] (all rows, or a thread's share)
+  struct RowShare {
+    int ifrom, ito;
+    std::size_t k0;
+  };
+  std::vector<double> bond_length;            // per stored bond, this step; -1: broken
+  std::vector<std::size_t> row_first_bond;    // per row: its first bond in bond_length
+  std::vector<std::pair<int, int>> broken_now;
+  LoopOutput begin_step();
+  void dilatation_rows(const RowShare &rows, double *sum, std::vector<std::pair<int, int>> &broken,
+                       bool breaking);
+  void finish_dilatation();
+  pdfrac::LpsLoopOutput loop_output(double *eatom_out, double **vatom_out);
+  void tally_dilatation_energy(pdfrac::LpsLoopOutput &lout) const;
+  void force_rows(const RowShare &rows, pdfrac::LpsLoopOutput &lout, bool evflag_now,
+                  pdfrac::LpsPeriTracking tracking, const pdfrac::LpsPeriBreaking *peri);
+  void end_step(LoopOutput &out, const pdfrac::LpsLoopOutput &lout);
+  void remove_broken_bonds();
+  struct DilatationRows;
+  struct ForceRows;
+
+  // the geometry storage of this step: the table (or per bond), with peri/lps's omega of
+  // the current periodic box (compat lps after the box changed)
   struct DirectGeometry;
   template <class Base> struct PeriImageGeometry;
+  bool image_geometry = false;
   double build_prd[3];
   int coef_box_version;
   bool box_changed_since_build();
+  void prepare_geometry();
+  template <class Visit> void with_geometry(Visit visit);
+  pdfrac::LpsLoopInput<tagint> loop_input() const;
 
-  // one step: the dilatation of every node, then the bond forces (core/lps_loop.h)
-  std::vector<double> bond_length;    // per stored bond, this step; -1: broken
-  std::vector<std::pair<int, int>> broken_now;
-  std::vector<double> neg_s0_next, smin_next;    // compat lps: the next node state
-  template <class Geometry> void run_loops(LoopOutput &out, const Geometry &geometry);
-  template <class Geometry> void dilatation_loop(const Geometry &geometry);
-  void finish_dilatation();
-  template <class Geometry>
-  void force_loop(const Geometry &geometry, pdfrac::LpsLoopOutput &lout, bool evflag_now);
-  template <pdfrac::LpsBreakOrder ORDER, pdfrac::LpsPeriTracking PERI, class Geometry>
-  void force_loop_as(const Geometry &geometry, pdfrac::LpsLoopOutput &lout, bool evflag_now,
-                     const pdfrac::LpsPeriBreaking *peri);
-  bool after_fresh = false;    // compat lps: the last step was the one after the build
+  // compat lps: peri/lps's breaking after the force and its node state
+  std::vector<double> neg_s0_next, smin_next;
+  pdfrac::LpsPeriBreaking peri_state{};
+  bool after_fresh = false;    // the last step was the one right after the build
+  pdfrac::LpsPeriTracking begin_force_rows();
+  void end_force_rows(pdfrac::LpsPeriTracking tracking);
   pdfrac::LpsPeriTracking peri_tracking() const;
   void uniform_node_s0();
   void begin_peri_breaking(pdfrac::LpsPeriBreaking &peri);
   void end_peri_breaking();
-  void remove_broken_bonds();
-  void tally_dilatation_energy(pdfrac::LpsLoopOutput &lout) const;
-  template <class Visit> void with_geometry(Visit visit);
-  struct StepVisit;
-  struct EnergyVisit;
-  template <class Geometry> void energy_loops(const Geometry &geometry, double *w, double *fscratch);
-  pdfrac::LpsLoopInput<tagint> loop_input() const;
 };
 
 }    // namespace LAMMPS_NS

@@ -108,11 +108,9 @@ bool PairPDLPS::box_changed_since_build()
 
 template <class Visit> void PairPDLPS::with_geometry(Visit visit)
 {
-  const bool image = box_changed_since_build();
   if (family->table_storage()) {
-    if (coef_version != family->geometry_version()) update_bond_coefficients();
     const pdfrac::LpsTableGeometry table{coefs.data(), family->geometry_index()};
-    if (image)
+    if (image_geometry)
       visit(PeriImageGeometry<pdfrac::LpsTableGeometry>{table, this, atom->x0, family->partner,
                                                         atom->type});
     else
@@ -120,7 +118,7 @@ template <class Visit> void PairPDLPS::with_geometry(Visit visit)
   } else {
     const DirectGeometry direct{this, family->direct_r0(), family->direct_weight(),
                                 family->direct_flags(), family->partner, atom->type};
-    if (image)
+    if (image_geometry)
       visit(PeriImageGeometry<DirectGeometry>{direct, this, atom->x0, family->partner,
                                               atom->type});
     else
@@ -128,29 +126,92 @@ template <class Visit> void PairPDLPS::with_geometry(Visit visit)
   }
 }
 
+// the geometry of this step, settled before any loop (threads only read it)
+void PairPDLPS::prepare_geometry()
+{
+  image_geometry = box_changed_since_build();
+  if (family->table_storage() && coef_version != family->geometry_version())
+    update_bond_coefficients();
+}
+
 pdfrac::LpsLoopInput<tagint> PairPDLPS::loop_input() const
 {
   return {atom->x[0], atom->vfrac, family->nbond, family->partner};
 }
 
-// what a step and the energy do with the geometry (templates on its storage)
-struct PairPDLPS::StepVisit {
+/* ----------------------------------------------------------------------
+   the two loops on the rows [ifrom, ito), whose bonds are bond_length[k0...]: the serial
+   step runs them on all rows, the threaded one on each thread's share
+------------------------------------------------------------------------- */
+
+struct PairPDLPS::DilatationRows {
   PairPDLPS *pair;
-  LoopOutput *out;
+  int ifrom, ito;
+  std::size_t k0;
+  double *sum;
+  std::vector<std::pair<int, int>> *broken;
+  bool breaks_first;
   template <class Geometry> void operator()(const Geometry &geometry) const
   {
-    pair->run_loops(*out, geometry);
+    using pdfrac::LpsBreakOrder;
+    const auto in = pair->loop_input();
+    double *length = pair->bond_length.data();
+    if (breaks_first)
+      pdfrac::lps_dilatation_loop<LpsBreakOrder::BeforeForce>(in, geometry, ifrom, ito, k0,
+                                                              length, sum, *broken);
+    else
+      pdfrac::lps_dilatation_loop<LpsBreakOrder::AfterForce>(in, geometry, ifrom, ito, k0,
+                                                             length, sum, *broken);
   }
 };
 
-struct PairPDLPS::EnergyVisit {
+void PairPDLPS::dilatation_rows(const RowShare &rows, double *sum,
+                                std::vector<std::pair<int, int>> &broken, bool breaking)
+{
+  with_geometry(DilatationRows{this, rows.ifrom, rows.ito, rows.k0, sum, &broken,
+                               breaking && !compat_lps});
+}
+
+struct PairPDLPS::ForceRows {
   PairPDLPS *pair;
-  double *w, *fscratch;
+  RowShare rows;
+  pdfrac::LpsLoopOutput *lout;
+  bool evflag_now;
+  pdfrac::LpsPeriTracking tracking;
+  const pdfrac::LpsPeriBreaking *peri;
   template <class Geometry> void operator()(const Geometry &geometry) const
   {
-    pair->energy_loops(geometry, w, fscratch);
+    using pdfrac::LpsBreakOrder;
+    using pdfrac::LpsPeriTracking;
+    if (!pair->compat_lps)
+      run<LpsBreakOrder::BeforeForce, LpsPeriTracking::None>(geometry);
+    else if (tracking == LpsPeriTracking::Full)
+      run<LpsBreakOrder::AfterForce, LpsPeriTracking::Full>(geometry);
+    else if (tracking == LpsPeriTracking::Uniform)
+      run<LpsBreakOrder::AfterForce, LpsPeriTracking::Uniform>(geometry);
+    else
+      run<LpsBreakOrder::AfterForce, LpsPeriTracking::None>(geometry);
+  }
+  template <pdfrac::LpsBreakOrder ORDER, pdfrac::LpsPeriTracking PERI, class Geometry>
+  void run(const Geometry &geometry) const
+  {
+    const auto in = pair->loop_input();
+    const pdfrac::LpsNodeState node{pair->node_u.data(), pair->node_v.data(), pair->theta};
+    const double *length = pair->bond_length.data();
+    if (evflag_now)
+      pdfrac::lps_force_loop<ORDER, 1, PERI>(in, geometry, rows.ifrom, rows.ito, rows.k0, length,
+                                             node, peri, *lout);
+    else
+      pdfrac::lps_force_loop<ORDER, 0, PERI>(in, geometry, rows.ifrom, rows.ito, rows.k0, length,
+                                             node, peri, *lout);
   }
 };
+
+void PairPDLPS::force_rows(const RowShare &rows, pdfrac::LpsLoopOutput &lout, bool evflag_now,
+                           pdfrac::LpsPeriTracking tracking, const pdfrac::LpsPeriBreaking *peri)
+{
+  with_geometry(ForceRows{this, rows, &lout, evflag_now, tracking, peri});
+}
 
 /* ---------------------------------------------------------------------- */
 
@@ -181,12 +242,60 @@ void PairPDLPS::grow_node_arrays()
 void PairPDLPS::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
+  LoopOutput out = begin_step();
+  const RowShare all{0, atom->nlocal, 0};
+  dilatation_rows(all, theta, broken_now, true);
+  finish_dilatation();
+  pdfrac::LpsLoopOutput lout = loop_output(eatom, vatom);
+  if (eflag_either) tally_dilatation_energy(lout);
+  const pdfrac::LpsPeriTracking tracking = begin_force_rows();
+  force_rows(all, lout, evflag != 0, tracking, &peri_state);
+  end_force_rows(tracking);
+  end_step(out, lout);
+}
+
+// what every step does first: local partners, node arrays, contact pairs, this step's
+// geometry and a length slot per stored bond
+PairPDLPS::LoopOutput PairPDLPS::begin_step()
+{
   family->ensure_local();
   grow_node_arrays();
   begin_contact_step(true);
   grow_partner_rows(1);
-  LoopOutput out = serial_output();
-  with_geometry(StepVisit{this, &out});
+  prepare_geometry();
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  row_first_bond.resize(nlocal + 1);
+  row_first_bond[0] = 0;
+  for (int i = 0; i < nlocal; i++) row_first_bond[i + 1] = row_first_bond[i] + family->nbond[i];
+  bond_length.resize(row_first_bond[nlocal]);
+  broken_now.clear();
+  for (int i = 0; i < nall; i++) theta[i] = 0.0;
+  return serial_output();
+}
+
+pdfrac::LpsLoopOutput PairPDLPS::loop_output(double *eatom_out, double **vatom_out)
+{
+  pdfrac::LpsLoopOutput lout;
+  lout.f = atom->f[0];
+  lout.eatom = eatom_out;
+  lout.vatom = vatom_out;
+  lout.eflag_global = eflag_global != 0;
+  lout.eflag_atom = eflag_atom != 0;
+  lout.vflag_global = vflag_global != 0;
+  lout.vflag_atom = vflag_atom != 0;
+  // peri/lps tallies half of each bond end's deviatoric energy (its pe, not W)
+  lout.energy_share = compat_lps ? 0.5 : 1.0;
+  lout.broken = &broken_now;
+  return lout;
+}
+
+// the bonds that broke leave their rows, then contact and the step's checks
+void PairPDLPS::end_step(LoopOutput &out, const pdfrac::LpsLoopOutput &lout)
+{
+  out.eng += lout.eng;
+  for (int k = 0; k < 6; k++) out.virial[k] += lout.virial[k];
+  if (lout.nonfinite_row >= 0 && !out.nonfinite)
+    out.nonfinite = (std::int64_t) atom->tag[lout.nonfinite_row];
   out.nbreak = (std::int64_t) broken_now.size();
   remove_broken_bonds();
   contact_loop(0, (int) contact_pairs.size(), out);
@@ -194,45 +303,6 @@ void PairPDLPS::compute(int eflag, int vflag)
   for (int k = 0; k < 6; k++) virial[k] += out.virial[k];
   check_step(out);
   family->fresh = false;
-}
-
-template <class Geometry> void PairPDLPS::run_loops(LoopOutput &out, const Geometry &geometry)
-{
-  dilatation_loop(geometry);
-  finish_dilatation();
-  pdfrac::LpsLoopOutput lout;
-  lout.f = atom->f[0];
-  lout.eatom = eatom;
-  lout.vatom = vatom;
-  lout.eflag_global = eflag_global != 0;
-  lout.eflag_atom = eflag_atom != 0;
-  lout.vflag_global = vflag_global != 0;
-  lout.vflag_atom = vflag_atom != 0;
-  // peri/lps tallies half of each bond end's deviatoric energy (its pe, not W)
-  lout.energy_share = compat_lps ? 0.5 : 1.0;
-  if (eflag_either) tally_dilatation_energy(lout);
-  force_loop(geometry, lout, evflag != 0);
-  out.eng += lout.eng;
-  for (int k = 0; k < 6; k++) out.virial[k] += lout.virial[k];
-  if (lout.nonfinite_row >= 0 && !out.nonfinite)
-    out.nonfinite = (std::int64_t) atom->tag[lout.nonfinite_row];
-}
-
-template <class Geometry> void PairPDLPS::dilatation_loop(const Geometry &geometry)
-{
-  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
-  std::size_t nstored = 0;
-  for (int i = 0; i < nlocal; i++) nstored += family->nbond[i];
-  bond_length.resize(nstored);
-  broken_now.clear();
-  for (int i = 0; i < nall; i++) theta[i] = 0.0;
-  const auto in = loop_input();
-  if (compat_lps)
-    pdfrac::lps_dilatation_loop<pdfrac::LpsBreakOrder::AfterForce>(
-        in, geometry, 0, nlocal, 0, bond_length.data(), theta, broken_now);
-  else
-    pdfrac::lps_dilatation_loop<pdfrac::LpsBreakOrder::BeforeForce>(
-        in, geometry, 0, nlocal, 0, bond_length.data(), theta, broken_now);
 }
 
 // the sums of the ghosts to their owners, theta of each local node, then theta and m to
@@ -266,46 +336,23 @@ void PairPDLPS::tally_dilatation_energy(pdfrac::LpsLoopOutput &lout) const
   }
 }
 
-template <pdfrac::LpsBreakOrder ORDER, pdfrac::LpsPeriTracking PERI, class Geometry>
-void PairPDLPS::force_loop_as(const Geometry &geometry, pdfrac::LpsLoopOutput &lout,
-                              bool evflag_now, const pdfrac::LpsPeriBreaking *peri)
+// compat lps: how much of peri/lps's breaking rule this step needs (its node state is
+// set up here, for the loops to read)
+pdfrac::LpsPeriTracking PairPDLPS::begin_force_rows()
 {
-  const auto in = loop_input();
-  const pdfrac::LpsNodeState node{node_u.data(), node_v.data(), theta};
-  if (evflag_now)
-    pdfrac::lps_force_loop<ORDER, 1, PERI>(in, geometry, 0, atom->nlocal, 0, bond_length.data(),
-                                           node, peri, lout);
-  else
-    pdfrac::lps_force_loop<ORDER, 0, PERI>(in, geometry, 0, atom->nlocal, 0, bond_length.data(),
-                                           node, peri, lout);
+  if (!compat_lps) return pdfrac::LpsPeriTracking::None;
+  const pdfrac::LpsPeriTracking tracking = peri_tracking();
+  if (tracking == pdfrac::LpsPeriTracking::Full) begin_peri_breaking(peri_state);
+  return tracking;
 }
 
-template <class Geometry>
-void PairPDLPS::force_loop(const Geometry &geometry, pdfrac::LpsLoopOutput &lout, bool evflag_now)
+void PairPDLPS::end_force_rows(pdfrac::LpsPeriTracking tracking)
 {
-  using pdfrac::LpsBreakOrder;
-  using pdfrac::LpsPeriTracking;
-  if (!compat_lps) {
-    force_loop_as<LpsBreakOrder::BeforeForce, LpsPeriTracking::None>(geometry, lout, evflag_now,
-                                                                      nullptr);
-    return;
-  }
-  lout.broken = &broken_now;
-  const LpsPeriTracking tracking = peri_tracking();
-  if (tracking == LpsPeriTracking::Full) {
-    pdfrac::LpsPeriBreaking peri;
-    begin_peri_breaking(peri);
-    force_loop_as<LpsBreakOrder::AfterForce, LpsPeriTracking::Full>(geometry, lout, evflag_now,
-                                                                     &peri);
+  if (!compat_lps) return;
+  if (tracking == pdfrac::LpsPeriTracking::Full)
     end_peri_breaking();
-  } else if (tracking == LpsPeriTracking::Uniform) {
-    force_loop_as<LpsBreakOrder::AfterForce, LpsPeriTracking::Uniform>(geometry, lout,
-                                                                        evflag_now, nullptr);
-  } else {
-    force_loop_as<LpsBreakOrder::AfterForce, LpsPeriTracking::None>(geometry, lout, evflag_now,
-                                                                     nullptr);
-  }
-  if (tracking != LpsPeriTracking::Full) uniform_node_s0();
+  else
+    uniform_node_s0();
   after_fresh = family->fresh;
 }
 
@@ -386,36 +433,31 @@ void PairPDLPS::remove_broken_bonds()
    stored bond intact (nothing is removed)
 ------------------------------------------------------------------------- */
 
-template <class Geometry>
-void PairPDLPS::energy_loops(const Geometry &geometry, double *w, double *fscratch)
-{
-  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
-  std::size_t nstored = 0;
-  for (int i = 0; i < nlocal; i++) nstored += family->nbond[i];
-  bond_length.resize(nstored);
-  std::vector<std::pair<int, int>> none;
-  for (int i = 0; i < nall; i++) theta[i] = 0.0;
-  const auto in = loop_input();
-  pdfrac::lps_dilatation_loop<pdfrac::LpsBreakOrder::AfterForce>(
-      in, geometry, 0, nlocal, 0, bond_length.data(), theta, none);
-  finish_dilatation();
-  pdfrac::LpsLoopOutput lout;
-  lout.f = fscratch;
-  lout.eatom = w;
-  lout.eflag_atom = true;
-  tally_dilatation_energy(lout);
-  const pdfrac::LpsNodeState node{node_u.data(), node_v.data(), theta};
-  pdfrac::lps_force_loop<pdfrac::LpsBreakOrder::BeforeForce, 1>(
-      in, geometry, 0, nlocal, 0, bond_length.data(), node, nullptr, lout);
-}
-
 double PairPDLPS::elastic_energy()
 {
   if (!family || !family->built() || !family->family_sum0()) return 0.0;
   grow_node_arrays();
-  const int nlocal = atom->nlocal;
+  prepare_geometry();
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  std::size_t nstored = 0;
+  for (int i = 0; i < nlocal; i++) nstored += family->nbond[i];
+  bond_length.resize(nstored);
+  for (int i = 0; i < nall; i++) theta[i] = 0.0;
+  std::vector<std::pair<int, int>> none;
+  const RowShare all{0, nlocal, 0};
+  dilatation_rows(all, theta, none, false);
+  finish_dilatation();
   std::vector<double> w(atom->nmax, 0.0), fscratch(3 * (size_t) atom->nmax, 0.0);
-  with_geometry(EnergyVisit{this, w.data(), fscratch.data()});
+  pdfrac::LpsLoopOutput lout;
+  lout.f = fscratch.data();
+  lout.eatom = w.data();
+  lout.eflag_atom = true;
+  tally_dilatation_energy(lout);
+  // the whole of each bond end's deviatoric energy, Silling's order (nothing breaks here)
+  const bool compat = compat_lps;
+  compat_lps = false;
+  force_rows(all, lout, true, pdfrac::LpsPeriTracking::None, nullptr);
+  compat_lps = compat;
   // (the ghosts' deviatoric shares belong to their owners)
   family->reverse_sum_array(w.data());
   const double *vfrac = atom->vfrac;
