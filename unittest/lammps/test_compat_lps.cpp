@@ -17,6 +17,7 @@
 #include <cmath>
 #include <map>
 #include <string>
+#include <vector>
 
 using LAMMPS_NS::LAMMPS;
 using pdtest::evaluate;
@@ -155,4 +156,56 @@ TEST(CompatLPS, TrajectoryWithBreakingIsPeriLps)
 TEST(CompatLPS, TrajectoryWithBreakingAtAUniformThresholdIsPeriLps)
 {
   expect_trajectory_is_peri_lps(0.0);
+}
+
+/* ----------------------------------------------------------------------
+   pair_style pd/lps/omp: 1 against 2 threads on the block pulled past s00 (bonds break),
+   Silling's order and compat lps with alpha > 0 (the node state summed over threads)
+------------------------------------------------------------------------- */
+
+namespace {
+struct ThreadRun {
+  double broken, pe, press;
+  std::map<long, std::vector<double>> x;
+};
+
+ThreadRun run_on_threads(int nthreads, const std::string &pair_lines)
+{
+  LAMMPS *lmp = pdtest::open_lammps();
+  run(lmp, format("package omp %g\nsuffix omp\n", nthreads));
+  run(lmp, pdtest::deformed_block(pair_lines, 0.0005) +
+               "fix nve all nve\ntimestep 1.0e-8\nthermo_style custom step pe press\nrun 60\n");
+  EXPECT_EQ(std::string(lmp->force->pair_style), "pd/lps/omp");
+  ThreadRun r{evaluate(lmp, "f_PD_FAMILY[2]"), evaluate(lmp, "pe"), evaluate(lmp, "press"),
+              pdtest::positions(lmp)};
+  pdtest::close_lammps(lmp);
+  return r;
+}
+
+void expect_threads_agree(const std::string &pair_lines, const char *what)
+{
+  const ThreadRun one = run_on_threads(1, pair_lines), two = run_on_threads(2, pair_lines);
+  EXPECT_GT(one.broken, 0.0) << "the test needs broken bonds";
+  EXPECT_EQ(one.broken, two.broken);
+  EXPECT_NEAR(two.pe, one.pe, 1e-10 * std::fabs(one.pe));
+  EXPECT_NEAR(two.press, one.press, 1e-10 * std::fabs(one.press));
+  const double dx = pdtest::max_difference(one.x, two.x);
+  EXPECT_LT(dx, 1e-14);    // metres; the spacing is 5e-4
+  pdtest::report(std::string("pd/lps/omp 1 vs 2 threads, ") + what + ": " +
+                 format("%g bonds broken on both, pe differs by %.3g relative, positions by "
+                        "%.3g m",
+                        one.broken, std::fabs(two.pe - one.pe) / std::fabs(one.pe), dx));
+}
+}    // namespace
+
+TEST(PairPDLPSOMP, OneAndTwoThreadsGiveTheSameRun)
+{
+  expect_threads_agree("pair_style pd/lps volume pmb\npair_coeff * * raw " + std::string(kCoeff) +
+                           " 0.0004\n",
+                       "Silling's order");
+}
+
+TEST(PairPDLPSOMP, OneAndTwoThreadsGiveTheSameCompatRun)
+{
+  expect_threads_agree(compat(0.0004, 0.25), "compat lps, alpha 0.25");
 }
