@@ -1,7 +1,8 @@
 /* ----------------------------------------------------------------------
    PDFRAC: compute pd/energy/atom. W_i = 1/2 sum_j omega_ij w_ij V_j over intact bonds,
    omega = c s^2 |xi| / 2: the energy the pair style tallies per node, recomputed from
-   the bonds so that it is available at any time, with or without energy tallies.
+   the bonds so that it is available at any time, with or without energy tallies. A
+   state-based pair style (pd/lps) gives its W_i itself (PDEnergyModel).
 ------------------------------------------------------------------------- */
 
 #include "compute_pd_energy_atom.h"
@@ -46,10 +47,10 @@ void ComputePDEnergyAtom::init()
   if (!family || !model)
     error->all(FLERR, "Compute pd/energy/atom requires a PDFRAC pair style (pd/bond) defined "
                       "before the run");
-  if (!model->bond_based())
-    error->all(FLERR,
-               "Compute pd/energy/atom: pair style {} is state-based, its energy is not a sum "
-               "over bonds; use compute pe/atom (the pair's energy per node)",
+  // a state-based model gives W_i itself
+  state_based = !model->bond_based();
+  if (state_based && !dynamic_cast<pdfrac::PDEnergyModel *>(force->pair))
+    error->all(FLERR, "Compute pd/energy/atom: pair style {} gives no energy per node",
                force->pair_style);
 }
 
@@ -64,7 +65,11 @@ void ComputePDEnergyAtom::compute_peratom()
   }
   const int nlocal = atom->nlocal;
   auto model = dynamic_cast<pdfrac::PDBondModel *>(force->pair);
-  if (family->built() && model) {
+  auto energy_model = dynamic_cast<pdfrac::PDEnergyModel *>(force->pair);
+  if (state_based && energy_model) {
+    if (!energy_model->node_energy_density(energy))
+      for (int i = 0; i < nlocal; i++) energy[i] = 0.0;
+  } else if (family->built() && model) {
     double **x = atom->x;
     const int *type = atom->type;
     // omega w / 2 = c w s^2 r0 / 4, times the other node's volume on each end

@@ -27,6 +27,7 @@ class ComputePDEnergyAtom : public Compute {
   int nmax;
   double *energy;
   class FixPDFamily *family;
+  bool state_based = false;    // the pair style gives W_i (PDEnergyModel::node_energy_density)
 };
 
 }    // namespace LAMMPS_NS

@@ -53,6 +53,7 @@ class PairPDLPS : public PairPD {
   bool breaks_before_force() const override { return !compat_lps; }
   // PDEnergyModel
   double elastic_energy() override;
+  bool node_energy_density(double *w) override;
 
  protected:
   const pdfrac::Influence *influence;

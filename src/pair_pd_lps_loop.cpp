@@ -429,28 +429,29 @@ void PairPDLPS::remove_broken_bonds()
 }
 
 /* ----------------------------------------------------------------------
-   PDEnergyModel: sum_i V_i W_i over this rank's nodes at the current positions, every
-   stored bond intact (nothing is removed)
+   PDEnergyModel: W_i of every node at the current positions, every stored bond intact
+   (nothing is removed)
 ------------------------------------------------------------------------- */
 
-double PairPDLPS::elastic_energy()
+bool PairPDLPS::node_energy_density(double *w)
 {
-  if (!family || !family->built() || !family->family_sum0()) return 0.0;
+  if (!family || !family->built() || !family->family_sum0()) return false;
+  family->ensure_local();
   grow_node_arrays();
   prepare_geometry();
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   std::size_t nstored = 0;
   for (int i = 0; i < nlocal; i++) nstored += family->nbond[i];
   bond_length.resize(nstored);
-  for (int i = 0; i < nall; i++) theta[i] = 0.0;
+  for (int i = 0; i < nall; i++) theta[i] = w[i] = 0.0;
   std::vector<std::pair<int, int>> none;
   const RowShare all{0, nlocal, 0};
   dilatation_rows(all, theta, none, false);
   finish_dilatation();
-  std::vector<double> w(atom->nmax, 0.0), fscratch(3 * (size_t) atom->nmax, 0.0);
+  std::vector<double> fscratch(3 * (size_t) atom->nmax, 0.0);
   pdfrac::LpsLoopOutput lout;
   lout.f = fscratch.data();
-  lout.eatom = w.data();
+  lout.eatom = w;
   lout.eflag_atom = true;
   tally_dilatation_energy(lout);
   // the whole of each bond end's deviatoric energy, Silling's order (nothing breaks here)
@@ -459,9 +460,17 @@ double PairPDLPS::elastic_energy()
   force_rows(all, lout, true, pdfrac::LpsPeriTracking::None, nullptr);
   compat_lps = compat;
   // (the ghosts' deviatoric shares belong to their owners)
-  family->reverse_sum_array(w.data());
+  family->reverse_sum_array(w);
+  return true;
+}
+
+// sum_i V_i W_i over this rank's nodes
+double PairPDLPS::elastic_energy()
+{
+  std::vector<double> w(atom->nmax, 0.0);
+  if (!node_energy_density(w.data())) return 0.0;
   const double *vfrac = atom->vfrac;
   double sum = 0.0;
-  for (int i = 0; i < nlocal; i++) sum += w[i] * vfrac[i];
+  for (int i = 0; i < atom->nlocal; i++) sum += w[i] * vfrac[i];
   return sum;
 }

@@ -124,6 +124,10 @@ class PDEnergyModel {
   // energy of the contact pairs, and the energy the bonds held at the step they broke,
   // since the families were built
   virtual double elastic_energy() = 0;
+  // a model whose energy is not a sum over bonds (state-based): the strain energy density
+  // W_i of every local node at the current positions, over its intact bonds, into w (atom->nmax
+  // entries; the ghosts' entries are scratch); false if the model has none to give
+  virtual bool node_energy_density(double * /*w*/) { return false; }
   virtual double contact_energy() = 0;
   virtual double broken_bond_energy() const = 0;
   // a run that went unstable: an ERROR (true, the default) or a WARNING

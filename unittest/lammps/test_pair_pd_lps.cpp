@@ -303,3 +303,34 @@ TEST(PairPDLPS, PlaneStressAndPlaneStrainGiveTheClassicalEnergyDensity)
     EXPECT_NEAR(w / expected, 1.0, 0.01) << c.model << " nu " << c.nu;
   }
 }
+
+// compute pd/energy/atom with the state-based model: W_i of each node (kappa theta^2 / 2 +
+// the deviatoric part), the same as the pair's own per-atom energy of the step, and
+// sum_i V_i W_i the ledger's elastic energy
+TEST(PairPDLPS, EnergyAtomIsEachNodesEnergyDensity)
+{
+  LAMMPS *lmp = pdtest::open_lammps();
+  run(lmp, block(10, "s s s") +
+               "pair_style pd/lps contact none\npair_coeff 1 1 72e9 0.22 3.8 0.003\n"
+               "compute w all pd/energy/atom\ncompute pe all pe/atom\n"
+               "compute vf all property/atom vfrac\nvariable vw atom c_w*c_vf\n"
+               "compute sumw all reduce sum v_vw\n"
+               "compute ledger all pd/energy/ledger\n"
+               "thermo_style custom step pe c_sumw c_ledger[2]\nrun 0\n" +
+               kDisplace);
+  const auto w = pdtest::per_atom_compute(lmp, "w"), pe = pdtest::per_atom_compute(lmp, "pe");
+  ASSERT_EQ(w.size(), 1331u);
+  double largest = 0.0, diff = 0.0;
+  for (const auto &kv : pe) {
+    largest = std::fmax(largest, std::fabs(kv.second));
+    diff = std::fmax(diff, std::fabs(kv.second - w.at(kv.first)));
+  }
+  EXPECT_GT(largest, 0.0);
+  EXPECT_LT(diff, 1e-10 * largest);
+  const double sum = pdtest::evaluate(lmp, "c_sumw"), ledger = pdtest::evaluate(lmp, "c_ledger[2]");
+  EXPECT_NEAR(sum, ledger, 1e-12 * std::fabs(ledger));
+  pdtest::report(format("pd/energy/atom with pd/lps: against pe/atom %.3g relative; sum V W %.6g "
+                        "J, ledger %.6g J",
+                        diff / largest, sum, ledger));
+  pdtest::close_lammps(lmp);
+}
