@@ -98,10 +98,7 @@ thermo          0
 run             0
 
 # 2) smooth periodic non-uniform displacement + velocity fields (period = box length)
-{lb.displacement_lines(DISP_AMP)}variable        vx atom {VEL_AMP:.17g}*sin(2*PI*z/v_L)
-variable        vy atom {VEL_AMP:.17g}*cos(2*PI*x/v_L)
-variable        vz atom {VEL_AMP:.17g}*sin(2*PI*(x+y)/v_L)
-displace_atoms  all move v_ux v_uy v_uz units box
+{lb.displacement_lines(DISP_AMP)}{lb.velocity_lines(VEL_AMP)}displace_atoms  all move v_ux v_uy v_uz units box
 velocity        all set v_vx v_vy v_vz units box
 thermo_style    custom step pe ke press c_dmax{s['extra_thermo']}
 thermo_modify   format float %.17g
@@ -476,15 +473,9 @@ def main():
                     machine=f"{os.cpu_count()} cores, lscpu model name '{lb.cpu_model()}'",
                     load_before=list(load0), load_after=list(load1))
 
-    say.verdict(failures, "OK: forces agree within tolerance, nothing broke")
-    res_path = os.path.join(args.out, f"block-{stamp}.txt")
-    say.write(res_path)
-    if not failures and not args.keep:
-        for f in os.listdir(workdir):
-            if f.endswith((".f0", ".f1")):
-                os.remove(os.path.join(workdir, f))
-    print(f"results: {res_path} (LAMMPS inputs and logs{'' if not failures and not args.keep else ', force dumps'} in {workdir})")
-    return 1 if failures else 0
+    return say.finish(failures, "OK: forces agree within tolerance, nothing broke",
+                      os.path.join(args.out, f"block-{stamp}.txt"), workdir, (".f0", ".f1"),
+                      args.keep)
 
 
 if __name__ == "__main__":

@@ -1,8 +1,9 @@
 """Helpers shared by the PDFRAC benchmarks (bench/block_bench.py, bench/scene/scene_bench.py,
-bench/mpi/mpi_bench.py, bench/growth/growth.py, bench/summary.py): finding the LAMMPS binary,
-running it (with retries while the lead relinks it), reading its log (thermo, loop times,
-timing breakdown, memory, threads), describing the machine and its load, the shared pieces of
-the periodic-block inputs, and the report (screen + result file + JSON of the key numbers).
+bench/mpi/mpi_bench.py, bench/growth/growth.py, bench/lps/lps_bench.py, bench/summary.py):
+finding the LAMMPS binary and the styles it has, running it (with retries while the lead
+relinks it), reading its log (thermo, loop times, timing breakdown, memory, threads),
+describing the machine and its load, the shared pieces of the block inputs, and the report
+(screen + result file + JSON of the key numbers).
 No LAMMPS code or data in here, only parsing of LAMMPS's text output.
 """
 
@@ -133,6 +134,18 @@ def run_lmp(cmd, cwd, log, what, threads=1):
     return text, wall
 
 
+def lmp_styles(lmp, kind):
+    """The names of the styles of one kind ("Pair", "Compute", "Fix", ...) that `lmp -h`
+    lists; an empty set if it cannot be run"""
+    try:
+        out = subprocess.run([lmp, "-h"], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                             text=True, env=lmp_env(), timeout=120).stdout
+    except (OSError, subprocess.TimeoutExpired):
+        return set()
+    m = re.search(rf"^\* {kind} styles:?[ \t]*\n(.*?)(?=^\*|\Z)", out, re.M | re.S)
+    return set(m.group(1).split()) if m else set()
+
+
 # ---------------------------------------------------------------- the log
 def parse_log(text):
     """All run segments of a LAMMPS log. Returns a dict:
@@ -222,14 +235,16 @@ def last_segment(text, need_mem=True):
 
 
 # ---------------------------------------------------------------- inputs
-def sc_block_lines(n, a, density):
-    """A periodic n^3 simple cubic block of atom_style peri nodes, node volume a^3."""
+def sc_block_lines(n, a, density, boundary="p"):
+    """A periodic n^3 simple cubic block of atom_style peri nodes, node volume a^3; with
+    boundary "s" a free one (shrink-wrapped, the lattice points 0..n-1 on each axis)."""
+    hi = n if boundary == "p" else n - 1
     return f"""units           si
-boundary        p p p
+boundary        {boundary} {boundary} {boundary}
 atom_style      peri
 atom_modify     map array
 lattice         sc {a:.17g}
-region          box block 0 {n} 0 {n} 0 {n}
+region          box block 0 {hi} 0 {hi} 0 {hi}
 create_box      1 box
 create_atoms    1 box
 set             group all density {density:.17g}
@@ -244,6 +259,15 @@ def displacement_lines(amp):
 variable        ux atom {amp:.17g}*(sin(2*PI*y/v_L)+0.5*cos(2*PI*(x+z)/v_L))
 variable        uy atom {amp:.17g}*(sin(2*PI*z/v_L)*cos(2*PI*x/v_L)+0.3*sin(4*PI*y/v_L))
 variable        uz atom {amp:.17g}*(sin(2*PI*x/v_L)+0.4*cos(2*PI*(y-z)/v_L))
+"""
+
+
+def velocity_lines(amp):
+    """Atom-style variables vx, vy, vz: a smooth periodic velocity field (period = box length
+    lx, needs v_L of displacement_lines) of amplitude amp (m/s)."""
+    return f"""variable        vx atom {amp:.17g}*sin(2*PI*z/v_L)
+variable        vy atom {amp:.17g}*cos(2*PI*x/v_L)
+variable        vz atom {amp:.17g}*sin(2*PI*(x+y)/v_L)
 """
 
 
@@ -353,6 +377,20 @@ class Report:
         else:
             self(ok_text)
         self.data.update(ok=not failures, failures=list(failures))
+
+    def finish(self, failures, ok_text, path, workdir, dump_ends, keep):
+        """the verdict, the result file, the dumps (names ending in dump_ends) in workdir
+        deleted if every check holds and not keep, the results: line; returns the exit status
+        (1 if a check failed)"""
+        self.verdict(failures, ok_text)
+        self.write(path)
+        kept = bool(failures) or keep
+        if not kept:
+            for f in os.listdir(workdir):
+                if f.endswith(dump_ends):
+                    os.remove(os.path.join(workdir, f))
+        print(f"results: {path} (LAMMPS inputs and logs{', dumps' if kept else ''} in {workdir})")
+        return 1 if failures else 0
 
     def write(self, path):
         with open(path, "w") as fh:

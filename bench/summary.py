@@ -4,7 +4,7 @@ tables (for doc/performance.rst).
 
 Reads the folder that bench/run-all.sh wrote: parts.tsv (one line per part: name, exit
 status, wall seconds, load average before and after, the command) and each part's captured
-output <part>.out, which names the part's result: the block, scene and MPI benchmarks' JSON
+output <part>.out, which names the part's result: the block, LPS, scene and MPI benchmarks' JSON
 (next to their result .txt), bench/ideal's log, the growth benchmark's CSV.
 Usage: bench/summary.py DIR OUT.md
 """
@@ -150,6 +150,31 @@ def block_section(d, txt):
     return L + checks_line(d)
 
 
+def lps_section(d, txt):
+    head = ["## LPS: 16^3 sc block, peri/lps vs pd/lps compat lps", ""]
+    if d is None:
+        return head + no_result(txt)
+    keys = d["order"]
+    L = head + [f"{d['steps']} steps, 1 MPI rank, fastest of {d['repeat']} interleaved runs; "
+                f"result `{rel(d['result'])}`.", ""]
+    names = dict(p="periodic", s="free")
+    for b in d["boundaries"]:
+        x = d["blocks"][b]
+        rows = [[f"{names[b]} block: {x['nodes']} nodes, {x['bonds']} bonds"] + [""] * len(keys),
+                ["time per step (ms)"] + [fmt(x["ms_per_step"][k], ".3f") for k in keys],
+                ["Pair per step (ms)"] + [fmt(x["pair_ms_per_step"][k], ".3f") for k in keys],
+                ["speed ratio peri/lps / style, Pair (target >= "
+                 f"{d['target']:g}x for compat lps)", ""]
+                + [f"{x['ratio_pair'][k]:.2f}x" for k in keys[1:]],
+                ["memory per rank (MB, LAMMPS)"] + [fmt(x["mem_mb"][k], ".4g") for k in keys]]
+        L += table([""] + [d["labels"][k] for k in keys], rows)
+        L.append(f"Forces of compat lps against peri/lps {x['force_diff']['pd']:.1e}, final PotEng "
+                 f"{x['pe_diff']['pd']:.1e} (tolerance {d['tol']:g}); dilatation: "
+                 f"{x['dilatation']}.")
+        L.append("")
+    return L + checks_line(d)
+
+
 def no_result(txt):
     return [f"no result" + (f" (see `{rel(txt)}`)" if txt else " (the part printed no "
                             "'results:' line)"), ""]
@@ -282,8 +307,8 @@ def growth_section(out_text):
     return L
 
 
-SECTIONS = dict(block=block_section, scene=scene_section, mpi=mpi_section, ideal=ideal_section,
-                growth=growth_section)
+SECTIONS = dict(block=block_section, lps=lps_section, scene=scene_section, mpi=mpi_section,
+                ideal=ideal_section, growth=growth_section)
 
 
 # ---------------------------------------------------------------- main
@@ -316,7 +341,7 @@ def main():
         path = os.path.join(folder, f"{p['name']}.out")
         text = open(path, errors="replace").read() if os.path.exists(path) else ""
         try:
-            if p["name"] in ("block", "scene", "mpi"):
+            if p["name"] in ("block", "lps", "scene", "mpi"):
                 L += SECTIONS[p["name"]](*load_json(text))
             else:
                 L += SECTIONS[p["name"]](text)
