@@ -4,7 +4,8 @@
 # out/images/damage-<t>us.png.
 #   ./run.sh                      full run (m = 4, 43 us)
 #   ./run.sh -var tend 10         extra arguments go to lmp
-#   INPUT=in.ha-bobaru ./run.sh   the other input (out/log.ha-bobaru, out/tips.ha-bobaru, ...)
+#   INPUT=in.ha-bobaru ./run.sh   another input (out/log.ha-bobaru, out/tips.ha-bobaru, ...);
+#                                 in.crack-branching-lps: pair_style pd/lps (out/log.crack-branching-lps, ...)
 #   OUT=. ./run.sh                into this folder: overwrites the committed tips.* and
 #                                 images/*.png (for maintainers regenerating them)
 # Environment: LMP (LAMMPS binary, default: the lmp that tools/find-lmp prints), NP (ranks,
