@@ -9,6 +9,7 @@
 #include "compute_pd_cracktip.h"
 #include "compute_pd_jintegral.h"
 #include "compute_pd_damage_atom.h"
+#include "compute_pd_dilatation_atom.h"
 #include "compute_pd_energy_atom.h"
 #include "fix_pd_family.h"
 #include "fix_pd_fiber.h"
@@ -80,6 +81,9 @@ pdfrac_register_styles(void *lmp, void *handle, void *regfunc)
                  nullptr, (lammpsplugin_factory2 *) &make_fix<FixPDProjectile>);
   register_style(reg, lmp, handle, "compute", "pd/damage/atom", "PDFRAC damage per node", nullptr,
                  (lammpsplugin_factory2 *) &make_compute<ComputePDDamageAtom>);
+  register_style(reg, lmp, handle, "compute", "pd/dilatation/atom",
+                 "PDFRAC dilatation per node (state-based pair styles)", nullptr,
+                 (lammpsplugin_factory2 *) &make_compute<ComputePDDilatationAtom>);
   register_style(reg, lmp, handle, "compute", "pd/energy/atom", "PDFRAC strain energy density",
                  nullptr, (lammpsplugin_factory2 *) &make_compute<ComputePDEnergyAtom>);
   register_style(reg, lmp, handle, "compute", "pd/bonds", "PDFRAC bond counts", nullptr,

@@ -79,12 +79,14 @@ TEST(CompatLPS, PeriodicBlockForcesDilatationEnergyAndPressureArePeriLps)
   LAMMPS *pd = pdtest::open_lammps();
   run_peri(lps, pdtest::deformed_block(peri(0.5, 0.0) + "compute dil all dilatation/atom\n", 0.0002) +
                "run 0\n");
-  run(pd, pdtest::deformed_block(compat(0.5, 0.0), 0.0002));
+  run(pd, pdtest::deformed_block(compat(0.5, 0.0) + "compute dil all pd/dilatation/atom\n",
+                                 0.0002) +
+              "run 0\n");
   const auto fa = pdtest::forces(lps), fb = pdtest::forces(pd);
   ASSERT_EQ(fa.size(), 1000u);
   const double df = pdtest::max_relative_difference(fa, fb);
   EXPECT_LT(df, 1e-10);
-  const auto ta = pdtest::per_atom_compute(lps, "dil"), tb = pd_dilatation(pd);
+  const auto ta = pdtest::per_atom_compute(lps, "dil"), tb = pdtest::per_atom_compute(pd, "dil");
   ASSERT_EQ(tb.size(), 1000u);
   double dt = 0.0;
   for (const auto &kv : ta) dt = std::max(dt, std::fabs(kv.second - tb.at(kv.first)));
@@ -96,6 +98,9 @@ TEST(CompatLPS, PeriodicBlockForcesDilatationEnergyAndPressureArePeriLps)
                              std::string(kCoeff) + " 0.5\n",
                          0.0002));
   const auto tc = pd_dilatation(plain);
+  // (the compute gives the pair's own array)
+  const auto tb_pair = pd_dilatation(pd);
+  for (const auto &kv : tb) EXPECT_EQ(kv.second, tb_pair.at(kv.first));
   double dplain = 0.0;
   for (const auto &kv : ta) dplain = std::max(dplain, std::fabs(kv.second - tc.at(kv.first)));
   EXPECT_GT(dplain / max_abs(ta), 1e-2);
