@@ -62,6 +62,37 @@ double classical(double E, double nu, double ex, double ey, double ez)
   return 0.5 * lambda * tr * tr + mu * (ex * ex + ey * ey + ez * ez);
 }
 
+// the speed of a standing wave of wavelength L from the mode velocity the run wrote
+// (fix ave/time: step, time, mode velocity): -A w sin(w t), whose first zero after its first
+// extremum is T/2; 0 if the run held no half period
+double standing_wave_speed(const std::string &file, double L)
+{
+  std::vector<double> t, v;
+  FILE *fp = std::fopen(file.c_str(), "r");
+  if (!fp) return 0.0;
+  char line[256];
+  while (std::fgets(line, sizeof(line), fp)) {
+    long step;
+    double tt, vv;
+    if (line[0] != '#' && std::sscanf(line, "%ld %lf %lf", &step, &tt, &vv) == 3) {
+      t.push_back(tt);
+      v.push_back(vv);
+    }
+  }
+  std::fclose(fp);
+  std::remove(file.c_str());
+  double vmax = 0.0;
+  for (double x : v) vmax = std::fmax(vmax, std::fabs(x));
+  size_t k = 0;
+  while (k < v.size() && std::fabs(v[k]) < 0.5 * vmax) k++;
+  if (k >= v.size()) return 0.0;
+  const double sign = v[k] > 0.0 ? 1.0 : -1.0;
+  while (k + 1 < v.size() && v[k + 1] * sign > 0.0) k++;
+  if (k + 1 >= v.size()) return 0.0;
+  const double crossing = t[k] - v[k] * (t[k + 1] - t[k]) / (v[k + 1] - v[k]);
+  return L / (2.0 * crossing);
+}
+
 }    // namespace
 
 TEST(PairPDLPS, FreeBlockForcesAreThoseOfPeriLps)
@@ -234,30 +265,8 @@ TEST(PairPDLPS, PAndSWavesTravelAtTheClassicalSpeeds)
               "fix out all ave/time 1 1 1 v_t c_m file " +
               file + "\nrun 600\n");
       pdtest::close_lammps(lmp);
-      // the mode's velocity -A w sin(w t): its first zero after the first extremum is T/2
-      std::vector<double> t, v;
-      FILE *fp = std::fopen(file.c_str(), "r");
-      ASSERT_NE(fp, nullptr);
-      char line[256];
-      while (std::fgets(line, sizeof(line), fp)) {
-        long step;
-        double tt, vv;
-        if (line[0] != '#' && std::sscanf(line, "%ld %lf %lf", &step, &tt, &vv) == 3) {
-          t.push_back(tt);
-          v.push_back(vv);
-        }
-      }
-      std::fclose(fp);
-      std::remove(file.c_str());
-      double vmax = 0.0;
-      for (double x : v) vmax = std::fmax(vmax, std::fabs(x));
-      size_t k = 0;
-      while (k < v.size() && std::fabs(v[k]) < 0.5 * vmax) k++;
-      const double sign = v[k] > 0.0 ? 1.0 : -1.0;
-      while (k + 1 < v.size() && v[k + 1] * sign > 0.0) k++;
-      ASSERT_LT(k + 1, v.size()) << "no half period within the run";
-      const double crossing = t[k] - v[k] * (t[k + 1] - t[k]) / (v[k + 1] - v[k]);
-      const double speed = L / (2.0 * crossing);
+      const double speed = standing_wave_speed(file, L);
+      ASSERT_GT(speed, 0.0) << "no half period within the run";
       pdtest::report(std::string(mat.name) + (p ? " P" : " S") +
                      format(" wave: %.1f m/s against %.1f m/s (%+.2f %%)", speed, classical,
                             100.0 * (speed / classical - 1.0)));
@@ -333,4 +342,46 @@ TEST(PairPDLPS, EnergyAtomIsEachNodesEnergyDensity)
                         "J, ledger %.6g J",
                         diff / largest, sum, ledger));
   pdtest::close_lammps(lmp);
+}
+
+// the bar speed sqrt(E / rho): a standing wave of wavelength 240 dx along a plane-stress
+// strip 60 dx wide with free edges (1D stress; delta = 3 dx), glass and polycarbonate. The
+// nodes within delta of a free edge are stiffer (the strip's speed is +6.0 % at 10 dx wide,
+// +3.5 % at 20, +2.0 % at 40 for glass); at 80 dx the strip is no longer slender (+2.7 %)
+TEST(PairPDLPS, BarWavesTravelAtTheBarSpeed)
+{
+  struct Material {
+    const char *name;
+    double E, nu, rho;
+  };
+  const Material materials[] = {{"glass", 72.0e9, 0.22, 2440.0},
+                                {"polycarbonate", 2.4e9, 0.37, 1200.0}};
+  const double L = 0.24;
+  for (const Material &mat : materials) {
+    const std::string file = "wave_bar.txt";
+    const double classical = std::sqrt(mat.E / mat.rho);
+    LAMMPS *lmp = pdtest::open_lammps();
+    run(lmp,
+        format("units si\ndimension 2\natom_style peri\natom_modify map array\n"
+               "boundary p s p\nlattice sq 1e-3 origin 0 0.5 0\n"
+               "region box block 0 240 0 60 -0.5 0.5\ncreate_box 1 box\n"
+               "create_atoms 1 box\nset group all density %.17g\nset group all volume 1e-6\n",
+               mat.rho) +
+            format("pair_style pd/lps model plane/stress\npair_coeff 1 1 %.17g %.17g 3.8 0.003\n",
+                   mat.E, mat.nu) +
+            "neighbor 1e-4 bin\nfix nve all nve\nrun 0\ntimestep $(0.8*f_PD_FAMILY[3])\n" +
+            format("variable u atom 1e-7*sin(2*PI*x/%.17g)\n", L) +
+            "displace_atoms all move v_u 0 0 units box\n" +
+            format("variable s atom sin(2*PI*x/%.17g)*vx\n", L) +
+            "compute m all reduce sum v_s\nvariable t equal time\n"
+            "fix out all ave/time 1 1 1 v_t c_m file " +
+            file + "\nrun 1500\n");
+    pdtest::close_lammps(lmp);
+    const double speed = standing_wave_speed(file, L);
+    ASSERT_GT(speed, 0.0) << "no half period within the run";
+    pdtest::report(std::string(mat.name) +
+                   format(" bar wave: %.1f m/s against sqrt(E/rho) = %.1f m/s (%+.2f %%)", speed,
+                          classical, 100.0 * (speed / classical - 1.0)));
+    EXPECT_NEAR(speed / classical, 1.0, 0.02) << mat.name;
+  }
 }
