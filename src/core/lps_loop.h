@@ -139,6 +139,34 @@ struct LpsLoopOutput {
   std::vector<std::pair<int, int>> *broken = nullptr;    // AfterForce: the bonds that broke
 };
 
+// one bond's energy (both ends' deviatoric shares) and virial
+inline void lps_tally_bond(const LpsBondCoef &c, int i, int j, double e, double ai, double aj,
+                           double vi, double vj, double dx, double dy, double dz,
+                           const LpsNodeState &node, LpsLoopOutput &out)
+{
+  const double edi = e - node.theta[i] * c.r0_over_d;
+  const double edj = e - node.theta[j] * c.r0_over_d;
+  const double wi = out.energy_share * 0.5 * c.b_i * node.v[i] * c.force * edi * edi * vj;
+  const double wj = out.energy_share * 0.5 * c.b_j * node.v[j] * c.force * edj * edj * vi;
+  if (out.eflag_global) out.eng += wi + wj;
+  if (out.eflag_atom) {
+    out.eatom[i] += wi;
+    out.eatom[j] += wj;
+  }
+  // the pair force on i is V_i V_j a (x_j - x_i); virial (x_i - x_j) F_i, with peri/lps's
+  // mean of the two ends' forces
+  const double fv = -0.5 * (ai + aj) * vi * vj;
+  const double w6[6] = {dx * dx * fv, dy * dy * fv, dz * dz * fv,
+                        dx * dy * fv, dx * dz * fv, dy * dz * fv};
+  if (out.vflag_global)
+    for (int m = 0; m < 6; m++) out.virial[m] += w6[m];
+  if (out.vflag_atom)
+    for (int m = 0; m < 6; m++) {
+      out.vatom[i][m] += 0.5 * w6[m];
+      out.vatom[j][m] += 0.5 * w6[m];
+    }
+}
+
 template <LpsBreakOrder ORDER, int EVFLAG, LpsPeriTracking PERI = LpsPeriTracking::None,
           class Tag, class Geometry>
 void lps_force_loop(const LpsLoopInput<Tag> &in, const Geometry &geometry, int ifrom, int ito,
@@ -190,29 +218,7 @@ void lps_force_loop(const LpsLoopInput<Tag> &in, const Geometry &geometry, int i
         peri->smin_next[i] = std::fmin(peri->smin_next[i], s);
         peri->smin_next[j] = std::fmin(peri->smin_next[j], s);
       }
-      if (EVFLAG) {
-        const double edi = e - node.theta[i] * c.r0_over_d;
-        const double edj = e - node.theta[j] * c.r0_over_d;
-        const double wi = out.energy_share * 0.5 * c.b_i * v[i] * c.force * edi * edi * vfrac[j];
-        const double wj = out.energy_share * 0.5 * c.b_j * v[j] * c.force * edj * edj * vi;
-        if (out.eflag_global) out.eng += wi + wj;
-        if (out.eflag_atom) {
-          out.eatom[i] += wi;
-          out.eatom[j] += wj;
-        }
-        // the pair force on i is V_i V_j a (x_j - x_i); virial (x_i - x_j) F_i, with
-        // peri/lps's mean of the two ends' forces
-        const double fv = -0.5 * (ai + aj) * vi * vfrac[j];
-        const double w6[6] = {dx * dx * fv, dy * dy * fv, dz * dz * fv,
-                              dx * dy * fv, dx * dz * fv, dy * dz * fv};
-        if (out.vflag_global)
-          for (int m = 0; m < 6; m++) out.virial[m] += w6[m];
-        if (out.vflag_atom)
-          for (int m = 0; m < 6; m++) {
-            out.vatom[i][m] += 0.5 * w6[m];
-            out.vatom[j][m] += 0.5 * w6[m];
-          }
-      }
+      if (EVFLAG) lps_tally_bond(c, i, j, e, ai, aj, vi, vfrac[j], dx, dy, dz, node, out);
     }
     f[3 * i] += fxi;
     f[3 * i + 1] += fyi;
