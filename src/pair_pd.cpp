@@ -161,6 +161,19 @@ void PairPD::init_style()
   check_model_fits_dimension();
   init_model();
   check_node_volumes();
+  // pd/graded's per-node horizons (d_pd_delta, 0 on other nodes): the bonds use the pair's
+  // horizon, so a set of more than one is refused until a bond rule across levels exists
+  int flag = -1, cols = -1;
+  const int igraded = atom->find_custom("pd_delta", flag, cols);
+  double hz[2] = {-DBL_MAX, -DBL_MAX};    // -min, max
+  for (int i = 0; igraded >= 0 && flag == 1 && cols == 0 && i < atom->nlocal; i++)
+    if (atom->dvector[igraded][i] > 0.0)
+      hz[0] = MAX(hz[0], -atom->dvector[igraded][i]), hz[1] = MAX(hz[1], atom->dvector[igraded][i]);
+  MPI_Allreduce(MPI_IN_PLACE, hz, 2, MPI_DOUBLE, MPI_MAX, world);
+  if (hz[1] > -hz[0])
+    error->all(FLERR,
+               "Pair style {}: per-node horizons of pd/graded are not used yet (from {} to {})",
+               style, -hz[0], hz[1]);
   // contact finds its candidates itself (core/contact_search.h): no LAMMPS neighbour list,
   // whose cutoff would be the contact distance plus the whole skin
   contact_cut = contact != CONTACT_NONE ? 1.35 * max_spacing : 0.0;

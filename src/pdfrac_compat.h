@@ -10,6 +10,7 @@
 #include "pair.h"
 
 #include <cstring>
+#include <string>
 #include <vector>
 #include "domain.h"
 #include "modify.h"
@@ -143,6 +144,17 @@ namespace compat {
     return ifix < 0 ? nullptr : modify->fix[ifix];
 #else
     return modify->get_fix_by_id(id);
+#endif
+  }
+
+  // a region by its ID, or nullptr (Domain keeps its regions in a set from mid 2022 on)
+  inline LAMMPS_NS::Region *region_by_id(LAMMPS_NS::Domain *domain, const std::string &id)
+  {
+#if LAMMPS_VERSION_NUMBER < 20220623
+    const int iregion = domain->find_region(id);
+    return iregion < 0 ? nullptr : domain->regions[iregion];
+#else
+    return domain->get_region_by_id(id);
 #endif
   }
 

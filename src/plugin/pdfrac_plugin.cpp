@@ -17,6 +17,7 @@
 #include "fix_pd_projectile.h"
 #include "pair_pd_bond.h"
 #include "pair_pd_lps.h"
+#include "pd_graded.h"
 
 using namespace LAMMPS_NS;
 
@@ -29,6 +30,11 @@ Pair *make_pair_pd_bond(LAMMPS *lmp)
 Pair *make_pair_pd_lps(LAMMPS *lmp)
 {
   return new PairPDLPS(lmp);
+}
+
+Command *make_pd_graded(LAMMPS *lmp)
+{
+  return new PDGraded(lmp);
 }
 
 template <class Style> Fix *make_fix(LAMMPS *lmp, int narg, char **arg)
@@ -88,4 +94,6 @@ pdfrac_register_styles(void *lmp, void *handle, void *regfunc)
                  (lammpsplugin_factory2 *) &make_compute<ComputePDCrackTip>);
   register_style(reg, lmp, handle, "compute", "pd/jintegral", "PDFRAC peridynamic J-integral",
                  nullptr, (lammpsplugin_factory2 *) &make_compute<ComputePDJIntegral>);
+  register_style(reg, lmp, handle, "command", "pd/graded", "PDFRAC graded node sets",
+                 (lammpsplugin_factory1 *) &make_pd_graded, nullptr);
 }

@@ -133,7 +133,7 @@ void expect_tiling(int dim, const GradedBox &body, double dx0, const std::vector
 
 }    // namespace
 
-TEST(GradedLattice, TwoLevels2DTileTheBody)
+TEST(PDgradedLattice, TwoLevels2DTileTheBody)
 {
   const auto body = box(0, 4, 0, 2);
   const std::vector<GradedZone> zones = {zone(1, box(1, 2, 0.5, 1.5))};
@@ -141,7 +141,7 @@ TEST(GradedLattice, TwoLevels2DTileTheBody)
   expect_tiling(2, body, 0.25, zones, 176);
 }
 
-TEST(GradedLattice, ThreeLevels2DTileTheBody)
+TEST(PDgradedLattice, ThreeLevels2DTileTheBody)
 {
   const auto body = box(0, 4, 0, 2);
   const std::vector<GradedZone> zones = {zone(1, box(1, 2, 0.5, 1.5)),
@@ -149,7 +149,7 @@ TEST(GradedLattice, ThreeLevels2DTileTheBody)
   expect_tiling(2, body, 0.25, zones, nested_count(body, 0.25, zones, 2));
 }
 
-TEST(GradedLattice, TwoAndThreeLevels3DTileTheBody)
+TEST(PDgradedLattice, TwoAndThreeLevels3DTileTheBody)
 {
   const auto body = box(0, 2, 0, 1, 0, 1);
   std::vector<GradedZone> zones = {zone(1, box(0.5, 1.5, 0.25, 0.75, 0.25, 0.75))};
@@ -159,7 +159,7 @@ TEST(GradedLattice, TwoAndThreeLevels3DTileTheBody)
 }
 
 // decimal inputs that are not binary fractions: the volumes still sum to round-off
-TEST(GradedLattice, DecimalBodyAndZonesTileToRoundOff)
+TEST(PDgradedLattice, DecimalBodyAndZonesTileToRoundOff)
 {
   const auto body = box(-0.05, 0.05, -0.02, 0.02);
   const std::vector<GradedZone> zones = {zone(1, box(-0.01, 0.03, -0.005, 0.005)),
@@ -171,14 +171,14 @@ TEST(GradedLattice, DecimalBodyAndZonesTileToRoundOff)
 }
 
 // two zones of one level that overlap refine their union once
-TEST(GradedLattice, OverlappingZonesOfOneLevelRefineTheirUnion)
+TEST(PDgradedLattice, OverlappingZonesOfOneLevelRefineTheirUnion)
 {
   const auto body = box(0, 2, 0, 1);
   expect_tiling(2, body, 0.25, {zone(1, box(0, 1, 0, 1)), zone(1, box(0.5, 1.5, 0, 1))},
                 32 + 24 * 3);
 }
 
-TEST(GradedLattice, LevelCountsAndSpacings)
+TEST(PDgradedLattice, LevelCountsAndSpacings)
 {
   GradedLattice lattice(2, box(0, 4, 0, 2), 0.25,
                         {zone(1, box(1, 2, 0.5, 1.5)), zone(2, box(1.25, 1.75, 0.75, 1.25))});
@@ -194,7 +194,7 @@ TEST(GradedLattice, LevelCountsAndSpacings)
 }
 
 // sub-boxes that tile space (as MPI sub-domains do) see each node once, with its index
-TEST(GradedLattice, SubBoxesSeeEachNodeOnceWithItsGlobalIndex)
+TEST(PDgradedLattice, SubBoxesSeeEachNodeOnceWithItsGlobalIndex)
 {
   GradedLattice lattice(3, box(0, 2, 0, 1, 0, 1), 0.25,
                         {zone(1, box(0.5, 1.5, 0.25, 0.75, 0.25, 0.75)),
@@ -219,7 +219,7 @@ TEST(GradedLattice, SubBoxesSeeEachNodeOnceWithItsGlobalIndex)
   EXPECT_EQ(*std::max_element(seen.begin(), seen.end()), 1);
 }
 
-TEST(GradedLattice, ZoneOffTheCoarseGridIsSnappedOutwardAndSaysSo)
+TEST(PDgradedLattice, ZoneOffTheCoarseGridIsSnappedOutwardAndSaysSo)
 {
   GradedLattice lattice(2, box(0, 4, 0, 2), 0.25, {zone(1, box(1.1, 1.9, 0.5, 1.4))});
   ASSERT_EQ(lattice.notes().size(), 1u);
@@ -234,7 +234,7 @@ TEST(GradedLattice, ZoneOffTheCoarseGridIsSnappedOutwardAndSaysSo)
   EXPECT_TRUE(exact.notes().empty());
 }
 
-TEST(GradedLattice, BadZonesAreRejectedWithAMessage)
+TEST(PDgradedLattice, BadZonesAreRejectedWithAMessage)
 {
   const auto body = box(0, 4, 0, 2);
   const auto inner = zone(1, box(1, 2, 0.5, 1.5));
