@@ -65,6 +65,8 @@ void PDGraded::check_setup()
   if (!domain->box_exist)
     error->all(FLERR, "{}: the simulation box must exist first (create_box or read_data)", kCmd);
   if (!atom->peri_flag) error->all(FLERR, "{} requires atom_style peri", kCmd);
+  if (!atom->tag_enable)
+    error->all(FLERR, "{}: the nodes need atom IDs (atom_modify id yes)", kCmd);
   if (domain->triclinic)
     error->all(FLERR, "{}: the body is an axis-aligned box; a triclinic box is not supported",
                kCmd);
@@ -270,6 +272,8 @@ bigint PDGraded::create_nodes(const pdfrac::GradedLattice &lattice, const Settin
     atom->dvector[index[1]][i] = s.m * node.dx;
     atom->ivector[index[2]][i] = node.level;
   });
+  // what other fixes, computes and variables keep per atom, for the new atoms
+  atom->data_fix_compute_variable(nlocal_before, atom->nlocal);
   bigint mine = atom->nlocal - nlocal_before, created = 0;
   MPI_Allreduce(&mine, &created, 1, MPI_LMP_BIGINT, MPI_SUM, world);
   return created;
