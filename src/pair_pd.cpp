@@ -161,7 +161,7 @@ void PairPD::init_style()
   check_model_fits_dimension();
   init_model();
   check_node_volumes();
-  // pd/graded's per-node horizons (d_pd_delta, 0 on other nodes): the bonds use the pair's
+  // pd/graded's per-node horizons (d_pd_delta; > 0 on its nodes): the bonds use the pair's
   // horizon, so a set of more than one is refused until a bond rule across levels exists
   int flag = -1, cols = -1;
   const int igraded = atom->find_custom("pd_delta", flag, cols);

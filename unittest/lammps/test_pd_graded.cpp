@@ -9,12 +9,14 @@
 #include "lmp_fixture.h"
 
 #include "lammps.h"
+#include "plugin.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <string>
 #include <unistd.h>
@@ -213,4 +215,18 @@ TEST_F(PDgraded, PairStyleRefusesPerNodeHorizonsItDoesNotUse)
   EXPECT_NE(msg.find("Pair style pd/bond: per-node horizons of pd/graded are not used yet"),
             std::string::npos)
       << msg;
+}
+
+// the plugin build registers the command too, and the plugin's command makes the same set
+TEST(PDgradedPlugin, PluginRegistersAndRunsTheCommand)
+{
+  ASSERT_GT(strlen(PDFRAC_PLUGIN_PATH), 0u) << "plugin not built";
+  LAMMPS *lmp = pdtest::open_lammps();
+  run(lmp, std::string("plugin load ") + PDFRAC_PLUGIN_PATH);
+  EXPECT_GE(LAMMPS_NS::plugin_find("command", "pd/graded"), 0);
+  run(lmp, kGradedPlate);
+  EXPECT_EQ(evaluate(lmp, "atoms"), (double) kGradedPlateNodes);
+  EXPECT_LT(std::fabs(sum_of(property(lmp, "vfrac")) - kGradedPlateVolume) / kGradedPlateVolume,
+            1e-12);
+  pdtest::close_lammps(lmp);
 }
