@@ -3,7 +3,9 @@
    half has spacing 2h and right half h (m = 3 on both), periodic along y; bond-based
    forces of the constant micromodulus c(delta) = 9E / (pi t delta^3), HHB partial volumes.
    Bulk nodes feel no force under any rule; near the interface each rule leaves a ghost
-   force, reported against the bulk bond forces; momentum is conserved to round-off. */
+   force of 6-21 % of the bulk bond forces, which the patch-test correction (bond factors
+   that zero each node's third moment) takes below 3e-5, with factors 0.70-1.32 for the
+   mean rule; momentum is conserved to round-off. */
 
 #include "core/graded_lattice.h"
 #include "core/horizon_rule.h"
@@ -30,61 +32,83 @@ struct PatchResult {
   int nodes;
 };
 
-PatchResult patch_test(HorizonRule rule, const double grad[2][2])
+// x in [0, 64 h] (coarse 2h for x < 32 h), y in [0, 24 h], periodic along y
+struct Strip {
+  std::vector<pdfrac::GradedNode> nodes;
+  std::vector<pdfrac::PatchBond> bonds;
+  std::vector<double> r0, xi0, xi1;    // per bond: reference length and vector
+};
+
+constexpr double kLy = 24 * kH;
+
+Strip make_strip(HorizonRule rule)
 {
-  // x in [0, 64 h] (coarse 2h for x < 32 h), y in [0, 24 h], periodic along y
   pdfrac::GradedBox body;
   body.hi[0] = 64 * kH;
-  body.hi[1] = 24 * kH;
+  body.hi[1] = kLy;
   pdfrac::GradedZone fine;
   fine.level = 1;
   fine.box.lo[0] = 32 * kH;
   fine.box.hi[0] = 64 * kH;
-  fine.box.hi[1] = 24 * kH;
-  const pdfrac::GradedLattice lattice(2, body, 2 * kH, {fine});
-  const std::vector<pdfrac::GradedNode> nodes = lattice.nodes();
-  const int n = (int) nodes.size();
-  const double ly = 24 * kH, E = 72.0e9;
-  std::vector<double> f(2 * n, 0.0), bond_sum(n, 0.0);
-  double momentum[2] = {0, 0}, magnitude = 0.0;
+  fine.box.hi[1] = kLy;
+  Strip s;
+  s.nodes = pdfrac::GradedLattice(2, body, 2 * kH, {fine}).nodes();
+  const int n = (int) s.nodes.size();
+  const double E = 72.0e9;
   auto cutoff = [](double h) { return h + 0.5 * h / kM; };
   for (int i = 0; i < n; i++)
     for (int j = i + 1; j < n; j++) {
-      double xi[2] = {nodes[j].x[0] - nodes[i].x[0], nodes[j].x[1] - nodes[i].x[1]};
-      xi[1] -= ly * std::round(xi[1] / ly);
+      const pdfrac::GradedNode &a = s.nodes[i], &b = s.nodes[j];
+      double xi[2] = {b.x[0] - a.x[0], b.x[1] - a.x[1]};
+      xi[1] -= kLy * std::round(xi[1] / kLy);
       const double r0 = std::sqrt(xi[0] * xi[0] + xi[1] * xi[1]);
-      pdfrac::HorizonBond bonds[2];
-      const int nb = pdfrac::horizon_bonds(rule, kM * nodes[i].dx, kM * nodes[j].dx, r0, cutoff,
-                                           bonds);
-      const double y[2] = {xi[0] + grad[0][0] * xi[0] + grad[0][1] * xi[1],
-                           xi[1] + grad[1][0] * xi[0] + grad[1][1] * xi[1]};
-      const double r = std::sqrt(y[0] * y[0] + y[1] * y[1]);
-      const double s = r / r0 - 1.0;
-      const double dx_ij = 0.5 * (nodes[i].dx + nodes[j].dx);
-      for (int b = 0; b < nb; b++) {
-        const double h = bonds[b].horizon;
-        const double c = 9.0 * E / (kPi * h * h * h);
-        const double w = pdfrac::volume_fraction(pdfrac::VolumeRule::HHB, r0, h, dx_ij);
-        const double a = bonds[b].share * c * w * s / r;    // per unit y, per partner volume
-        for (int d = 0; d < 2; d++) {
-          f[2 * i + d] += a * nodes[j].volume * y[d];
-          f[2 * j + d] -= a * nodes[i].volume * y[d];
-          momentum[d] += nodes[i].volume * a * nodes[j].volume * y[d] -
-                         nodes[j].volume * a * nodes[i].volume * y[d];
-        }
-        bond_sum[i] += std::fabs(a) * nodes[j].volume * r;
-        bond_sum[j] += std::fabs(a) * nodes[i].volume * r;
-        magnitude += 2.0 * std::fabs(a) * nodes[i].volume * nodes[j].volume * r;
+      pdfrac::HorizonBond hb[2];
+      const int nb = pdfrac::horizon_bonds(rule, kM * a.dx, kM * b.dx, r0, cutoff, hb);
+      for (int k = 0; k < nb; k++) {
+        const double h = hb[k].horizon;
+        const double cw = hb[k].share * 9.0 * E / (kPi * h * h * h) *
+                          pdfrac::volume_fraction(pdfrac::VolumeRule::HHB, r0, h,
+                                                  0.5 * (a.dx + b.dx));
+        s.bonds.push_back({i, j, {xi[0] / r0, xi[1] / r0}, cw * b.volume, cw * a.volume});
+        s.r0.push_back(r0);
+        s.xi0.push_back(xi[0]);
+        s.xi1.push_back(xi[1]);
       }
     }
+  return s;
+}
+
+// the forces of an affine displacement with bond factors beta (empty: 1)
+PatchResult patch_test(const Strip &s, const double grad[2][2], const std::vector<double> &beta)
+{
+  const int n = (int) s.nodes.size();
+  std::vector<double> f(2 * n, 0.0), bond_sum(n, 0.0);
+  double momentum[2] = {0, 0}, magnitude = 0.0;
+  for (size_t k = 0; k < s.bonds.size(); k++) {
+    const pdfrac::PatchBond &b = s.bonds[k];
+    const double xi[2] = {s.xi0[k], s.xi1[k]};
+    const double y[2] = {xi[0] + grad[0][0] * xi[0] + grad[0][1] * xi[1],
+                         xi[1] + grad[1][0] * xi[0] + grad[1][1] * xi[1]};
+    const double r = std::sqrt(y[0] * y[0] + y[1] * y[1]);
+    const double factor = (beta.empty() ? 1.0 : beta[k]) * (r / s.r0[k] - 1.0) / r;
+    const double vi = s.nodes[b.i].volume, vj = s.nodes[b.j].volume;
+    for (int d = 0; d < 2; d++) {
+      f[2 * b.i + d] += factor * b.k_i * y[d];
+      f[2 * b.j + d] -= factor * b.k_j * y[d];
+      momentum[d] += vi * factor * b.k_i * y[d] - vj * factor * b.k_j * y[d];
+    }
+    bond_sum[b.i] += std::fabs(factor * b.k_i) * r;
+    bond_sum[b.j] += std::fabs(factor * b.k_j) * r;
+    magnitude += std::fabs(factor * b.k_i) * r * vi + std::fabs(factor * b.k_j) * r * vj;
+  }
   // the bulk bond forces: a fine node far from the interface and the ends
   double reference = 0.0;
   for (int i = 0; i < n; i++)
-    if (std::fabs(nodes[i].x[0] - 48 * kH) < kH) reference = std::fmax(reference, bond_sum[i]);
+    if (std::fabs(s.nodes[i].x[0] - 48 * kH) < kH) reference = std::fmax(reference, bond_sum[i]);
   PatchResult out{0.0, 0.0, 0.0, n};
   const double reach = 2.0 * kM * 2 * kH;    // two coarse horizons
   for (int i = 0; i < n; i++) {
-    const double x = nodes[i].x[0];
+    const double x = s.nodes[i].x[0];
     if (x < reach || x > 64 * kH - reach) continue;    // the free ends
     const double fi = std::hypot(f[2 * i], f[2 * i + 1]) / reference;
     if (std::fabs(x - 32 * kH) < reach)
@@ -94,6 +118,16 @@ PatchResult patch_test(HorizonRule rule, const double grad[2][2])
   }
   out.momentum = std::hypot(momentum[0], momentum[1]) / magnitude;
   return out;
+}
+
+// the correction, held at the nodes whose families the free ends do not cut
+pdfrac::PatchCorrection correct(const Strip &s)
+{
+  const double reach = kM * 2 * kH * 1.2;
+  std::vector<char> held(s.nodes.size(), 0);
+  for (size_t i = 0; i < s.nodes.size(); i++)
+    held[i] = s.nodes[i].x[0] > reach && s.nodes[i].x[0] < 64 * kH - reach;
+  return pdfrac::patch_correction_2d((int) s.nodes.size(), s.bonds, held, 1e-10, 1000);
 }
 
 }    // namespace
@@ -125,21 +159,43 @@ TEST(HorizonRule, EqualHorizonsGiveOneFullBondUnderEveryRule)
   }
 }
 
-// the patch test: uniaxial stretch, shear and a mixed gradient
+// the patch test: uniaxial stretch, shear and a mixed gradient, each rule without and
+// with the patch-test correction of its bonds
 TEST(HorizonRule, PatchTestAcrossARefinementInterface)
 {
   const double gradients[3][2][2] = {{{1e-4, 0}, {0, 0}}, {{0, 1e-4}, {1e-4, 0}},
                                      {{1e-4, 3e-5}, {-2e-5, -5e-5}}};
   const char *names[3] = {"uniaxial", "shear", "mixed"};
-  for (HorizonRule rule : {HorizonRule::Min, HorizonRule::Max, HorizonRule::Mean, HorizonRule::Dual})
-    for (int g = 0; g < 3; g++) {
-      const PatchResult r = patch_test(rule, gradients[g]);
-      std::printf("[ measured ] patch test, rule %-4s, %-8s: ghost force %.3e, bulk %.1e of the "
-                  "bulk bond forces; momentum %.1e (%d nodes)\n",
-                  pdfrac::horizon_rule_name(rule), names[g], r.ghost, r.bulk, r.momentum,
-                  r.nodes);
-      EXPECT_LT(r.bulk, 1e-12) << "bulk nodes of an affine field feel no force";
-      EXPECT_LT(r.momentum, 1e-14);
-      EXPECT_GT(r.ghost, 0.0);
+  for (HorizonRule rule : {HorizonRule::Min, HorizonRule::Max, HorizonRule::Mean, HorizonRule::Dual}) {
+    const Strip strip = make_strip(rule);
+    const pdfrac::PatchCorrection c = correct(strip);
+    double lo = 1.0, hi = 1.0;
+    for (double b : c.beta) {
+      lo = std::fmin(lo, b);
+      hi = std::fmax(hi, b);
     }
+    std::printf("[ measured ] rule %-4s: correction in %d sweeps, third moments to %.1e, "
+                "factors %.4f to %.4f\n",
+                pdfrac::horizon_rule_name(rule), c.iterations, c.residual, lo, hi);
+    EXPECT_LT(c.residual, 1e-9);
+    EXPECT_GT(lo, 0.0) << "no bond may turn soft-negative";
+    if (rule == HorizonRule::Mean) {
+      // the rule that needs the least correction
+      EXPECT_GT(lo, 0.6);
+      EXPECT_LT(hi, 1.4);
+    }
+    for (int g = 0; g < 3; g++) {
+      const PatchResult plain = patch_test(strip, gradients[g], {});
+      const PatchResult fixed = patch_test(strip, gradients[g], c.beta);
+      std::printf("[ measured ] patch test, rule %-4s, %-8s: ghost force %.3e, corrected %.3e "
+                  "of the bulk bond forces (bulk %.1e, momentum %.1e, %d nodes)\n",
+                  pdfrac::horizon_rule_name(rule), names[g], plain.ghost, fixed.ghost,
+                  fixed.bulk, fixed.momentum, plain.nodes);
+      EXPECT_LT(plain.bulk, 1e-12) << "bulk nodes of an affine field feel no force";
+      EXPECT_LT(plain.momentum, 1e-14);
+      EXPECT_LT(fixed.momentum, 1e-14);
+      EXPECT_GT(plain.ghost, 1e-2) << "a change of resolution leaves ghost forces";
+      EXPECT_LT(fixed.ghost, 1e-3) << "the correction removes them";
+    }
+  }
 }
