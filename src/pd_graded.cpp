@@ -107,6 +107,11 @@ void PDGraded::parse(int narg, char **arg, Settings &s)
       iarg += 2;
       continue;
     }
+    if (utils::is_double(key))
+      error->all(FLERR,
+                 "{}: unexpected number {} after the bounds (in {}D a zone takes a level and {} "
+                 "bounds, body {} bounds)",
+                 kCmd, key, domain->dimension, 2 * domain->dimension, 2 * domain->dimension);
     if (key != "m" && key != "density" && key != "thickness")
       error->all(FLERR,
                  "{}: unknown keyword '{}' (expected m, density, zone, region, body or thickness)",
