@@ -45,6 +45,7 @@ struct Strip {
   std::vector<pdfrac::GradedNode> nodes;
   std::vector<Bond> bonds;
   double length, width, interface_x;
+  double beta_lo = 1.0, beta_hi = 1.0;    // the correction's range of bond factors
 };
 
 // launch spacing 1 (dx_a), the other region's spacing dx_a / ratio or dx_a * ratio
@@ -117,7 +118,11 @@ Strip make_strip(const Options &o, bool uniform, pdfrac::HorizonRule rule, bool 
     for (int i = 0; i < n; i++)
       held[i] = s.nodes[i].x[0] > 2.0 * reach && s.nodes[i].x[0] < s.length - 2.0 * reach;
     const pdfrac::PatchCorrection c = pdfrac::patch_correction_2d(n, patch, held, 1e-10, 2000);
-    for (size_t b = 0; b < s.bonds.size(); b++) s.bonds[b].cw *= c.beta[b];
+    for (size_t b = 0; b < s.bonds.size(); b++) {
+      s.bonds[b].cw *= c.beta[b];
+      s.beta_lo = std::min(s.beta_lo, c.beta[b]);
+      s.beta_hi = std::max(s.beta_hi, c.beta[b]);
+    }
   }
   return s;
 }
@@ -192,12 +197,14 @@ void advance(const Strip &s, State &st, double dt, int steps)
   }
 }
 
-// the reflected share of the pulse energy
-double reflected(const Options &o, pdfrac::HorizonRule rule, bool correct)
+// the reflected share of the pulse energy (and the correction's factors)
+double reflected(const Options &o, pdfrac::HorizonRule rule, bool correct, double beta[2])
 {
   const double horizon = kM * 1.0, lambda = o.lambda * horizon;
   const Strip graded = make_strip(o, false, rule, correct);
   const Strip uniform = make_strip(o, true, rule, false);
+  beta[0] = graded.beta_lo;
+  beta[1] = graded.beta_hi;
   const double x0 = 2.0 * lambda, c = std::sqrt(9.0 * kE / (8.0 * kRho));
   State sg = launch(graded, x0, lambda), su = launch(uniform, x0, lambda);
   const double e0 = energy(uniform, su.u, su.v, uniform.length);
@@ -264,10 +271,12 @@ int main(int argc, char **argv)
     pdfrac::parse_horizon_rule(name, rule);
     for (int corr = 0; corr < 2; corr++) {
       if ((o.correct == "0" && corr) || (o.correct == "1" && !corr)) continue;
-      const double r = reflected(o, rule, corr != 0);
-      std::printf("%s ratio %d lambda %g horizons rule %-4s correction %s: reflected %.4f %%\n",
+      double beta[2];
+      const double r = reflected(o, rule, corr != 0, beta);
+      std::printf("%s ratio %d lambda %g horizons rule %-4s correction %s: reflected %.4f %% "
+                  "(bond factors %.3f to %.3f)\n",
                   o.coarse_to_fine ? "coarse-to-fine" : "fine-to-coarse", o.ratio, o.lambda,
-                  name.c_str(), corr ? "on " : "off", 100.0 * r);
+                  name.c_str(), corr ? "on " : "off", 100.0 * r, beta[0], beta[1]);
       std::fflush(stdout);
     }
   }
