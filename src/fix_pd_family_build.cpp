@@ -299,15 +299,18 @@ void FixPDFamily::correct_grid_anisotropy(PDBondModel *model)
   const int nclass = scaling->scale_classes();
   const int nmax = atom->nmax;
   std::vector<double> full(nmax), num(nmax), den(nmax);
+  auto terms = [&](int i, int j, int b, double &r) {
+    const double d[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
+    r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    return scaling->anisotropy_terms(type[i], type[j], d, r, r0(i, b), weight(i, b));
+  };
   auto matrix_sum = [&](std::vector<double> &sum, int moment) {
     sum_over_bonds(sum.data(), [&](int i, int j, int b) {
       if (this->kind(i, b) != PDBondModel::BOND_MATRIX) return 0.0;
-      const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1];
-      const double r = sqrt(dx * dx + dy * dy);
-      const double wr = weight(i, b) * r0(i, b);
-      if (moment == 0 || r == 0.0) return moment == 0 ? wr : 0.0;
-      const double g = pdfrac::cubic_moment(dx, dy, r);
-      return moment == 1 ? wr * g : wr * g * pdfrac::cos_4theta(dx, dy, r);
+      double r;
+      const pdfrac::PDBondScaling::AnisotropyTerms t = terms(i, j, b, r);
+      if (moment == 0 || r == 0.0) return moment == 0 ? t.moment_weight : 0.0;
+      return moment == 1 ? t.moment_weight * t.g : t.moment_weight * t.g * t.h;
     });
   };
   matrix_sum(full, 0);
@@ -343,11 +346,9 @@ void FixPDFamily::correct_grid_anisotropy(PDBondModel *model)
     for (int b = 0; b < nbond[i]; b++) {
       if (this->kind(i, b) != PDBondModel::BOND_MATRIX) continue;
       const int j = (int) partner[i][b];
-      const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1];
-      const double r = sqrt(dx * dx + dy * dy);
-      if (r > 0.0)
-        set_build_weight(
-            i, b, weight(i, b) * (1.0 + 0.5 * (beta[i] + beta[j]) * pdfrac::cos_4theta(dx, dy, r)));
+      double r;
+      const pdfrac::PDBondScaling::AnisotropyTerms t = terms(i, j, b, r);
+      if (r > 0.0) set_build_weight(i, b, weight(i, b) * (1.0 + 0.5 * (beta[i] + beta[j]) * t.h));
     }
 }
 

@@ -42,11 +42,12 @@ PairPDLPS::PairPDLPS(LAMMPS *lmp) :
     PairPD(lmp, "pd/lps"), influence(pdfrac::find_influence("inverse")),
     fracture_rule(pdfrac::LpsFractureRule::MadenciOterkus), poisson(nullptr), s00(nullptr),
     c_equivalent(nullptr), compat_lps(false), alpha(nullptr), contact_pmb_c0(nullptr),
+    isotropy_cubic(false),
     ntypes_plus_one(1), theta(nullptr), nmax_theta(0), coef_version(-1),
     build_prd{0.0, 0.0, 0.0}, coef_box_version(-1)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pd_lps);
-  build_settings_names = "model, influence, volume rule, thickness, surface and storage";
+  build_settings_names = "model, influence, isotropy, volume rule, thickness, surface and storage";
 }
 
 PairPDLPS::~PairPDLPS()
@@ -84,8 +85,8 @@ void PairPDLPS::allocate()
 
 std::vector<std::string> PairPDLPS::setting_keywords() const
 {
-  return {"model",   "thickness", "volume",  "influence", "fracture", "contact",
-          "surface", "damage",    "storage", "unstable",  "compat"};
+  return {"model",   "thickness", "volume",   "influence", "fracture", "contact",
+          "surface", "damage",    "storage",  "unstable",  "compat",   "isotropy"};
 }
 
 void PairPDLPS::reset_settings()
@@ -94,6 +95,7 @@ void PairPDLPS::reset_settings()
   influence = pdfrac::find_influence("inverse");
   fracture_rule = pdfrac::LpsFractureRule::MadenciOterkus;
   compat_lps = false;
+  isotropy_cubic = false;
 }
 
 // the bonds break at the critical stretch (Silling's law); the other laws of pd/bond are
@@ -127,6 +129,9 @@ void PairPDLPS::check_compat_lps()
   if (surface)
     error->all(FLERR, "Pair style pd/lps: compat lps has no surface correction (peri/lps has "
                       "none); use surface none");
+  if (isotropy_cubic)
+    error->all(FLERR, "Pair style pd/lps: compat lps has no isotropy correction (peri/lps has "
+                      "none); use isotropy none");
   volume_rule = pdfrac::VolumeRule::PMB;
   // peri/lps always has its short-range contact forces
   if (!contact_set) set_contact_law(pdfrac::find_contact_law(pdfrac::PmbContact::name()));
@@ -150,12 +155,13 @@ std::vector<double> PairPDLPS::build_settings() const
   const auto names = pdfrac::influence_names();
   for (size_t k = 0; k < names.size(); k++)
     if (names[k] == influence->name) v.push_back((double) k);
+  v.push_back(isotropy_cubic ? 1.0 : 0.0);
   return v;
 }
 
 int PairPDLPS::parse_setting(const std::string &key, int iarg, int narg, char **arg)
 {
-  if (key != "influence" && key != "fracture" && key != "compat") {
+  if (key != "influence" && key != "fracture" && key != "compat" && key != "isotropy") {
     if (key == "surface" && iarg + 1 < narg && std::string(arg[iarg + 1]) == "energy")
       error->all(FLERR, "Pair style pd/lps: surface energy is not available for the state-based "
                         "model (the weighted volume of a cut family already accounts for the "
@@ -172,6 +178,13 @@ int PairPDLPS::parse_setting(const std::string &key, int iarg, int narg, char **
       error->all(FLERR, "Pair style pd/lps: unknown influence function '{}', expected one of: {}",
                  val, names);
     }
+  } else if (key == "isotropy") {
+    if (val == "cubic")
+      isotropy_cubic = true;
+    else if (val == "none")
+      isotropy_cubic = false;
+    else
+      error->all(FLERR, "Pair style pd/lps: unknown isotropy '{}', expected cubic or none", val);
   } else if (key == "compat") {
     if (val == "lps")
       compat_lps = true;
@@ -363,6 +376,18 @@ double PairPDLPS::bulk_stiffness(int itype) const
   return MY_PI * c_equivalent[itype][itype] * d * d * d * d;
 }
 
+// the weighted volume's weight W = omega |xi|^2 w, and q(n) as the moment and the harmonic:
+// beta = -sum W q / sum W q^2 (core/lps.h, lps_isotropy_coefficient)
+PairPDLPS::AnisotropyTerms PairPDLPS::anisotropy_terms(int itype, int jtype, const double *d,
+                                                       double r, double r0, double weight) const
+{
+  const double q = r > 0.0 ? pdfrac::lps_cubic_harmonic(domain->dimension, d[0] / r, d[1] / r,
+                                                        d[2] / r)
+                           : 0.0;
+  const double omega = influence->value(r0, delta[itype][jtype]);
+  return {omega * r0 * r0 * weight, q, q};
+}
+
 double PairPDLPS::family_sum_term(int itype, int jtype, double r0, double weight,
                                   double r0_stored) const
 {
@@ -387,15 +412,16 @@ void PairPDLPS::write_restart_settings(FILE *fp)
   int influence_index = 0;
   for (size_t k = 0; k < names.size(); k++)
     if (names[k] == influence->name) influence_index = (int) k;
-  const int flags[8] = {static_cast<int>(model),
+  const int flags[9] = {static_cast<int>(model),
                         static_cast<int>(volume_rule),
                         influence_index,
                         static_cast<int>(fracture_rule),
                         contact,
                         storage + (unstable_warn ? 32 : 0),
                         surface ? 1 : 0,
-                        compat_lps ? 1 : 0};
-  fwrite(flags, sizeof(int), 8, fp);
+                        compat_lps ? 1 : 0,
+                        isotropy_cubic ? 1 : 0};
+  fwrite(flags, sizeof(int), 9, fp);
   fwrite(&thickness, sizeof(double), 1, fp);
   write_damage_law(fp);
   write_contact_restart(fp);
@@ -403,12 +429,12 @@ void PairPDLPS::write_restart_settings(FILE *fp)
 
 void PairPDLPS::read_restart_settings(FILE *fp)
 {
-  int flags[8];
+  int flags[9];
   if (comm->me == 0) {
-    utils::sfread(FLERR, flags, sizeof(int), 8, fp, nullptr, error);
+    utils::sfread(FLERR, flags, sizeof(int), 9, fp, nullptr, error);
     utils::sfread(FLERR, &thickness, sizeof(double), 1, fp, nullptr, error);
   }
-  MPI_Bcast(flags, 8, MPI_INT, 0, world);
+  MPI_Bcast(flags, 9, MPI_INT, 0, world);
   MPI_Bcast(&thickness, 1, MPI_DOUBLE, 0, world);
   model = static_cast<pdfrac::Model>(flags[0]);
   model_set = true;
@@ -425,6 +451,7 @@ void PairPDLPS::read_restart_settings(FILE *fp)
   unstable_warn = flags[5] >= 32;
   surface = flags[6] != 0;
   compat_lps = flags[7] != 0;
+  isotropy_cubic = flags[8] != 0;
   read_damage_law(fp);
   read_contact_restart(fp);
 }

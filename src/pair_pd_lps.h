@@ -68,6 +68,12 @@ class PairPDLPS : public PairPD {
   bool compat_lps;
   double **alpha, **contact_pmb_c0;
   bool contact_same_density() const override { return compat_lps; }
+  // isotropy cubic: each matrix bond's omega times 1 + c q(n) (core/lps.h), so that the bulk
+  // family of a square or simple-cubic grid is isotropic to fourth order
+  bool isotropy_cubic;
+  bool corrects_grid_anisotropy(int) const override { return isotropy_cubic; }
+  AnisotropyTerms anisotropy_terms(int itype, int jtype, const double *d, double r, double r0,
+                                   double weight) const override;
   int ntypes_plus_one;
   const pdfrac::LpsModuli &moduli_of(int itype, int jtype) const
   {

@@ -5,6 +5,8 @@
 #ifndef PDFRAC_PD_BOND_MODEL_H
 #define PDFRAC_PD_BOND_MODEL_H
 
+#include "core/lamina.h"
+
 namespace pdfrac {
 
 struct LaminaFitReport;
@@ -101,9 +103,20 @@ class PDBondScaling {
   virtual int scale_class(int) const { return 0; }    // in [0, scale_classes())
   virtual double bond_alignment(int, int, int, const double *) const { return 1.0; }
   virtual double family_scale(int, int, double, double) { return 1.0; }
-  // weight the matrix bonds of the node's type by 1 + beta cos 4 theta so that its bulk
-  // family is isotropic on a grid (see core/lamina.h, cubic_moment)
+  // weight the matrix bonds of the node's type by 1 + beta h so that its bulk family is
+  // isotropic on a grid: beta = -sum w_m g / sum w_m g h over the fullest families of its
+  // class, with each bond's terms below (reference vector d, its length r, r0 and weight);
+  // the default is the bond-based lamina's, w_m = weight r0, g the cubic moment and
+  // h = cos 4 theta of the 2D bond (core/lamina.h)
   virtual bool corrects_grid_anisotropy(int /*itype*/) const { return false; }
+  struct AnisotropyTerms {
+    double moment_weight, g, h;
+  };
+  virtual AnisotropyTerms anisotropy_terms(int /*itype*/, int /*jtype*/, const double *d,
+                                           double r, double r0, double weight) const
+  {
+    return {weight * r0, pdfrac::cubic_moment(d[0], d[1], r), pdfrac::cos_4theta(d[0], d[1], r)};
+  }
   // lamina nodes (local or ghost): what the node's class must be (core/lamina_fit.h)
   using LaminaTarget = pdfrac::LaminaTarget;
   virtual bool lamina_target(int /*i*/, LaminaTarget &) const { return false; }

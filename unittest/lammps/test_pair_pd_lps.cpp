@@ -385,3 +385,77 @@ TEST(PairPDLPS, BarWavesTravelAtTheBarSpeed)
     EXPECT_NEAR(speed / classical, 1.0, 0.02) << mat.name;
   }
 }
+
+// isotropy cubic at m = 3: the same strains on a periodic 9^3 block with delta = 3 dx
+// (HHB), for the Poisson ratios of the validation list; without the weight the lattice's
+// anisotropy leaves about 1 % (the largest, pure shear)
+TEST(PairPDLPS, IsotropyCubicGivesTheClassicalEnergyDensityAtMThree)
+{
+  const double E = 72.0e9, delta = 3.0 * kA, eps = 1.0e-4;
+  struct Strain {
+    const char *name;
+    double ex, ey, ez;
+  };
+  const Strain strains[] = {{"uniaxial", eps, 0, 0}, {"pure shear", eps, -eps, 0}};
+  double worst_plain = 0.0, worst_cubic = 0.0;
+  for (double nu : {0.15, 0.22, 0.3, 0.37, 0.45})
+    for (const Strain &s : strains)
+      for (const char *iso : {"none", "cubic"}) {
+        LAMMPS *lmp = pdtest::open_lammps();
+        run(lmp, block(9, "p p p") + "pair_style pd/lps isotropy " + iso + "\n" +
+                     // (a G0 whose critical stretch no bond reaches at nu = 0.45)
+                     format("pair_coeff 1 1 %.17g %.17g 1.0e6 %.17g\nrun 0\n", E, nu, delta) +
+                     format("change_box all x scale %.17g y scale %.17g z scale %.17g remap\nrun 0\n",
+                            1.0 + s.ex, 1.0 + s.ey, 1.0 + s.ez));
+        EXPECT_EQ(pdtest::evaluate(lmp, "f_PD_FAMILY[2]"), 0.0) << "no bond may break";
+        const double w = pdtest::evaluate(lmp, "pe") / 729.0;
+        pdtest::close_lammps(lmp);
+        const double err = std::fabs(w / classical(E, nu, s.ex, s.ey, s.ez) - 1.0);
+        double &worst = std::string(iso) == "cubic" ? worst_cubic : worst_plain;
+        worst = std::fmax(worst, err);
+        if (std::string(iso) == "cubic") EXPECT_LT(err, 0.01) << s.name << " nu " << nu;
+      }
+  pdtest::report(format("m = 3 (delta = 3 dx, HHB), nu 0.15-0.45: largest |W / W_classical - 1| "
+                        "%.3g %% without the isotropy weight, %.3g %% with it",
+                        100.0 * worst_plain, 100.0 * worst_cubic));
+  EXPECT_LT(worst_cubic, worst_plain);
+}
+
+// the same in 2D: plane stress and plane strain on a periodic 12 x 12 square grid, delta =
+// 3 dx (HHB); without the weight pure shear is off by 3.7 %
+TEST(PairPDLPS, IsotropyCubicGivesTheClassical2DEnergyDensityAtMThree)
+{
+  const double E = 72.0e9, eps = 1.0e-4;
+  double worst_plain = 0.0, worst_cubic = 0.0;
+  for (const char *model : {"plane/stress", "plane/strain"})
+    for (double nu : {0.22, 0.45})
+      for (double ey : {0.0, -eps})
+        for (const char *iso : {"none", "cubic"}) {
+          LAMMPS *lmp = pdtest::open_lammps();
+          run(lmp, std::string("units si\ndimension 2\natom_style peri\natom_modify map array\n"
+                               "boundary p p p\nlattice sq 1e-3\n"
+                               "region box block 0 12 0 12 -0.5 0.5\ncreate_box 1 box\n"
+                               "create_atoms 1 box\nset group all density 2440\n"
+                               "set group all volume 1e-6\nneighbor 2e-4 bin\n") +
+                       "pair_style pd/lps model " + model + " isotropy " + iso + "\n" +
+                       format("pair_coeff 1 1 %.17g %.17g 1.0e6 0.003\nrun 0\n", E, nu) +
+                       format("change_box all x scale %.17g y scale %.17g remap\nrun 0\n",
+                              1.0 + eps, 1.0 + ey));
+          const double w = pdtest::evaluate(lmp, "pe") / 144.0;
+          pdtest::close_lammps(lmp);
+          const bool stress = std::string(model) == "plane/stress";
+          const double mu = E / (2.0 * (1.0 + nu));
+          const double lambda = stress ? E * nu / (1.0 - nu * nu)
+                                       : E * nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
+          const double tr = eps + ey;
+          const double expected = 0.5 * lambda * tr * tr + mu * (eps * eps + ey * ey);
+          const double err = std::fabs(w / expected - 1.0);
+          double &worst = std::string(iso) == "cubic" ? worst_cubic : worst_plain;
+          worst = std::fmax(worst, err);
+          if (std::string(iso) == "cubic") EXPECT_LT(err, 0.01) << model << " nu " << nu;
+        }
+  pdtest::report(format("2D, m = 3 (HHB), nu 0.22 and 0.45: largest |W / W_classical - 1| "
+                        "%.3g %% without the isotropy weight, %.3g %% with it",
+                        100.0 * worst_plain, 100.0 * worst_cubic));
+  EXPECT_LT(worst_cubic, 0.1 * worst_plain);
+}
