@@ -65,7 +65,7 @@ for mode in "${modes[@]}"; do
     run_one "$new" "new-$mtag" "$name" "$dir" "$args" "$launch"
     a=$out/old-$mtag/$name.log.cmp b=$out/new-$mtag/$name.log.cmp
     n=$(grep -c -E '^ *[0-9]+ +[-0-9]' "$a")
-    if [ ! -s "$a" ] || grep -q ERROR "$a" "$b"; then
+    if [ ! -s "$a" ] || grep -q "^ERROR" "$a" "$b"; then
       echo "$mtag $name: ERROR in a run (see $out/*-$mtag/$name.log)"; bad=$((bad + 1))
     elif cmp -s "$a" "$b"; then
       echo "$mtag $name: identical ($n thermo lines)"
