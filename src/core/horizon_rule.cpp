@@ -45,41 +45,50 @@ bool parse_horizon_rule(const std::string &word, HorizonRule &rule)
 namespace pdfrac {
 namespace {
 
-// e^3: its components xxx, xxy, xyy, yyy
-void cube(const double e[2], double q[4])
+// the independent components of e^3: xxx, xxy, xyy, yyy in 2D; the ten of a symmetric
+// third-order tensor in 3D
+int cube(int dimension, const double e[3], double *q)
 {
-  q[0] = e[0] * e[0] * e[0];
-  q[1] = e[0] * e[0] * e[1];
-  q[2] = e[0] * e[1] * e[1];
-  q[3] = e[1] * e[1] * e[1];
+  if (dimension == 2) {
+    q[0] = e[0] * e[0] * e[0];
+    q[1] = e[0] * e[0] * e[1];
+    q[2] = e[0] * e[1] * e[1];
+    q[3] = e[1] * e[1] * e[1];
+    return 4;
+  }
+  int n = 0;
+  for (int a = 0; a < 3; a++)
+    for (int b = a; b < 3; b++)
+      for (int c = b; c < 3; c++) q[n++] = e[a] * e[b] * e[c];
+  return n;
 }
 
 struct MomentMap {
-  int nnodes;
+  int nnodes, nc;                   // nc: components of a third moment
   const std::vector<PatchBond> &bonds;
   const std::vector<char> &held;    // the nodes whose third moment is to vanish
-  std::vector<double> q;            // 4 per bond
+  std::vector<double> q;            // nc per bond
   // T = M g: the third moments of factor changes g (per bond), at the held nodes
   void apply(const std::vector<double> &g, std::vector<double> &t) const
   {
-    t.assign(4 * (size_t) nnodes, 0.0);
+    t.assign(nc * (size_t) nnodes, 0.0);
     for (size_t b = 0; b < bonds.size(); b++)
-      for (int c = 0; c < 4; c++) {
-        t[4 * bonds[b].i + c] += g[b] * bonds[b].k_i * q[4 * b + c];
-        t[4 * bonds[b].j + c] -= g[b] * bonds[b].k_j * q[4 * b + c];
+      for (int c = 0; c < nc; c++) {
+        t[nc * bonds[b].i + c] += g[b] * bonds[b].k_i * q[nc * b + c];
+        t[nc * bonds[b].j + c] -= g[b] * bonds[b].k_j * q[nc * b + c];
       }
     for (int i = 0; i < nnodes; i++)
       if (!held[i])
-        for (int c = 0; c < 4; c++) t[4 * i + c] = 0.0;
+        for (int c = 0; c < nc; c++) t[nc * i + c] = 0.0;
   }
   // g = M^T lambda
   void transpose(const std::vector<double> &lambda, std::vector<double> &g) const
   {
     g.assign(bonds.size(), 0.0);
     for (size_t b = 0; b < bonds.size(); b++)
-      for (int c = 0; c < 4; c++)
-        g[b] += q[4 * b + c] * (bonds[b].k_i * lambda[4 * bonds[b].i + c] -
-                                bonds[b].k_j * lambda[4 * bonds[b].j + c]);
+      for (int c = 0; c < nc; c++)
+        g[b] += q[nc * b + c] * (bonds[b].k_i * lambda[nc * bonds[b].i + c] -
+                                 bonds[b].k_j * lambda[nc * bonds[b].j + c]);
   }
 };
 
@@ -90,27 +99,30 @@ double dot(const std::vector<double> &a, const std::vector<double> &b)
   return s;
 }
 
-double largest_moment(const std::vector<double> &t)
+// the largest norm of a node's third moment
+double largest_moment(const std::vector<double> &t, int nc)
 {
   double m = 0.0;
-  for (size_t i = 0; i + 3 < t.size(); i += 4)
-    m = std::fmax(m, std::sqrt(t[i] * t[i] + t[i + 1] * t[i + 1] + t[i + 2] * t[i + 2] +
-                               t[i + 3] * t[i + 3]));
+  for (size_t i = 0; i + nc <= t.size(); i += nc) {
+    double s = 0.0;
+    for (int c = 0; c < nc; c++) s += t[i + c] * t[i + c];
+    m = std::fmax(m, std::sqrt(s));
+  }
   return m;
 }
 
 }    // namespace
 
-PatchCorrection patch_correction_2d(int nnodes, const std::vector<PatchBond> &bonds,
-                                    const std::vector<char> &held, double tol,
-                                    int max_iterations)
+PatchCorrection patch_correction(int dimension, int nnodes, const std::vector<PatchBond> &bonds,
+                                 const std::vector<char> &held, double tol, int max_iterations)
 {
-  MomentMap map{nnodes, bonds, held, std::vector<double>(4 * bonds.size())};
-  for (size_t b = 0; b < bonds.size(); b++) cube(bonds[b].e, &map.q[4 * b]);
+  const int nc = dimension == 2 ? 4 : 10;
+  MomentMap map{nnodes, nc, bonds, held, std::vector<double>(nc * bonds.size())};
+  for (size_t b = 0; b < bonds.size(); b++) cube(dimension, bonds[b].e, &map.q[nc * b]);
   const std::vector<double> ones(bonds.size(), 1.0);
   std::vector<double> t0, g, w;
   map.apply(ones, t0);
-  const double before = largest_moment(t0);
+  const double before = largest_moment(t0, nc);
   PatchCorrection out{ones, 0.0, 0};
   if (before == 0.0) return out;
   // conjugate gradients on (M M^T) lambda = -T0
@@ -127,7 +139,7 @@ PatchCorrection patch_correction_2d(int nnodes, const std::vector<PatchBond> &bo
       r[k] -= alpha * ap[k];
     }
     out.iterations++;
-    if (largest_moment(r) <= tol * before) break;
+    if (largest_moment(r, nc) <= tol * before) break;
     const double rr_new = dot(r, r);
     for (size_t k = 0; k < r.size(); k++) p[k] = r[k] + (rr_new / rr) * p[k];
     rr = rr_new;
@@ -135,7 +147,7 @@ PatchCorrection patch_correction_2d(int nnodes, const std::vector<PatchBond> &bo
   map.transpose(lambda, g);
   for (size_t b = 0; b < bonds.size(); b++) out.beta[b] = 1.0 + g[b];
   map.apply(out.beta, w);
-  out.residual = largest_moment(w) / before;
+  out.residual = largest_moment(w, nc) / before;
   return out;
 }
 

@@ -49,7 +49,7 @@ int horizon_bonds(HorizonRule rule, double delta_i, double delta_j, double r0, C
   return 1;
 }
 
-// ---- the patch-test correction of a 2D node set ----
+// ---- the patch-test correction ----
 //
 // Under an affine displacement u = H x the (linearised) bond-based force on node i is
 //   f_i = sum_j k_ij (e_ij (x) e_ij (x) e_ij) : H,   k_ij = c_ij w_ij V_j,
@@ -58,12 +58,12 @@ int horizon_bonds(HorizonRule rule, double delta_i, double delta_j, double r0, C
 // near a change of resolution. The correction gives every bond a factor beta_ij (the same
 // at both ends: Newton's third law bond by bond) that makes every T_i vanish with the
 // least sum of (beta - 1)^2: beta - 1 = M^T lambda with (M M^T) lambda = -T, M the map from
-// the bonds' factors to the nodes' third moments, solved by conjugate gradients. Bonds far
-// from any change of resolution keep beta = 1. A bond of the list is stored once, with e its
-// unit vector from i to j.
+// the bonds' factors to the nodes' third moments (4 components in 2D, 10 in 3D), solved by
+// conjugate gradients. Bonds far from any change of resolution keep beta = 1. A bond of the
+// list is stored once, with e its unit vector from i to j (e[2] = 0 in 2D).
 struct PatchBond {
   int i, j;
-  double e[2];
+  double e[3];
   double k_i, k_j;    // c w V_j (its weight at i) and c w V_i (at j)
 };
 
@@ -75,9 +75,8 @@ struct PatchCorrection {
 
 // held: the nodes whose third moment is to vanish (a node near a free surface keeps its
 // cut family's, which is the surface's business)
-PatchCorrection patch_correction_2d(int nnodes, const std::vector<PatchBond> &bonds,
-                                    const std::vector<char> &held, double tol,
-                                    int max_iterations);
+PatchCorrection patch_correction(int dimension, int nnodes, const std::vector<PatchBond> &bonds,
+                                 const std::vector<char> &held, double tol, int max_iterations);
 
 }    // namespace pdfrac
 

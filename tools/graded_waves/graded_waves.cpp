@@ -117,7 +117,7 @@ Strip make_strip(const Options &o, bool uniform, pdfrac::HorizonRule rule, bool 
     std::vector<char> held(n, 0);
     for (int i = 0; i < n; i++)
       held[i] = s.nodes[i].x[0] > 2.0 * reach && s.nodes[i].x[0] < s.length - 2.0 * reach;
-    const pdfrac::PatchCorrection c = pdfrac::patch_correction_2d(n, patch, held, 1e-10, 2000);
+    const pdfrac::PatchCorrection c = pdfrac::patch_correction(2, n, patch, held, 1e-10, 2000);
     for (size_t b = 0; b < s.bonds.size(); b++) {
       s.bonds[b].cw *= c.beta[b];
       s.beta_lo = std::min(s.beta_lo, c.beta[b]);

@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -127,7 +128,7 @@ pdfrac::PatchCorrection correct(const Strip &s)
   std::vector<char> held(s.nodes.size(), 0);
   for (size_t i = 0; i < s.nodes.size(); i++)
     held[i] = s.nodes[i].x[0] > reach && s.nodes[i].x[0] < 64 * kH - reach;
-  return pdfrac::patch_correction_2d((int) s.nodes.size(), s.bonds, held, 1e-10, 1000);
+  return pdfrac::patch_correction(2, (int) s.nodes.size(), s.bonds, held, 1e-10, 1000);
 }
 
 }    // namespace
@@ -198,4 +199,92 @@ TEST(HorizonRule, PatchTestAcrossARefinementInterface)
       EXPECT_LT(fixed.ghost, 1e-3) << "the correction removes them";
     }
   }
+}
+
+// the same in 3D: a block of 32 x 12 x 12 fine spacings, periodic along y and z, spacing
+// 2h for x < 16 h and h beyond (m = 3), c(delta) = 12 E / (pi delta^4); the correction
+// zeroes the ten components of each held node's third moment
+TEST(HorizonRule, PatchTestAcrossARefinementInterfaceIn3D)
+{
+  pdfrac::GradedBox body;
+  body.hi[0] = 32 * kH;
+  body.hi[1] = body.hi[2] = 12 * kH;
+  pdfrac::GradedZone fine;
+  fine.level = 1;
+  fine.box.lo[0] = 16 * kH;
+  fine.box.hi[0] = 32 * kH;
+  fine.box.hi[1] = fine.box.hi[2] = 12 * kH;
+  const std::vector<pdfrac::GradedNode> nodes = pdfrac::GradedLattice(3, body, 2 * kH, {fine}).nodes();
+  const int n = (int) nodes.size();
+  const double period = 12 * kH, E = 72.0e9;
+  auto cutoff = [](double h) { return h + 0.5 * h / kM; };
+  std::vector<pdfrac::PatchBond> bonds;
+  std::vector<std::array<double, 3>> xis;
+  for (int i = 0; i < n; i++)
+    for (int j = i + 1; j < n; j++) {
+      double xi[3] = {nodes[j].x[0] - nodes[i].x[0], nodes[j].x[1] - nodes[i].x[1],
+                      nodes[j].x[2] - nodes[i].x[2]};
+      for (int d = 1; d < 3; d++) xi[d] -= period * std::round(xi[d] / period);
+      const double r0 = std::sqrt(xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
+      pdfrac::HorizonBond hb[2];
+      const int nb = pdfrac::horizon_bonds(HorizonRule::Mean, kM * nodes[i].dx, kM * nodes[j].dx,
+                                           r0, cutoff, hb);
+      for (int k = 0; k < nb; k++) {
+        const double h = hb[k].horizon;
+        const double cw = hb[k].share * 12.0 * E / (kPi * h * h * h * h) *
+                          pdfrac::volume_fraction(pdfrac::VolumeRule::HHB, r0, h,
+                                                  0.5 * (nodes[i].dx + nodes[j].dx));
+        if (cw <= 0.0) continue;
+        bonds.push_back({i, j, {xi[0] / r0, xi[1] / r0, xi[2] / r0}, cw * nodes[j].volume,
+                         cw * nodes[i].volume});
+        xis.push_back({{xi[0], xi[1], xi[2]}});
+      }
+    }
+  const double reach = kM * 2 * kH * 1.2;
+  std::vector<char> held(n, 0);
+  for (int i = 0; i < n; i++) held[i] = nodes[i].x[0] > reach && nodes[i].x[0] < 32 * kH - reach;
+  const pdfrac::PatchCorrection c = pdfrac::patch_correction(3, n, bonds, held, 1e-10, 2000);
+  EXPECT_LT(c.residual, 1e-9);
+  double lo = 1.0, hi = 1.0;
+  for (double b : c.beta) {
+    lo = std::fmin(lo, b);
+    hi = std::fmax(hi, b);
+  }
+  EXPECT_GT(lo, 0.0);
+  // a mixed gradient, forces with and without the factors
+  const double grad[3][3] = {{1e-4, 3e-5, 0}, {-2e-5, -5e-5, 1e-5}, {0, 2e-5, 4e-5}};
+  double ghost[2] = {0, 0}, reference = 0.0;
+  for (int corrected = 0; corrected < 2; corrected++) {
+    std::vector<double> f(3 * n, 0.0), bond_sum(n, 0.0);
+    for (size_t k = 0; k < bonds.size(); k++) {
+      const pdfrac::PatchBond &b = bonds[k];
+      double y[3];
+      for (int d = 0; d < 3; d++)
+        y[d] = xis[k][d] + grad[d][0] * xis[k][0] + grad[d][1] * xis[k][1] + grad[d][2] * xis[k][2];
+      const double r = std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
+      const double r0 = std::sqrt(xis[k][0] * xis[k][0] + xis[k][1] * xis[k][1] + xis[k][2] * xis[k][2]);
+      const double factor = (corrected ? c.beta[k] : 1.0) * (r / r0 - 1.0) / r;
+      for (int d = 0; d < 3; d++) {
+        f[3 * b.i + d] += factor * b.k_i * y[d];
+        f[3 * b.j + d] -= factor * b.k_j * y[d];
+      }
+      bond_sum[b.i] += std::fabs(factor * b.k_i) * r;
+      bond_sum[b.j] += std::fabs(factor * b.k_j) * r;
+    }
+    if (!corrected)
+      for (int i = 0; i < n; i++)
+        if (std::fabs(nodes[i].x[0] - 24 * kH) < kH) reference = std::fmax(reference, bond_sum[i]);
+    for (int i = 0; i < n; i++)
+      if (std::fabs(nodes[i].x[0] - 16 * kH) < 4 * kH)
+        ghost[corrected] = std::fmax(
+            ghost[corrected],
+            std::sqrt(f[3 * i] * f[3 * i] + f[3 * i + 1] * f[3 * i + 1] + f[3 * i + 2] * f[3 * i + 2]) /
+                reference);
+  }
+  std::printf("[ measured ] 3D patch test, rule mean, mixed: ghost force %.3e, corrected %.3e of the "
+              "bulk bond forces; correction in %d iterations, factors %.4f to %.4f (%d nodes, %zu "
+              "bonds)\n",
+              ghost[0], ghost[1], c.iterations, lo, hi, n, bonds.size());
+  EXPECT_GT(ghost[0], 1e-2);
+  EXPECT_LT(ghost[1], 1e-3);
 }
