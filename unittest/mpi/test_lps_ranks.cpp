@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <map>
 #include <mpi.h>
+#include <string>
 #include <vector>
 
 using LAMMPS_NS::LAMMPS;
@@ -29,8 +30,7 @@ create_box 1 box
 create_atoms 1 box
 set group all density 2440
 set group all volume 1e-9
-pair_style pd/lps
-pair_coeff 1 1 72e9 0.22 3.8 0.003
+PAIR_LINES
 neighbor 0.0002 bin
 neigh_modify every 1 delay 0 check yes
 fix nve all nve
@@ -49,10 +49,16 @@ struct Result {
   Sites x;
 };
 
+// the pair lines of the run: pd/lps, or compat lps with alpha (peri/lps's node s0, whose
+// running extremes cross the rank boundary)
+std::string pair_lines = "pair_style pd/lps\npair_coeff 1 1 72e9 0.22 3.8 0.003";
+
 Result run_on(MPI_Comm comm)
 {
   LAMMPS *lmp = pdtest::open_lammps(comm);
-  pdtest::run(lmp, kBlock);
+  std::string script = kBlock;
+  script.replace(script.find("PAIR_LINES"), 10, pair_lines);
+  pdtest::run(lmp, script);
   Result r;
   r.broken = pdtest::evaluate(lmp, "f_PD_FAMILY[2]");
   r.pe = pdtest::evaluate(lmp, "pe");
@@ -67,7 +73,7 @@ Result run_on(MPI_Comm comm)
 }
 }    // namespace
 
-TEST(LpsRanks, PulledBlockOnOneAndTwoRanksAgree)
+void expect_ranks_agree()
 {
   int size;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
@@ -86,4 +92,16 @@ TEST(LpsRanks, PulledBlockOnOneAndTwoRanksAgree)
       worst = std::fmax(worst, std::fabs(kv.second[d] - two.x.at(kv.first)[d]));
   std::printf("pd/lps: max |x diff| %.3g m over %zu nodes\n", worst, one.x.size());
   EXPECT_LT(worst, 1e-13);    // metres, spacing 1e-3
+}
+
+TEST(LpsRanks, PulledBlockOnOneAndTwoRanksAgree)
+{
+  pair_lines = "pair_style pd/lps\npair_coeff 1 1 72e9 0.22 3.8 0.003";
+  expect_ranks_agree();
+}
+
+TEST(LpsRanks, CompatLpsWithAlphaOnOneAndTwoRanksAgree)
+{
+  pair_lines = "pair_style pd/lps compat lps\npair_coeff 1 1 raw 43e9 29e9 0.003 2.0e-4 0.25";
+  expect_ranks_agree();
 }
