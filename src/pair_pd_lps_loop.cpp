@@ -439,11 +439,16 @@ bool PairPDLPS::node_energy_density(double *w)
   family->ensure_local();
   grow_node_arrays();
   prepare_geometry();
+  // the dilatation of this sum in a scratch array: the step's own stays what the last force
+  // computation used (compute pd/dilatation/atom reads it)
+  std::vector<double> scratch(nmax_theta, 0.0);
+  double *const step_theta = theta;
+  theta = scratch.data();
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   std::size_t nstored = 0;
   for (int i = 0; i < nlocal; i++) nstored += family->nbond[i];
   bond_length.resize(nstored);
-  for (int i = 0; i < nall; i++) theta[i] = w[i] = 0.0;
+  for (int i = 0; i < nall; i++) w[i] = 0.0;
   std::vector<std::pair<int, int>> none;
   const RowShare all{0, nlocal, 0};
   dilatation_rows(all, theta, none, false);
@@ -459,6 +464,7 @@ bool PairPDLPS::node_energy_density(double *w)
   compat_lps = false;
   force_rows(all, lout, true, pdfrac::LpsPeriTracking::None, nullptr);
   compat_lps = compat;
+  theta = step_theta;
   // (the ghosts' deviatoric shares belong to their owners)
   family->reverse_sum_array(w);
   return true;
