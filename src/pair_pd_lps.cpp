@@ -42,9 +42,8 @@ PairPDLPS::PairPDLPS(LAMMPS *lmp) :
     PairPD(lmp, "pd/lps"), influence(pdfrac::find_influence("inverse")),
     fracture_rule(pdfrac::LpsFractureRule::MadenciOterkus), poisson(nullptr), s00(nullptr),
     c_equivalent(nullptr), compat_lps(false), alpha(nullptr), contact_pmb_c0(nullptr),
-    isotropy_cubic(false),
-    ntypes_plus_one(1), theta(nullptr), nmax_theta(0), coef_version(-1),
-    build_prd{0.0, 0.0, 0.0}, coef_box_version(-1)
+    isotropy_cubic(false), ntypes_plus_one(1), theta(nullptr), nmax_theta(0),
+    coef_version(-1), build_prd{0.0, 0.0, 0.0}, coef_box_version(-1)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pd_lps);
   build_settings_names = "model, influence, isotropy, volume rule, thickness, surface and storage";
@@ -85,8 +84,8 @@ void PairPDLPS::allocate()
 
 std::vector<std::string> PairPDLPS::setting_keywords() const
 {
-  return {"model",   "thickness", "volume",   "influence", "fracture", "contact",
-          "surface", "damage",    "storage",  "unstable",  "compat",   "isotropy"};
+  return {"model",   "thickness", "volume",  "influence", "fracture", "contact",
+          "surface", "damage",    "storage", "unstable",  "compat",   "isotropy"};
 }
 
 void PairPDLPS::reset_settings()
@@ -381,9 +380,8 @@ double PairPDLPS::bulk_stiffness(int itype) const
 PairPDLPS::AnisotropyTerms PairPDLPS::anisotropy_terms(int itype, int jtype, const double *d,
                                                        double r, double r0, double weight) const
 {
-  const double q = r > 0.0 ? pdfrac::lps_cubic_harmonic(domain->dimension, d[0] / r, d[1] / r,
-                                                        d[2] / r)
-                           : 0.0;
+  const double q =
+      r > 0.0 ? pdfrac::lps_cubic_harmonic(domain->dimension, d[0] / r, d[1] / r, d[2] / r) : 0.0;
   const double omega = influence->value(r0, delta[itype][jtype]);
   return {omega * r0 * r0 * weight, q, q};
 }

@@ -100,8 +100,7 @@ class PairPDLPS : public PairPD {
   // the loops' constants per entry of the family's geometry table (2 x entry + no-fail)
   std::vector<pdfrac::LpsBondCoef> coefs;
   int coef_version;
-  pdfrac::LpsBondCoef bond_coef(int itype, int jtype, double r0, double weight,
-                                bool nofail) const;
+  pdfrac::LpsBondCoef bond_coef(int itype, int jtype, double r0, double weight, bool nofail) const;
   void update_bond_coefficients();
 
   // one step: the dilatation of every node, then the bond forces (core/lps_loop.h), on

@@ -116,11 +116,14 @@ template <class Visit> void PairPDLPS::with_geometry(Visit visit)
     else
       visit(table);
   } else {
-    const DirectGeometry direct{this, family->direct_r0(), family->direct_weight(),
-                                family->direct_flags(), family->partner, atom->type};
+    const DirectGeometry direct{this,
+                                family->direct_r0(),
+                                family->direct_weight(),
+                                family->direct_flags(),
+                                family->partner,
+                                atom->type};
     if (image_geometry)
-      visit(PeriImageGeometry<DirectGeometry>{direct, this, atom->x0, family->partner,
-                                              atom->type});
+      visit(PeriImageGeometry<DirectGeometry>{direct, this, atom->x0, family->partner, atom->type});
     else
       visit(direct);
   }
@@ -157,19 +160,19 @@ struct PairPDLPS::DilatationRows {
     const auto in = pair->loop_input();
     double *length = pair->bond_length.data();
     if (breaks_first)
-      pdfrac::lps_dilatation_loop<LpsBreakOrder::BeforeForce>(in, geometry, ifrom, ito, k0,
-                                                              length, sum, *broken);
+      pdfrac::lps_dilatation_loop<LpsBreakOrder::BeforeForce>(in, geometry, ifrom, ito, k0, length,
+                                                              sum, *broken);
     else
-      pdfrac::lps_dilatation_loop<LpsBreakOrder::AfterForce>(in, geometry, ifrom, ito, k0,
-                                                             length, sum, *broken);
+      pdfrac::lps_dilatation_loop<LpsBreakOrder::AfterForce>(in, geometry, ifrom, ito, k0, length,
+                                                             sum, *broken);
   }
 };
 
 void PairPDLPS::dilatation_rows(const RowShare &rows, double *sum,
                                 std::vector<std::pair<int, int>> &broken, bool breaking)
 {
-  with_geometry(DilatationRows{this, rows.ifrom, rows.ito, rows.k0, sum, &broken,
-                               breaking && !compat_lps});
+  with_geometry(
+      DilatationRows{this, rows.ifrom, rows.ito, rows.k0, sum, &broken, breaking && !compat_lps});
 }
 
 struct PairPDLPS::ForceRows {
@@ -315,9 +318,9 @@ void PairPDLPS::finish_dilatation()
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   const int *type = atom->type;
   for (int i = 0; i < nlocal; i++)
-    theta[i] = compat_lps ? pdfrac::lps_dilatation_peri_order(theta[i], m[i])
-                          : pdfrac::lps_dilatation_from_sum(moduli_of(type[i], type[i]), m[i],
-                                                            theta[i]);
+    theta[i] = compat_lps
+                   ? pdfrac::lps_dilatation_peri_order(theta[i], m[i])
+                   : pdfrac::lps_dilatation_from_sum(moduli_of(type[i], type[i]), m[i], theta[i]);
   family->forward_array(theta, 1);
   family->forward_array(m, 1);
   for (int i = 0; i < nall; i++) {

@@ -112,8 +112,8 @@ class PDBondScaling {
   struct AnisotropyTerms {
     double moment_weight, g, h;
   };
-  virtual AnisotropyTerms anisotropy_terms(int /*itype*/, int /*jtype*/, const double *d,
-                                           double r, double r0, double weight) const
+  virtual AnisotropyTerms anisotropy_terms(int /*itype*/, int /*jtype*/, const double *d, double r,
+                                           double r0, double weight) const
   {
     return {weight * r0, pdfrac::cubic_moment(d[0], d[1], r), pdfrac::cos_4theta(d[0], d[1], r)};
   }

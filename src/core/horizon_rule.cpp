@@ -45,71 +45,71 @@ bool parse_horizon_rule(const std::string &word, HorizonRule &rule)
 namespace pdfrac {
 namespace {
 
-// the independent components of e^3: xxx, xxy, xyy, yyy in 2D; the ten of a symmetric
-// third-order tensor in 3D
-int cube(int dimension, const double e[3], double *q)
-{
-  if (dimension == 2) {
-    q[0] = e[0] * e[0] * e[0];
-    q[1] = e[0] * e[0] * e[1];
-    q[2] = e[0] * e[1] * e[1];
-    q[3] = e[1] * e[1] * e[1];
-    return 4;
-  }
-  int n = 0;
-  for (int a = 0; a < 3; a++)
-    for (int b = a; b < 3; b++)
-      for (int c = b; c < 3; c++) q[n++] = e[a] * e[b] * e[c];
-  return n;
-}
-
-struct MomentMap {
-  int nnodes, nc;                   // nc: components of a third moment
-  const std::vector<PatchBond> &bonds;
-  const std::vector<char> &held;    // the nodes whose third moment is to vanish
-  std::vector<double> q;            // nc per bond
-  // T = M g: the third moments of factor changes g (per bond), at the held nodes
-  void apply(const std::vector<double> &g, std::vector<double> &t) const
+  // the independent components of e^3: xxx, xxy, xyy, yyy in 2D; the ten of a symmetric
+  // third-order tensor in 3D
+  int cube(int dimension, const double e[3], double *q)
   {
-    t.assign(nc * (size_t) nnodes, 0.0);
-    for (size_t b = 0; b < bonds.size(); b++)
-      for (int c = 0; c < nc; c++) {
-        t[nc * bonds[b].i + c] += g[b] * bonds[b].k_i * q[nc * b + c];
-        t[nc * bonds[b].j + c] -= g[b] * bonds[b].k_j * q[nc * b + c];
-      }
-    for (int i = 0; i < nnodes; i++)
-      if (!held[i])
-        for (int c = 0; c < nc; c++) t[nc * i + c] = 0.0;
+    if (dimension == 2) {
+      q[0] = e[0] * e[0] * e[0];
+      q[1] = e[0] * e[0] * e[1];
+      q[2] = e[0] * e[1] * e[1];
+      q[3] = e[1] * e[1] * e[1];
+      return 4;
+    }
+    int n = 0;
+    for (int a = 0; a < 3; a++)
+      for (int b = a; b < 3; b++)
+        for (int c = b; c < 3; c++) q[n++] = e[a] * e[b] * e[c];
+    return n;
   }
-  // g = M^T lambda
-  void transpose(const std::vector<double> &lambda, std::vector<double> &g) const
+
+  struct MomentMap {
+    int nnodes, nc;    // nc: components of a third moment
+    const std::vector<PatchBond> &bonds;
+    const std::vector<char> &held;    // the nodes whose third moment is to vanish
+    std::vector<double> q;            // nc per bond
+    // T = M g: the third moments of factor changes g (per bond), at the held nodes
+    void apply(const std::vector<double> &g, std::vector<double> &t) const
+    {
+      t.assign(nc * (size_t) nnodes, 0.0);
+      for (size_t b = 0; b < bonds.size(); b++)
+        for (int c = 0; c < nc; c++) {
+          t[nc * bonds[b].i + c] += g[b] * bonds[b].k_i * q[nc * b + c];
+          t[nc * bonds[b].j + c] -= g[b] * bonds[b].k_j * q[nc * b + c];
+        }
+      for (int i = 0; i < nnodes; i++)
+        if (!held[i])
+          for (int c = 0; c < nc; c++) t[nc * i + c] = 0.0;
+    }
+    // g = M^T lambda
+    void transpose(const std::vector<double> &lambda, std::vector<double> &g) const
+    {
+      g.assign(bonds.size(), 0.0);
+      for (size_t b = 0; b < bonds.size(); b++)
+        for (int c = 0; c < nc; c++)
+          g[b] += q[nc * b + c] * (bonds[b].k_i * lambda[nc * bonds[b].i + c] -
+                                   bonds[b].k_j * lambda[nc * bonds[b].j + c]);
+    }
+  };
+
+  double dot(const std::vector<double> &a, const std::vector<double> &b)
   {
-    g.assign(bonds.size(), 0.0);
-    for (size_t b = 0; b < bonds.size(); b++)
-      for (int c = 0; c < nc; c++)
-        g[b] += q[nc * b + c] * (bonds[b].k_i * lambda[nc * bonds[b].i + c] -
-                                 bonds[b].k_j * lambda[nc * bonds[b].j + c]);
-  }
-};
-
-double dot(const std::vector<double> &a, const std::vector<double> &b)
-{
-  double s = 0.0;
-  for (size_t k = 0; k < a.size(); k++) s += a[k] * b[k];
-  return s;
-}
-
-// the largest norm of a node's third moment
-double largest_moment(const std::vector<double> &t, int nc)
-{
-  double m = 0.0;
-  for (size_t i = 0; i + nc <= t.size(); i += nc) {
     double s = 0.0;
-    for (int c = 0; c < nc; c++) s += t[i + c] * t[i + c];
-    m = std::fmax(m, std::sqrt(s));
+    for (size_t k = 0; k < a.size(); k++) s += a[k] * b[k];
+    return s;
   }
-  return m;
-}
+
+  // the largest norm of a node's third moment
+  double largest_moment(const std::vector<double> &t, int nc)
+  {
+    double m = 0.0;
+    for (size_t i = 0; i + nc <= t.size(); i += nc) {
+      double s = 0.0;
+      for (int c = 0; c < nc; c++) s += t[i + c] * t[i + c];
+      m = std::fmax(m, std::sqrt(s));
+    }
+    return m;
+  }
 
 }    // namespace
 

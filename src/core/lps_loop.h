@@ -31,9 +31,9 @@ struct LpsBondCoef {
   double dilatation;    // omega r0 w: the dilatation sum's term per extension and volume
   double force;         // omega w
   double a_i, a_j, b_i, b_j;
-  double e_crit;           // s0 r0: the extension that breaks the bond (DBL_MAX: no-fail)
-  double s00, alpha;       // peri/lps's rule: s0 = s00 - alpha s_min
-  double r0_over_d;        // |xi| / d, for the deviatoric extension e - theta |xi| / d
+  double e_crit;        // s0 r0: the extension that breaks the bond (DBL_MAX: no-fail)
+  double s00, alpha;    // peri/lps's rule: s0 = s00 - alpha s_min
+  double r0_over_d;     // |xi| / d, for the deviatoric extension e - theta |xi| / d
   bool nofail;
 };
 
@@ -57,7 +57,10 @@ template <class Tag> struct LpsLoopInput {
 enum class LpsBreakOrder { BeforeForce, AfterForce };
 
 // peri/lps's extension guard: |e| below 2.2204e-16 is taken as zero
-inline double lps_peri_extension(double e) { return std::fabs(e) < 2.2204e-16 ? 0.0 : e; }
+inline double lps_peri_extension(double e)
+{
+  return std::fabs(e) < 2.2204e-16 ? 0.0 : e;
+}
 
 /* ----------------------------------------------------------------------
    first loop: rows [ifrom, ito), whose bonds are length[k0...]. sum (local and ghost)
@@ -66,8 +69,8 @@ inline double lps_peri_extension(double e) { return std::fabs(e) < 2.2204e-16 ? 
 ------------------------------------------------------------------------- */
 
 template <LpsBreakOrder ORDER, class Tag, class Geometry>
-void lps_dilatation_loop(const LpsLoopInput<Tag> &in, const Geometry &geometry, int ifrom,
-                         int ito, std::size_t k0, double *length, double *sum,
+void lps_dilatation_loop(const LpsLoopInput<Tag> &in, const Geometry &geometry, int ifrom, int ito,
+                         std::size_t k0, double *length, double *sum,
                          std::vector<std::pair<int, int>> &broken)
 {
   const double *const x = in.x;
@@ -119,11 +122,11 @@ enum class LpsPeriTracking {
 // node state of the previous step, and the running extremes of this one (both ends of
 // every bond, ghosts included)
 struct LpsPeriBreaking {
-  bool per_bond;             // s > s00 - alpha max(smin_i, smin_j) (LAMMPS 4 Jul 2026 on)
-  const double *s0node;      // else s > min(s0_i, s0_j)
-  const double *smin;        // the per-bond rule's node state
-  double *neg_s0_next;       // running min of -(s00 - alpha s): max of the next s0
-  double *smin_next;         // running min of s
+  bool per_bond;           // s > s00 - alpha max(smin_i, smin_j) (LAMMPS 4 Jul 2026 on)
+  const double *s0node;    // else s > min(s0_i, s0_j)
+  const double *smin;      // the per-bond rule's node state
+  double *neg_s0_next;     // running min of -(s00 - alpha s): max of the next s0
+  double *smin_next;       // running min of s
 };
 
 struct LpsLoopOutput {
@@ -135,7 +138,7 @@ struct LpsLoopOutput {
   // the deviatoric energy of a bond end: 1/2 of (B / (2 m)) omega (e^d)^2 V w as peri/lps
   // tallies it, or all of it
   double energy_share = 1.0;
-  std::int64_t nonfinite_row = -1;    // a row with a non-finite force (-1: none)
+  std::int64_t nonfinite_row = -1;                       // a row with a non-finite force (-1: none)
   std::vector<std::pair<int, int>> *broken = nullptr;    // AfterForce: the bonds that broke
 };
 
@@ -167,8 +170,8 @@ inline void lps_tally_bond(const LpsBondCoef &c, int i, int j, double e, double 
     }
 }
 
-template <LpsBreakOrder ORDER, int EVFLAG, LpsPeriTracking PERI = LpsPeriTracking::None,
-          class Tag, class Geometry>
+template <LpsBreakOrder ORDER, int EVFLAG, LpsPeriTracking PERI = LpsPeriTracking::None, class Tag,
+          class Geometry>
 void lps_force_loop(const LpsLoopInput<Tag> &in, const Geometry &geometry, int ifrom, int ito,
                     std::size_t k0, const double *length, const LpsNodeState &node,
                     const LpsPeriBreaking *peri, LpsLoopOutput &out)
@@ -208,9 +211,8 @@ void lps_force_loop(const LpsLoopInput<Tag> &in, const Geometry &geometry, int i
         if (e > c.e_crit) out.broken->emplace_back(i, b);
       } else if (ORDER == LpsBreakOrder::AfterForce && PERI == LpsPeriTracking::Full) {
         const double s = e / c.r0;
-        const double s0 = peri->per_bond
-                              ? c.s00 - c.alpha * std::fmax(peri->smin[i], peri->smin[j])
-                              : std::fmin(peri->s0node[i], peri->s0node[j]);
+        const double s0 = peri->per_bond ? c.s00 - c.alpha * std::fmax(peri->smin[i], peri->smin[j])
+                                         : std::fmin(peri->s0node[i], peri->s0node[j]);
         if (s > s0 && !c.nofail) out.broken->emplace_back(i, b);
         const double next = -(c.s00 - c.alpha * s);
         peri->neg_s0_next[i] = std::fmin(peri->neg_s0_next[i], next);

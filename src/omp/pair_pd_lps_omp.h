@@ -39,8 +39,8 @@ class PairPDLPSOMP : public PairPDLPS, public ThrOMP {
   void share_rows(int nthreads);
   void threaded_dilatation(int nthreads);
   void threaded_forces(int nthreads, int eflag, int vflag, pdfrac::LpsPeriTracking tracking);
-  void add_thread_arrays(std::vector<std::vector<double>> &parts, double *total, bool min,
-                         int tid, int nthreads);
+  void add_thread_arrays(std::vector<std::vector<double>> &parts, double *total, bool min, int tid,
+                         int nthreads);
   void join_broken(int nthreads);
 };
 

@@ -90,7 +90,8 @@ Strip make_strip(const Options &o, bool uniform, pdfrac::HorizonRule rule, bool 
   const double reach = kM * dx0 * 1.2 + dx0;
   const int nbin = (int) std::ceil(s.length / reach);
   std::vector<std::vector<int>> bins(nbin);
-  for (int i = 0; i < n; i++) bins[std::min(nbin - 1, (int) (s.nodes[i].x[0] / reach))].push_back(i);
+  for (int i = 0; i < n; i++)
+    bins[std::min(nbin - 1, (int) (s.nodes[i].x[0] / reach))].push_back(i);
   std::vector<pdfrac::PatchBond> patch;
   for (int bi = 0; bi < nbin; bi++)
     for (int bj = bi; bj <= std::min(nbin - 1, bi + 1); bj++)
@@ -175,9 +176,9 @@ double energy(const Strip &s, const std::vector<double> &du, const std::vector<d
   for (const Bond &b : s.bonds) {
     if (s.nodes[b.i].x[0] >= xmax || s.nodes[b.j].x[0] >= xmax) continue;
     // the linearised stretch of the bond
-    const double st = ((du[2 * b.j] - du[2 * b.i]) * b.xi[0] +
-                       (du[2 * b.j + 1] - du[2 * b.i + 1]) * b.xi[1]) /
-                      (b.r0 * b.r0);
+    const double st =
+        ((du[2 * b.j] - du[2 * b.i]) * b.xi[0] + (du[2 * b.j + 1] - du[2 * b.i + 1]) * b.xi[1]) /
+        (b.r0 * b.r0);
     e += 0.5 * b.cw * st * st * b.r0 * s.nodes[b.i].volume * s.nodes[b.j].volume;
   }
   return e;
@@ -221,9 +222,8 @@ double reflected(const Options &o, pdfrac::HorizonRule rule, bool correct, doubl
   size_t matched = 0;
   for (size_t i = 0, k = 0; i < graded.nodes.size(); i++) {
     if (graded.nodes[i].x[0] >= graded.interface_x - lambda) continue;
-    while (k < uniform.nodes.size() &&
-           (uniform.nodes[k].x[0] != graded.nodes[i].x[0] ||
-            uniform.nodes[k].x[1] != graded.nodes[i].x[1]))
+    while (k < uniform.nodes.size() && (uniform.nodes[k].x[0] != graded.nodes[i].x[0] ||
+                                        uniform.nodes[k].x[1] != graded.nodes[i].x[1]))
       k++;
     if (k == uniform.nodes.size()) break;
     for (int d = 0; d < 2; d++) {

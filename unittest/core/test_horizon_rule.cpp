@@ -27,9 +27,9 @@ constexpr double kH = 1.0e-3;    // the fine spacing
 constexpr int kM = 3;
 
 struct PatchResult {
-  double ghost;        // largest |f| near the interface / bulk bond forces of a node
-  double bulk;         // largest |f| of the bulk nodes / the same
-  double momentum;     // |sum V f| / sum |V f| over the bonds
+  double ghost;       // largest |f| near the interface / bulk bond forces of a node
+  double bulk;        // largest |f| of the bulk nodes / the same
+  double momentum;    // |sum V f| / sum |V f| over the bonds
   int nodes;
 };
 
@@ -67,9 +67,9 @@ Strip make_strip(HorizonRule rule)
       const int nb = pdfrac::horizon_bonds(rule, kM * a.dx, kM * b.dx, r0, cutoff, hb);
       for (int k = 0; k < nb; k++) {
         const double h = hb[k].horizon;
-        const double cw = hb[k].share * 9.0 * E / (kPi * h * h * h) *
-                          pdfrac::volume_fraction(pdfrac::VolumeRule::HHB, r0, h,
-                                                  0.5 * (a.dx + b.dx));
+        const double cw =
+            hb[k].share * 9.0 * E / (kPi * h * h * h) *
+            pdfrac::volume_fraction(pdfrac::VolumeRule::HHB, r0, h, 0.5 * (a.dx + b.dx));
         s.bonds.push_back({i, j, {xi[0] / r0, xi[1] / r0}, cw * b.volume, cw * a.volume});
         s.r0.push_back(r0);
         s.xi0.push_back(xi[0]);
@@ -147,7 +147,8 @@ TEST(HorizonRule, NamesParseBack)
 TEST(HorizonRule, EqualHorizonsGiveOneFullBondUnderEveryRule)
 {
   auto cutoff = [](double h) { return h; };
-  for (HorizonRule rule : {HorizonRule::Min, HorizonRule::Max, HorizonRule::Mean, HorizonRule::Dual}) {
+  for (HorizonRule rule :
+       {HorizonRule::Min, HorizonRule::Max, HorizonRule::Mean, HorizonRule::Dual}) {
     pdfrac::HorizonBond bonds[2];
     const int n = pdfrac::horizon_bonds(rule, 3.0, 3.0, 2.0, cutoff, bonds);
     double share = 0.0;
@@ -164,10 +165,11 @@ TEST(HorizonRule, EqualHorizonsGiveOneFullBondUnderEveryRule)
 // with the patch-test correction of its bonds
 TEST(HorizonRule, PatchTestAcrossARefinementInterface)
 {
-  const double gradients[3][2][2] = {{{1e-4, 0}, {0, 0}}, {{0, 1e-4}, {1e-4, 0}},
-                                     {{1e-4, 3e-5}, {-2e-5, -5e-5}}};
+  const double gradients[3][2][2] = {
+      {{1e-4, 0}, {0, 0}}, {{0, 1e-4}, {1e-4, 0}}, {{1e-4, 3e-5}, {-2e-5, -5e-5}}};
   const char *names[3] = {"uniaxial", "shear", "mixed"};
-  for (HorizonRule rule : {HorizonRule::Min, HorizonRule::Max, HorizonRule::Mean, HorizonRule::Dual}) {
+  for (HorizonRule rule :
+       {HorizonRule::Min, HorizonRule::Max, HorizonRule::Mean, HorizonRule::Dual}) {
     const Strip strip = make_strip(rule);
     const pdfrac::PatchCorrection c = correct(strip);
     double lo = 1.0, hi = 1.0;
@@ -190,8 +192,8 @@ TEST(HorizonRule, PatchTestAcrossARefinementInterface)
       const PatchResult fixed = patch_test(strip, gradients[g], c.beta);
       std::printf("[ measured ] patch test, rule %-4s, %-8s: ghost force %.3e, corrected %.3e "
                   "of the bulk bond forces (bulk %.1e, momentum %.1e, %d nodes)\n",
-                  pdfrac::horizon_rule_name(rule), names[g], plain.ghost, fixed.ghost,
-                  fixed.bulk, fixed.momentum, plain.nodes);
+                  pdfrac::horizon_rule_name(rule), names[g], plain.ghost, fixed.ghost, fixed.bulk,
+                  fixed.momentum, plain.nodes);
       EXPECT_LT(plain.bulk, 1e-12) << "bulk nodes of an affine field feel no force";
       EXPECT_LT(plain.momentum, 1e-14);
       EXPECT_LT(fixed.momentum, 1e-14);
@@ -214,7 +216,8 @@ TEST(HorizonRule, PatchTestAcrossARefinementInterfaceIn3D)
   fine.box.lo[0] = 16 * kH;
   fine.box.hi[0] = 32 * kH;
   fine.box.hi[1] = fine.box.hi[2] = 12 * kH;
-  const std::vector<pdfrac::GradedNode> nodes = pdfrac::GradedLattice(3, body, 2 * kH, {fine}).nodes();
+  const std::vector<pdfrac::GradedNode> nodes =
+      pdfrac::GradedLattice(3, body, 2 * kH, {fine}).nodes();
   const int n = (int) nodes.size();
   const double period = 12 * kH, E = 72.0e9;
   auto cutoff = [](double h) { return h + 0.5 * h / kM; };
@@ -235,7 +238,10 @@ TEST(HorizonRule, PatchTestAcrossARefinementInterfaceIn3D)
                           pdfrac::volume_fraction(pdfrac::VolumeRule::HHB, r0, h,
                                                   0.5 * (nodes[i].dx + nodes[j].dx));
         if (cw <= 0.0) continue;
-        bonds.push_back({i, j, {xi[0] / r0, xi[1] / r0, xi[2] / r0}, cw * nodes[j].volume,
+        bonds.push_back({i,
+                         j,
+                         {xi[0] / r0, xi[1] / r0, xi[2] / r0},
+                         cw * nodes[j].volume,
                          cw * nodes[i].volume});
         xis.push_back({{xi[0], xi[1], xi[2]}});
       }
@@ -262,7 +268,8 @@ TEST(HorizonRule, PatchTestAcrossARefinementInterfaceIn3D)
       for (int d = 0; d < 3; d++)
         y[d] = xis[k][d] + grad[d][0] * xis[k][0] + grad[d][1] * xis[k][1] + grad[d][2] * xis[k][2];
       const double r = std::sqrt(y[0] * y[0] + y[1] * y[1] + y[2] * y[2]);
-      const double r0 = std::sqrt(xis[k][0] * xis[k][0] + xis[k][1] * xis[k][1] + xis[k][2] * xis[k][2]);
+      const double r0 =
+          std::sqrt(xis[k][0] * xis[k][0] + xis[k][1] * xis[k][1] + xis[k][2] * xis[k][2]);
       const double factor = (corrected ? c.beta[k] : 1.0) * (r / r0 - 1.0) / r;
       for (int d = 0; d < 3; d++) {
         f[3 * b.i + d] += factor * b.k_i * y[d];
@@ -276,15 +283,16 @@ TEST(HorizonRule, PatchTestAcrossARefinementInterfaceIn3D)
         if (std::fabs(nodes[i].x[0] - 24 * kH) < kH) reference = std::fmax(reference, bond_sum[i]);
     for (int i = 0; i < n; i++)
       if (std::fabs(nodes[i].x[0] - 16 * kH) < 4 * kH)
-        ghost[corrected] = std::fmax(
-            ghost[corrected],
-            std::sqrt(f[3 * i] * f[3 * i] + f[3 * i + 1] * f[3 * i + 1] + f[3 * i + 2] * f[3 * i + 2]) /
-                reference);
+        ghost[corrected] = std::fmax(ghost[corrected],
+                                     std::sqrt(f[3 * i] * f[3 * i] + f[3 * i + 1] * f[3 * i + 1] +
+                                               f[3 * i + 2] * f[3 * i + 2]) /
+                                         reference);
   }
-  std::printf("[ measured ] 3D patch test, rule mean, mixed: ghost force %.3e, corrected %.3e of the "
-              "bulk bond forces; correction in %d iterations, factors %.4f to %.4f (%d nodes, %zu "
-              "bonds)\n",
-              ghost[0], ghost[1], c.iterations, lo, hi, n, bonds.size());
+  std::printf(
+      "[ measured ] 3D patch test, rule mean, mixed: ghost force %.3e, corrected %.3e of the "
+      "bulk bond forces; correction in %d iterations, factors %.4f to %.4f (%d nodes, %zu "
+      "bonds)\n",
+      ghost[0], ghost[1], c.iterations, lo, hi, n, bonds.size());
   EXPECT_GT(ghost[0], 1e-2);
   EXPECT_LT(ghost[1], 1e-3);
 }

@@ -63,8 +63,8 @@ Cluster make_cluster(double s0)
       const double r0 = std::sqrt(dx * dx + dy * dy + dz * dz);
       if (r0 > delta) continue;
       const double omega = 1.0 / r0, w = 1.0;
-      LpsBondCoef b{r0,    w, omega * r0 * w, omega * w, A * r0, A * r0, B, B, s0 * r0, s0, 0.0,
-                    r0 / 3.0, false};
+      LpsBondCoef b{r0, w,   omega * r0 * w, omega * w, A * r0, A * r0, B, B, s0 * r0,
+                    s0, 0.0, r0 / 3.0,       false};
       c.partner[i].push_back(j);
       c.coef[i].push_back(b);
     }
@@ -106,14 +106,13 @@ Step step(const Cluster &c, int split, LpsBreakOrder order, const pdfrac::LpsPer
   for (const auto &share : {std::make_pair(0, split), std::make_pair(split, c.n)}) {
     const size_t first = share.first == 0 ? 0 : k0;
     if (order == LpsBreakOrder::BeforeForce)
-      pdfrac::lps_dilatation_loop<LpsBreakOrder::BeforeForce>(
-          in, geometry, share.first, share.second, first, s.length.data(), s.theta.data(),
-          s.broken);
+      pdfrac::lps_dilatation_loop<LpsBreakOrder::BeforeForce>(in, geometry, share.first,
+                                                              share.second, first, s.length.data(),
+                                                              s.theta.data(), s.broken);
     else
       pdfrac::lps_dilatation_loop<LpsBreakOrder::AfterForce>(in, geometry, share.first,
-                                                             share.second, first,
-                                                             s.length.data(), s.theta.data(),
-                                                             s.broken);
+                                                             share.second, first, s.length.data(),
+                                                             s.theta.data(), s.broken);
   }
   s.u.resize(c.n);
   s.v.resize(c.n);
@@ -172,12 +171,10 @@ TEST(LpsLoop, ForcesAreMinusTheGradientOfTheEnergy)
       Cluster plus = c, minus = c;
       plus.x[3 * i + d] += h;
       minus.x[3 * i + d] -= h;
-      const double ep = step(plus, c.n / 2, LpsBreakOrder::BeforeForce, nullptr,
-                             LpsPeriTracking::None)
-                            .energy;
-      const double em = step(minus, c.n / 2, LpsBreakOrder::BeforeForce, nullptr,
-                             LpsPeriTracking::None)
-                            .energy;
+      const double ep =
+          step(plus, c.n / 2, LpsBreakOrder::BeforeForce, nullptr, LpsPeriTracking::None).energy;
+      const double em =
+          step(minus, c.n / 2, LpsBreakOrder::BeforeForce, nullptr, LpsPeriTracking::None).energy;
       const double numeric = -(ep - em) / (2.0 * h);
       const double analytic = c.vfrac[i] * s.f[3 * i + d];    // node force V_i f_i
       largest = std::fmax(largest, std::fabs(analytic));
@@ -214,7 +211,8 @@ TEST(LpsLoop, BreakingOrders)
   for (int i = 0; i < probe.n; i++)
     for (int b = 0; b < probe.nbond[i]; b++) {
       const int j = probe.partner[i][b];
-      const double dx = probe.x[3 * j] - probe.x[3 * i], dy = probe.x[3 * j + 1] - probe.x[3 * i + 1],
+      const double dx = probe.x[3 * j] - probe.x[3 * i],
+                   dy = probe.x[3 * j + 1] - probe.x[3 * i + 1],
                    dz = probe.x[3 * j + 2] - probe.x[3 * i + 2];
       smax = std::fmax(smax, std::sqrt(dx * dx + dy * dy + dz * dz) / probe.coef[i][b].r0 - 1.0);
     }
@@ -226,8 +224,8 @@ TEST(LpsLoop, BreakingOrders)
   EXPECT_EQ(before.broken, after.broken);
   Cluster intact = make_cluster(1.0);
   deform(intact, 2.0e-3);
-  const Step all = step(intact, intact.n, LpsBreakOrder::BeforeForce, nullptr,
-                        LpsPeriTracking::None);
+  const Step all =
+      step(intact, intact.n, LpsBreakOrder::BeforeForce, nullptr, LpsPeriTracking::None);
   // peri/lps's order: this step's forces are those of the intact family
   for (int k = 0; k < 3 * c.n; k++)
     EXPECT_NEAR(after.f[k], all.f[k], 1e-12 * std::fabs(all.f[k]) + 1e-300);

@@ -77,11 +77,12 @@ TEST(CompatLPS, PeriodicBlockForcesDilatationEnergyAndPressureArePeriLps)
 {
   LAMMPS *lps = pdtest::open_lammps();
   LAMMPS *pd = pdtest::open_lammps();
-  run_peri(lps, pdtest::deformed_block(peri(0.5, 0.0) + "compute dil all dilatation/atom\n", 0.0002) +
+  run_peri(lps,
+           pdtest::deformed_block(peri(0.5, 0.0) + "compute dil all dilatation/atom\n", 0.0002) +
                "run 0\n");
-  run(pd, pdtest::deformed_block(compat(0.5, 0.0) + "compute dil all pd/dilatation/atom\n",
-                                 0.0002) +
-              "run 0\n");
+  run(pd,
+      pdtest::deformed_block(compat(0.5, 0.0) + "compute dil all pd/dilatation/atom\n", 0.0002) +
+          "run 0\n");
   const auto fa = pdtest::forces(lps), fb = pdtest::forces(pd);
   ASSERT_EQ(fa.size(), 1000u);
   const double df = pdtest::max_relative_difference(fa, fb);
@@ -95,8 +96,8 @@ TEST(CompatLPS, PeriodicBlockForcesDilatationEnergyAndPressureArePeriLps)
   // the test sees peri/lps's periodic weighted volume: compat none gives other dilatations
   LAMMPS *plain = pdtest::open_lammps();
   run(plain, pdtest::deformed_block("pair_style pd/lps volume pmb\npair_coeff * * raw " +
-                             std::string(kCoeff) + " 0.5\n",
-                         0.0002));
+                                        std::string(kCoeff) + " 0.5\n",
+                                    0.0002));
   const auto tc = pd_dilatation(plain);
   // (the compute gives the pair's own array)
   const auto tb_pair = pd_dilatation(pd);
@@ -143,8 +144,8 @@ void expect_trajectory_is_peri_lps(double alpha)
   LAMMPS *lps = pdtest::open_lammps();
   LAMMPS *pd = pdtest::open_lammps();
   const std::string tail = "fix nve all nve\ntimestep 1.0e-8\nrun 60\n";
-  run_peri(lps, pdtest::deformed_block(peri(0.0004, alpha), 0.0005) + "compute dmg all damage/atom\n" +
-               tail);
+  run_peri(lps, pdtest::deformed_block(peri(0.0004, alpha), 0.0005) +
+                    "compute dmg all damage/atom\n" + tail);
   run(pd, pdtest::deformed_block(compat(0.0004, alpha), 0.0005) + tail);
   const double broken = evaluate(pd, "f_PD_FAMILY[2]");
   EXPECT_GT(broken, 0.0) << "the test needs broken bonds";

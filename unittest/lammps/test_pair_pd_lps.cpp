@@ -402,11 +402,12 @@ TEST(PairPDLPS, IsotropyCubicGivesTheClassicalEnergyDensityAtMThree)
     for (const Strain &s : strains)
       for (const char *iso : {"none", "cubic"}) {
         LAMMPS *lmp = pdtest::open_lammps();
-        run(lmp, block(9, "p p p") + "pair_style pd/lps isotropy " + iso + "\n" +
-                     // (a G0 whose critical stretch no bond reaches at nu = 0.45)
-                     format("pair_coeff 1 1 %.17g %.17g 1.0e6 %.17g\nrun 0\n", E, nu, delta) +
-                     format("change_box all x scale %.17g y scale %.17g z scale %.17g remap\nrun 0\n",
-                            1.0 + s.ex, 1.0 + s.ey, 1.0 + s.ez));
+        run(lmp,
+            block(9, "p p p") + "pair_style pd/lps isotropy " + iso + "\n" +
+                // (a G0 whose critical stretch no bond reaches at nu = 0.45)
+                format("pair_coeff 1 1 %.17g %.17g 1.0e6 %.17g\nrun 0\n", E, nu, delta) +
+                format("change_box all x scale %.17g y scale %.17g z scale %.17g remap\nrun 0\n",
+                       1.0 + s.ex, 1.0 + s.ey, 1.0 + s.ez));
         EXPECT_EQ(pdtest::evaluate(lmp, "f_PD_FAMILY[2]"), 0.0) << "no bond may break";
         const double w = pdtest::evaluate(lmp, "pe") / 729.0;
         pdtest::close_lammps(lmp);
@@ -445,8 +446,8 @@ TEST(PairPDLPS, IsotropyCubicGivesTheClassical2DEnergyDensityAtMThree)
           pdtest::close_lammps(lmp);
           const bool stress = std::string(model) == "plane/stress";
           const double mu = E / (2.0 * (1.0 + nu));
-          const double lambda = stress ? E * nu / (1.0 - nu * nu)
-                                       : E * nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
+          const double lambda =
+              stress ? E * nu / (1.0 - nu * nu) : E * nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
           const double tr = eps + ey;
           const double expected = 0.5 * lambda * tr * tr + mu * (eps * eps + ey * ey);
           const double err = std::fabs(w / expected - 1.0);
