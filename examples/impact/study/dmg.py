@@ -22,6 +22,16 @@ def read_frames(path):
             i += 1
 
 
+def layer_image(a, b, v, dx):
+    """One node layer as an image, one pixel per node of the grid of spacing dx: the values v
+    at the coordinates (a, b); NaN where the layer has no node. Returns (image, extent)."""
+    ia = np.round((a - a.min()) / dx).astype(int)
+    ib = np.round((b - b.min()) / dx).astype(int)
+    img = np.full((ib.max() + 1, ia.max() + 1), np.nan)
+    img[ib, ia] = v
+    return img, (a.min() - dx / 2, a.max() + dx / 2, b.min() - dx / 2, b.max() + dx / 2)
+
+
 def final_figures(path, rfar=10.0e-3):
     """glass mean damage, share of glass nodes > 0.5, share of PC nodes > 0.5, share of
     glass nodes > 0.5 farther than rfar from the impact axis (columns id type x0 y0 z0 ... damage)."""

@@ -12,7 +12,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from dmg import read_frames  # noqa: E402
+from dmg import layer_image, read_frames  # noqa: E402
 
 
 def main():
@@ -36,13 +36,8 @@ def main():
             zs = np.unique(np.round(z0, 6))
             dx = float(np.min(np.diff(zs)))
             sel = (typ == 1) & np.isclose(z0, z0[typ == 1].max())
-            a, b = x0[sel], y0[sel]
-            ia = np.round((a - a.min()) / dx).astype(int)
-            ib = np.round((b - b.min()) / dx).astype(int)
-            img = np.full((ib.max() + 1, ia.max() + 1), np.nan)
-            img[ib, ia] = dmg[sel]
-            im = ax.imshow(img, origin="lower", cmap="jet", vmin=0, vmax=1, interpolation="nearest",
-                           extent=(a.min() - dx / 2, a.max() + dx / 2, b.min() - dx / 2, b.max() + dx / 2))
+            img, ext = layer_image(x0[sel], y0[sel], dmg[sel], dx)
+            im = ax.imshow(img, origin="lower", cmap="jet", vmin=0, vmax=1, interpolation="nearest", extent=ext)
             ax.set_title(f"{title} {t:g} us" if title else f"{t:g} us", fontsize=9)
             ax.tick_params(labelsize=7)
             if row == len(args.runs) - 1:
