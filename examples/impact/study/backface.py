@@ -1,11 +1,12 @@
 """Radial cracks on the glass's back face (the bottom glass node layer) of final damage dumps
 (damage.<label>: id type x0 y0 z0 x y z damage, write_dump of in.impact).
-Usage (from examples/impact): python3 study/backface.py [--thr 0.3] [--min 2.0] DUMP...
+Usage (from examples/impact): python3 study/backface.py [--thr 0.5] [--min 2.0] DUMP...
 For each dump: the broken disk under the impact point (the largest radius out to which every
 ring of width dx has more than half its nodes above damage 0.5), then the cracks outside it:
-the 8-connected clusters of nodes with damage >= thr (default 0.3) that lie outside the disk
+the 8-connected clusters of nodes with damage >= thr (default 0.5, broken) that lie outside the disk
 and reach at least `min` mm (default 2) farther out than the disk; printed are their number,
-the largest radius a crack reaches, and the crack count on the circles r = disk + 2, 4, 6 mm
+the largest radius a crack reaches, the largest radius of a node with damage >= 0.3 (the
+reach of the crack starts), and the crack count on the circles r = disk + 2, 4, 6 mm
 (runs of neighbouring nodes with damage >= thr around the circle). Also the shares of the
 glass and PC nodes above damage 0.5 (the whole plate)."""
 import argparse
@@ -19,7 +20,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from dmg import layer_image, read_frames  # noqa: E402
 
 
-def backface(path, thr=0.3, rmin=2.0):
+def backface(path, thr=0.5, rmin=2.0):
     _, d = list(read_frames(path))[-1]
     typ, x0, y0, z0, dmg = d[:, 1], d[:, 2] * 1e3, d[:, 3] * 1e3, d[:, 4] * 1e3, d[:, 8]
     g = typ == 1
@@ -58,14 +59,14 @@ def backface(path, thr=0.3, rmin=2.0):
         runs = int(np.sum(on & ~np.roll(on, 1))) if not on.all() else 1
         circ.append(runs)
     p = typ == 2
-    return dict(rdisk=rdisk, cracks=cracks, rmax=rmax, circ=circ,
+    return dict(rdisk=rdisk, cracks=cracks, rmax=rmax, circ=circ, reach=r[w >= 0.3].max() if (w >= 0.3).any() else 0.0,
                 glass=(dmg[g] > 0.5).mean(), pc=(dmg[p] > 0.5).mean() if p.any() else float("nan"))
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("dumps", nargs="+")
-    ap.add_argument("--thr", type=float, default=0.3)
+    ap.add_argument("--thr", type=float, default=0.5)
     ap.add_argument("--min", type=float, default=2.0)
     a = ap.parse_args()
     print(f"# glass back face: broken disk radius (mm), radial cracks (damage >= {a.thr}, "
@@ -74,7 +75,7 @@ def main():
     for path in a.dumps:
         b = backface(path, a.thr, a.min)
         print(f"{os.path.basename(path)}: disk {b['rdisk']:.2f} mm, {b['cracks']} cracks out to "
-              f"{b['rmax']:.1f} mm, at +2/+4/+6 mm {b['circ'][0]}/{b['circ'][1]}/{b['circ'][2]}, "
+              f"{b['rmax']:.1f} mm, damage >= 0.3 out to {b['reach']:.1f} mm, at +2/+4/+6 mm {b['circ'][0]}/{b['circ'][1]}/{b['circ'][2]}, "
               f"glass {100 * b['glass']:.1f} %, PC {100 * b['pc']:.1f} %")
 
 

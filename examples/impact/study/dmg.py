@@ -32,6 +32,16 @@ def layer_image(a, b, v, dx):
     return img, (a.min() - dx / 2, a.max() + dx / 2, b.min() - dx / 2, b.max() + dx / 2)
 
 
+def save_maps(fig, axes, im, png, title="", shrink=0.8):
+    """The damage colour bar of the maps in axes (im: one of their images), the figure's title
+    if given; writes png."""
+    fig.colorbar(im, ax=axes, shrink=shrink, label="damage")
+    if title:
+        fig.suptitle(title)
+    fig.savefig(png, dpi=90)
+    print("wrote", png)
+
+
 def final_figures(path, rfar=10.0e-3):
     """glass mean damage, share of glass nodes > 0.5, share of PC nodes > 0.5, share of
     glass nodes > 0.5 farther than rfar from the impact axis (columns id type x0 y0 z0 ... damage)."""

@@ -16,7 +16,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from backface import backface  # noqa: E402
-from dmg import layer_image, read_frames  # noqa: E402
+from dmg import layer_image, read_frames, save_maps  # noqa: E402
 
 
 def main():
@@ -46,14 +46,10 @@ def main():
         sc = ax.imshow(img, origin="lower", extent=ext, cmap="jet", vmin=0, vmax=1, interpolation="nearest")
         b = backface(path)
         ax.set_title(title or os.path.basename(path).split(".", 1)[1], fontsize=9)
-        ax.set_xlabel(f"x (mm); disk {b['rdisk']:.1f} mm, {b['cracks']} cracks to {b['rmax']:.1f} mm",
+        ax.set_xlabel(f"x (mm); disk {b['rdisk']:.1f} mm, {b['cracks']} broken >= 2 mm beyond",
                       fontsize=8)
         ax.tick_params(labelsize=7)
-    fig.colorbar(sc, ax=axes, shrink=0.7, label="damage")
-    if a.title:
-        fig.suptitle(a.title)
-    fig.savefig(a.png, dpi=90)
-    print("wrote", a.png)
+    save_maps(fig, axes, sc, a.png, a.title, shrink=0.7)
 
 
 if __name__ == "__main__":

@@ -12,7 +12,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from dmg import layer_image, read_frames  # noqa: E402
+from dmg import layer_image, read_frames, save_maps  # noqa: E402
 
 
 def main():
@@ -44,11 +44,7 @@ def main():
                 ax.set_xlabel("x (mm)", fontsize=8)
             if col == 0:
                 ax.set_ylabel("y (mm)", fontsize=8)
-    fig.colorbar(im, ax=axes, shrink=0.8, label="damage")
-    if args.title:
-        fig.suptitle(args.title)
-    fig.savefig(args.png, dpi=90)
-    print("wrote", args.png)
+    save_maps(fig, axes, im, args.png, args.title)
 
 
 if __name__ == "__main__":
