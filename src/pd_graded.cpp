@@ -54,8 +54,16 @@ void PDGraded::command(int narg, char **arg)
   } catch (std::invalid_argument &e) {
     error->all(FLERR, "{}: {}", kCmd, e.what());
   }
-  if (comm->me == 0)
+  if (comm->me == 0) {
     for (const auto &note : lattice->notes()) error->warning(FLERR, "{}: {}", kCmd, note);
+    // a zone of level k - 1 at least one of its horizons wider than each zone of level k
+    // keeps every change of spacing to a factor 2 (doc/graded_bonds.rst: a factor 4 needs
+    // the widest bond factors of the patch-test correction and reflects the most)
+    for (const auto &note : lattice->sharp_transitions((int) std::ceil(s.m)))
+      error->warning(FLERR,
+                     "{}: {}; let the zone of the level below reach one of its horizons beyond it",
+                     kCmd, note);
+  }
   const bigint created = create_nodes(*lattice, s);
   finish(*lattice, s, created);
 }

@@ -187,6 +187,39 @@ void GradedLattice::check_nested(const CellRange &r, size_t n) const
       }
 }
 
+std::vector<std::string> GradedLattice::sharp_transitions(int cells) const
+{
+  std::vector<std::string> out;
+  for (size_t n = 0; n < ranges.size(); n++) {
+    const CellRange &r = ranges[n];
+    if (r.level < 2) continue;
+    // the zone grown by `cells` cells of level k - 1 (clamped to the body): does any of
+    // them lack its cell of level k - 1, i.e. is its parent of level k - 2 not refined?
+    long long lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    for (int a = 0; a < dim; a++) {
+      lo[a] = std::max(0LL, r.lo[a] - cells);
+      hi[a] = std::min(ncell[a] << (r.level - 1), r.hi[a] + cells);
+    }
+    bool sharp = false;
+    long long c[3] = {0, 0, 0};
+    for (c[2] = lo[2]; c[2] < hi[2] && !sharp; c[2]++)
+      for (c[1] = lo[1]; c[1] < hi[1] && !sharp; c[1]++)
+        for (c[0] = lo[0]; c[0] < hi[0] && !sharp; c[0]++) {
+          bool inside = true;
+          for (int a = 0; a < dim; a++) inside = inside && c[a] >= r.lo[a] && c[a] < r.hi[a];
+          if (inside) continue;
+          const long long parent[3] = {c[0] / 2, c[1] / 2, c[2] / 2};
+          if (!refined(r.level - 2, parent)) sharp = true;
+        }
+    if (sharp)
+      out.push_back(zone_name(n, r.level) + " comes within " + std::to_string(cells) +
+                    " cells of level " + std::to_string(r.level - 1) + " of nodes of level " +
+                    std::to_string(r.level - 2) +
+                    ": the spacing changes by 4 or more within one horizon there");
+  }
+  return out;
+}
+
 bool GradedLattice::refined(int level, const long long cell[3]) const
 {
   for (const auto &r : ranges) {

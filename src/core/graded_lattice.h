@@ -49,6 +49,10 @@ class GradedLattice {
   const std::vector<GradedZone> &zones() const { return snapped; }
   // one line for each zone the snap moved (what it was and what it became)
   const std::vector<std::string> &notes() const { return snap_notes; }
+  // one line for each zone of level k >= 2 that comes within `cells` cells of level k - 1
+  // of cells of level k - 2: the spacing changes by 4 or more within that distance (with
+  // cells = m, within one horizon of level k - 1)
+  std::vector<std::string> sharp_transitions(int cells) const;
   long long count() const { return total; }
   long long count_at_level(int level) const { return per_level[level]; }
   double body_volume() const;

@@ -275,3 +275,31 @@ TEST(PDgradedLattice, BadZonesAreRejectedWithAMessage)
                 .find("is not inside the body: z from 0.5 to 1.5"),
             std::string::npos);
 }
+
+// a zone of level 2 that shares an edge with its zone of level 1 puts level-2 nodes next
+// to level-0 ones (a factor 4 within one horizon); one horizon of level 1 between them
+// (3 cells of level 1 for m = 3) keeps every change of spacing to 2
+TEST(PDgradedLattice, SharpTransitionsAreReported)
+{
+  pdfrac::GradedBox body;
+  body.hi[0] = 0.032;
+  body.hi[1] = 0.016;
+  auto zone = [](int level, double xlo, double xhi) {
+    pdfrac::GradedZone z;
+    z.level = level;
+    z.box.lo[0] = xlo;
+    z.box.hi[0] = xhi;
+    z.box.hi[1] = 0.016;
+    return z;
+  };
+  const pdfrac::GradedLattice sharp(2, body, 0.002, {zone(1, 0.016, 0.032), zone(2, 0.016, 0.032)});
+  const auto notes = sharp.sharp_transitions(3);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("zone 2 (level 2)"), std::string::npos) << notes[0];
+  // level 1 from 0.010: 6 mm = 6 cells of level 1 beyond the level-2 zone
+  const pdfrac::GradedLattice graded(2, body, 0.002, {zone(1, 0.010, 0.032), zone(2, 0.016, 0.032)});
+  EXPECT_TRUE(graded.sharp_transitions(3).empty());
+  // 2 mm of level 1 (2 cells) is less than one horizon (3 cells)
+  const pdfrac::GradedLattice narrow(2, body, 0.002, {zone(1, 0.014, 0.032), zone(2, 0.016, 0.032)});
+  EXPECT_EQ(narrow.sharp_transitions(3).size(), 1u);
+}
