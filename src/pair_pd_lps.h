@@ -90,6 +90,7 @@ class PairPDLPS : public PairPD {
   double *theta;
   int nmax_theta;
   std::vector<double> node_u, node_v;
+  int m_sent_version = -1, m_sent_nall = -1;    // the ghosts' m as of these partners
   void grow_node_arrays();
   void allocate();
   void mix(int i, int j);

@@ -12,6 +12,7 @@
 #include "error.h"
 #include "fix_pd_family.h"
 #include "memory.h"
+#include "neighbor.h"
 #include "pdfrac_compat.h"
 
 #include <cfloat>
@@ -322,7 +323,12 @@ void PairPDLPS::finish_dilatation()
                    ? pdfrac::lps_dilatation_peri_order(theta[i], m[i])
                    : pdfrac::lps_dilatation_from_sum(moduli_of(type[i], type[i]), m[i], theta[i]);
   family->forward_array(theta, 1);
-  family->forward_array(m, 1);
+  // m is fixed at the build: the ghosts need it again only when they change
+  if (neighbor->ago == 0 || m_sent_version != family->partner_version() || m_sent_nall != nall) {
+    family->forward_array(m, 1);
+    m_sent_version = family->partner_version();
+    m_sent_nall = nall;
+  }
   for (int i = 0; i < nall; i++) {
     node_v[i] = m[i] > 0.0 ? 1.0 / m[i] : 0.0;
     node_u[i] = theta[i] * node_v[i];

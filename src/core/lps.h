@@ -254,63 +254,13 @@ double lps_fracture_energy(LpsFractureRule rule, const LpsModuli &moduli,
 // d m_cross(z) / m, m_cross the part of m of the bonds that cross the plane
 double lps_crossing_dilatation(Model model, const Influence &influence, double z, double delta);
 
-// ---- peri/lps's order of the arithmetic (compat runs that agree to round-off) ----
+// ---- peri/lps's dilatation (compat lps) ----
 
-// The same quantities as above, 3D only, grouped as LAMMPS's peri/lps evaluates them
-// (PairPeri::compute_dilatation, PairPeriLPS::compute, FixPeriNeigh::setup), with
-// vfrac_j the partner's volume and scale its partial-volume factor. peri/lps zeroes an
-// extension dr with |dr| < 2.2204e-16 before using it.
-
-// one bond's term of m_i; rsq0 the squared reference distance from x0
-inline double lps_weighted_volume_term_peri_order(double omega, double rsq0, double vfrac_j,
-                                                  double scale)
-{
-  return omega * rsq0 * vfrac_j * scale;
-}
-
-// one bond's term of the dilatation sum, and theta_i = (3 / m_i) sum (0 if m_i = 0)
-inline double lps_dilatation_term_peri_order(double omega, double r0, double dr, double vfrac_j,
-                                             double scale)
-{
-  return omega * r0 * dr * vfrac_j * scale;
-}
+// theta_i = (3 / m_i) sum, as LAMMPS's peri/lps groups it (0 if m_i = 0); the rest of
+// compat lps's arithmetic is the loop's (core/lps_loop.h), checked against peri/lps itself
 inline double lps_dilatation_peri_order(double sum, double weighted_volume)
 {
   return weighted_volume != 0.0 ? (3.0 / weighted_volume) * sum : 0.0;
-}
-
-// the bond force (t_ij + t_ji) V_j w, K and G of node i's type for both ends:
-//   (3K - 5G) V_j w (omega theta_i/m_i + omega theta_j/m_j) r0
-//     + 15 (G V_j w) (omega/m_i + omega/m_j) dr
-// 0 unless m_i, m_j > 0
-inline double lps_bond_force_peri_order(double bulk, double shear, double volume_j, double scale,
-                                        double theta_i, double theta_j, double weighted_volume_i,
-                                        double weighted_volume_j, double omega, double r0,
-                                        double dr)
-{
-  if (!(weighted_volume_i > 0.0 && weighted_volume_j > 0.0)) return 0.0;
-  double rk = ((3.0 * bulk) - (5.0 * shear)) * volume_j * scale *
-              ((omega * theta_i / weighted_volume_i) + (omega * theta_j / weighted_volume_j)) * r0;
-  rk += 15.0 * (shear * volume_j * scale) *
-        ((omega / weighted_volume_i) + (omega / weighted_volume_j)) * dr;
-  return rk;
-}
-
-// the energy peri/lps adds to node i for one bond: half of its deviatoric term,
-//   (1/2) (15 G / (2 m_i)) omega (dr - theta_i r0 / 3)^2 V_j w
-// (the term is tallied as if shared by two nodes, as two quarters of the bond's term into
-// the node's energy; the forces are those of the whole W).
-// The volumetric part it adds once per node: 0.5 K (theta_i theta_i). Both are energy
-// densities: peri/lps does not multiply them by V_i.
-inline double lps_deviatoric_energy_peri_order(double shear, double weighted_volume, double omega,
-                                               double theta_i, double r0, double dr, double vfrac_j,
-                                               double scale)
-{
-  if (!(weighted_volume > 0.0)) return 0.0;
-  const double deviatoric_extension = dr - (theta_i * r0 / 3.0);
-  const double evdwl = 0.5 * 15 * (shear / weighted_volume) * omega *
-                       (deviatoric_extension * deviatoric_extension) * vfrac_j * scale;
-  return 0.5 * evdwl;
 }
 
 }    // namespace pdfrac

@@ -733,35 +733,15 @@ TEST(LpsForce, IsTheBondBasedModelAtItsPoissonRatio)
   }
 }
 
-// peri/lps's grouping of the arithmetic gives the same values (to round-off), and its
-// reported energy is half the deviatoric part
-TEST(LpsForce, PeriOrderIsTheSameForce)
+// peri/lps's grouping of theta_i = (3 / m_i) sum gives the plain form's value
+TEST(LpsForce, PeriOrderDilatationIsTheSame)
 {
-  const double K = 14.9e9, G = 14.9e9 * 0.6, vj = 1.25e-10, scale = 0.7;
-  const LpsModuli moduli = pdfrac::lps_moduli_from_bulk_shear(Model::ThreeD, K, G);
-  const double ti = 1.3e-3, tj = -2.1e-4, mi = 7.0e-12, mj = 6.5e-12, r0 = 1.0e-3;
-  const double omega = influence("inverse").value(r0, 1.5e-3), dr = 3.0e-7;
-  const double peri =
-      pdfrac::lps_bond_force_peri_order(K, G, vj, scale, ti, tj, mi, mj, omega, r0, dr);
-  const double core = vj * scale * pdfrac::lps_bond_force(moduli, ti, tj, mi, mj, omega, r0, dr);
-  EXPECT_LT(relative_error(peri, core), 1e-14);
-  EXPECT_EQ(pdfrac::lps_bond_force_peri_order(K, G, vj, scale, ti, tj, 0.0, mj, omega, r0, dr),
-            0.0);
-  // the per-node sums, and the energy peri/lps reports: half the deviatoric term
-  EXPECT_LT(relative_error(pdfrac::lps_weighted_volume_term_peri_order(omega, r0 * r0, vj, scale),
-                           pdfrac::lps_weighted_volume_term(omega, r0, vj * scale)),
-            1e-14);
-  const double sum = pdfrac::lps_dilatation_term_peri_order(omega, r0, dr, vj, scale);
-  EXPECT_LT(relative_error(sum, pdfrac::lps_dilatation_term(omega, r0, dr, vj * scale)), 1e-14);
+  const LpsModuli moduli = pdfrac::lps_moduli_from_bulk_shear(Model::ThreeD, 14.9e9, 8.94e9);
+  const double sum = 2.1e-17, mi = 7.0e-12;
   EXPECT_LT(relative_error(pdfrac::lps_dilatation_peri_order(sum, mi),
                            pdfrac::lps_dilatation_from_sum(moduli, mi, sum)),
             1e-14);
   EXPECT_EQ(pdfrac::lps_dilatation_peri_order(sum, 0.0), 0.0);
-  EXPECT_LT(
-      relative_error(
-          pdfrac::lps_deviatoric_energy_peri_order(G, mi, omega, ti, r0, dr, vj, scale),
-          0.5 * pdfrac::lps_deviatoric_energy_term(moduli, mi, ti, omega, r0, dr, vj * scale)),
-      1e-14);
 }
 
 // ---- critical stretch ----

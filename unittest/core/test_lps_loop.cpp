@@ -243,3 +243,37 @@ TEST(LpsLoop, BreakingOrders)
     EXPECT_LT(smin[i], smax);
   }
 }
+
+// the loop's fused arithmetic is the force state of core/lps.h: the same node forces as
+// sum over the bonds of lps_bond_force(...) V w along the deformed bond
+TEST(LpsLoop, ForcesAreTheCoreForceState)
+{
+  Cluster c = make_cluster(1.0);
+  deform(c, 2.0e-3);
+  const Step s = step(c, c.n, LpsBreakOrder::BeforeForce, nullptr, LpsPeriTracking::None);
+  std::vector<double> f(3 * c.n, 0.0);
+  for (int i = 0; i < c.n; i++)
+    for (int b = 0; b < c.nbond[i]; b++) {
+      const int j = c.partner[i][b];
+      const LpsBondCoef &k = c.coef[i][b];
+      double y[3], r = 0.0;
+      for (int d = 0; d < 3; d++) {
+        y[d] = c.x[3 * j + d] - c.x[3 * i + d];
+        r += y[d] * y[d];
+      }
+      r = std::sqrt(r);
+      const double t = pdfrac::lps_bond_force(c.moduli, s.theta[i], s.theta[j], c.m[i], c.m[j],
+                                              1.0 / k.r0, k.r0, r - k.r0);
+      for (int d = 0; d < 3; d++) {
+        f[3 * i + d] += t * k.weight * c.vfrac[j] * y[d] / r;
+        f[3 * j + d] -= t * k.weight * c.vfrac[i] * y[d] / r;
+      }
+    }
+  double largest = 0.0, worst = 0.0;
+  for (int k = 0; k < 3 * c.n; k++) {
+    largest = std::fmax(largest, std::fabs(f[k]));
+    worst = std::fmax(worst, std::fabs(f[k] - s.f[k]));
+  }
+  EXPECT_GT(largest, 0.0);
+  EXPECT_LT(worst, 1e-12 * largest);
+}
