@@ -65,8 +65,8 @@ FixPDFamily::FixPDFamily(LAMMPS *lmp, int narg, char **arg) :
   vector_flag = 1;
   size_vector = 3;
   extvector = 0;
-  comm_forward = 3;    // at most: x0
-  comm_reverse = 1;
+  comm_forward = 10;    // at most: a third moment in 3D (the patch-test correction)
+  comm_reverse = 10;
   maxexchange_dynamic = 1;
   set_exchange_size();
 
@@ -473,10 +473,10 @@ void FixPDFamily::forward_array(double *values, int width)
   pdfrac::compat::forward_comm(comm, this);
 }
 
-void FixPDFamily::reverse_sum_array(double *values)
+void FixPDFamily::reverse_sum_array(double *values, int width)
 {
   comm_array = values;
-  comm_width = 1;
+  comm_width = width;
   pdfrac::compat::reverse_comm(comm, this);
 }
 
@@ -507,7 +507,8 @@ void FixPDFamily::unpack_forward_comm(int n, int first, double *buf)
 int FixPDFamily::pack_reverse_comm(int n, int first, double *buf)
 {
   int m = 0;
-  for (int i = first; i < first + n; i++) buf[m++] = comm_array[i];
+  for (int i = first; i < first + n; i++)
+    for (int d = 0; d < comm_width; d++) buf[m++] = comm_array[i * comm_width + d];
   return m;
 }
 
@@ -517,5 +518,7 @@ void FixPDFamily::unpack_reverse_comm(int n, int *list_, double *buf)
     for (int k = 0; k < n; k++) comm_array[list_[k]] = MIN(comm_array[list_[k]], buf[k]);
     return;
   }
-  for (int k = 0; k < n; k++) comm_array[list_[k]] += buf[k];
+  int m = 0;
+  for (int k = 0; k < n; k++)
+    for (int d = 0; d < comm_width; d++) comm_array[list_[k] * comm_width + d] += buf[m++];
 }

@@ -184,7 +184,7 @@ class FixPDFamily : public Fix {
 
   // ghost communication of any per-atom array (local + ghost entries)
   void forward_array(double *values, int width);
-  void reverse_sum_array(double *values);
+  void reverse_sum_array(double *values, int width = 1);
   void reverse_min_array(double *values);
 
  private:
@@ -324,6 +324,10 @@ class FixPDFamily : public Fix {
   std::vector<double> lamina_fit_factors;    // per class: smallest and largest matrix factor
   std::vector<double> lamina_fit_band;       // per class: widest fiber band (node spacings)
   void scale_bond_stiffness(pdfrac::PDBondModel *model);
+  // graded node sets: the bond factors of the patch-test correction (fix_pd_family_graded.cpp)
+  void correct_patch_test(pdfrac::PDBondModel *model);
+  std::vector<char> held_nodes(pdfrac::PDBondModel *model);
+  std::vector<double> patch_summary;    // of the last correction, for the log and extract
   void compress_geometry();
   bool distinct_local_geometries(std::vector<Geometry> &mine);
   void set_nofail(int i, int b, bool on);

@@ -84,6 +84,7 @@ void FixPDFamily::build_families(bool from_reference)
   correct_grid_anisotropy(model);
   fit_lamina_moments(model);
   scale_bond_stiffness(model);
+  correct_patch_test(model);
   report_lamina(model);
   compress_geometry();
   compute_family_volumes();
@@ -249,6 +250,7 @@ void FixPDFamily::scan_candidate_bonds(PDBondModel *model, Visit visit, Each eac
   // 2D nodes lie on z = 0 to round-off (check_2d_plane): xi_z = 0 keeps such z out of the
   // owner rule and the lengths
   const double zon = domain->dimension == 2 ? 0.0 : 1.0;
+  const double *node_h = model->node_horizons();
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     const int *jlist = list->firstneigh[i];
@@ -260,8 +262,10 @@ void FixPDFamily::scan_candidate_bonds(PDBondModel *model, Visit visit, Each eac
           xi[2] < 0.0 || (xi[2] == 0.0 && (xi[1] < 0.0 || (xi[1] == 0.0 && xi[0] < 0.0)));
       if (!owner) continue;
       const double r = sqrt(xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
-      if (model->make_bond(type[i], type[j], xi, r, vfrac[i], vfrac[j], w))
-        visit(i, j, r, w, PDBondModel::BOND_MATRIX);
+      const bool bond = node_h ? model->make_graded_bond(type[i], type[j], xi, r, vfrac[i],
+                                                         vfrac[j], node_h[i], node_h[j], w)
+                               : model->make_bond(type[i], type[j], xi, r, vfrac[i], vfrac[j], w);
+      if (bond) visit(i, j, r, w, PDBondModel::BOND_MATRIX);
       // a fiber bond is a second bond between the same nodes (Hu 2012 section 4.4)
       if (fibers && scaling->make_fiber_bond(i, j, xi, r, w))
         visit(i, j, r, w, PDBondModel::BOND_FIBER);

@@ -38,11 +38,12 @@ PairPD::PairPD(LAMMPS *lmp, const char *style) :
     thickness(1.0), model_set(false), volume_set(false), thickness_set(false), contact_set(false),
     surface(false), storage(STORAGE_AUTO), unstable_warn(false), families_were_built(false),
     damage_law(&pdfrac::damage_law<CriticalStretch>()), damage_values(), step_law(damage_law),
-    delta(nullptr), youngs(nullptr), g0(nullptr), cut_global(0.0), max_spacing(0.0),
-    family(nullptr), uniform_volume(false), uniform_v(1.0), dt_stable(0.0), stiffness(nullptr),
-    nmax_stiffness(0), node_damage(nullptr), intact_now(nullptr), nmax_damage(0),
-    energy_broken(0.0), track_broken(false), broke_now(false), reverse_broken(false),
-    contact(CONTACT_NONE), contact_cut(0.0), contact_box_fixed(false),
+    graded(false), horizon_rule(pdfrac::HorizonRule::Mean), patch_graded(true), graded_hmin(0.0),
+    graded_hmax(0.0), delta(nullptr), youngs(nullptr), g0(nullptr), cut_global(0.0),
+    max_spacing(0.0), family(nullptr), uniform_volume(false), uniform_v(1.0), dt_stable(0.0),
+    stiffness(nullptr), nmax_stiffness(0), node_damage(nullptr), intact_now(nullptr),
+    nmax_damage(0), energy_broken(0.0), track_broken(false), broke_now(false),
+    reverse_broken(false), contact(CONTACT_NONE), contact_cut(0.0), contact_box_fixed(false),
     contact_counted_ghosts_count(0.0), contact_found_now(false)
 {
   single_enable = 0;
@@ -102,10 +103,67 @@ void PairPD::mix_horizon(int i, int j)
   delta[i][j] = 0.5 * (delta[i][i] + delta[j][j]);
 }
 
+/* ----------------------------------------------------------------------
+   pd/graded's per-node horizons (d_pd_delta, > 0 on its nodes; other nodes have their
+   type's): a set whose nodes all have their type's horizon is not graded (the bonds are
+   those of the pair's horizons, bit for bit)
+------------------------------------------------------------------------- */
+
+void PairPD::find_graded_horizons()
+{
+  int flag = -1, cols = -1;
+  const int index = atom->find_custom("pd_delta", flag, cols);
+  const double *h = (index >= 0 && flag == 1 && cols == 0) ? atom->dvector[index] : nullptr;
+  double mine[3] = {-DBL_MAX, -DBL_MAX, 0.0};    // -min, max, any differs from its type's
+  for (int i = 0; h && i < atom->nlocal; i++) {
+    const double hi = h[i] > 0.0 ? h[i] : delta[atom->type[i]][atom->type[i]];
+    const double ht = delta[atom->type[i]][atom->type[i]];
+    mine[0] = MAX(mine[0], -hi);
+    mine[1] = MAX(mine[1], hi);
+    if (fabs(hi - ht) > 1.0e-12 * ht) mine[2] = 1.0;
+  }
+  double all[3];
+  MPI_Allreduce(mine, all, 3, MPI_DOUBLE, MPI_MAX, world);
+  graded = all[2] > 0.0;
+  graded_hmin = graded ? -all[0] : 0.0;
+  graded_hmax = graded ? all[1] : 0.0;
+  if (!graded) return;
+  const std::string why = graded_unsupported();
+  if (!why.empty())
+    error->all(FLERR,
+               "Pair style {}: the node set has per-node horizons of pd/graded (from {:.6g} to "
+               "{:.6g}, d_pd_delta) that differ from the pair_coeff horizons, but {}",
+               style, graded_hmin, graded_hmax, why);
+  if (comm->me == 0)
+    utils::logmesg(lmp,
+                   "{}: per-node horizons of pd/graded from {:.6g} to {:.6g}: bonds by the {} "
+                   "rule{}; micromodulus and critical stretch of each bond from its horizon\n",
+                   style, graded_hmin, graded_hmax, pdfrac::horizon_rule_name(horizon_rule),
+                   patch_graded ? " with the patch-test correction" : "");
+}
+
+// each node's horizon (local and ghost), or nullptr when the set is not graded
+const double *PairPD::node_horizons() const
+{
+  if (!graded) return nullptr;
+  int flag = -1, cols = -1;
+  const int index = atom->find_custom("pd_delta", flag, cols);
+  const double *h = index >= 0 ? atom->dvector[index] : nullptr;
+  const int nall = atom->nlocal + atom->nghost;
+  node_h.resize(MAX(nall, 1));
+  for (int i = 0; i < nall; i++) {
+    const int t = atom->type[i];
+    node_h[i] = (h && h[i] > 0.0) ? h[i] : delta[t][t];
+  }
+  return node_h.data();
+}
+
 // the ghosts must also hold every contact partner (contact distance + skin)
 double PairPD::pair_cutoff(int i, int j)
 {
-  const double cut = MAX(pdfrac::family_cutoff(volume_rule, delta[i][j], max_spacing), contact_cut);
+  // a graded set's longest bond: that of its largest horizon (no rule makes a longer one)
+  const double h = graded ? MAX(delta[i][j], graded_hmax) : delta[i][j];
+  const double cut = MAX(pdfrac::family_cutoff(volume_rule, h, max_spacing), contact_cut);
   if (i == 1 && j == 1) cut_global = 0.0;
   cut_global = MAX(cut_global, cut);
   return cut;
@@ -161,19 +219,7 @@ void PairPD::init_style()
   check_model_fits_dimension();
   init_model();
   check_node_volumes();
-  // pd/graded's per-node horizons (d_pd_delta; > 0 on its nodes): the bonds use the pair's
-  // horizon, so a set of more than one is refused until a bond rule across levels exists
-  int flag = -1, cols = -1;
-  const int igraded = atom->find_custom("pd_delta", flag, cols);
-  double hz[2] = {-DBL_MAX, -DBL_MAX};    // -min, max
-  for (int i = 0; igraded >= 0 && flag == 1 && cols == 0 && i < atom->nlocal; i++)
-    if (atom->dvector[igraded][i] > 0.0)
-      hz[0] = MAX(hz[0], -atom->dvector[igraded][i]), hz[1] = MAX(hz[1], atom->dvector[igraded][i]);
-  MPI_Allreduce(MPI_IN_PLACE, hz, 2, MPI_DOUBLE, MPI_MAX, world);
-  if (hz[1] > -hz[0])
-    error->all(FLERR,
-               "Pair style {}: per-node horizons of pd/graded are not used yet (from {} to {})",
-               style, -hz[0], hz[1]);
+  find_graded_horizons();
   // contact finds its candidates itself (core/contact_search.h): no LAMMPS neighbour list,
   // whose cutoff would be the contact distance plus the whole skin
   contact_cut = contact != CONTACT_NONE ? 1.35 * max_spacing : 0.0;

@@ -16,6 +16,7 @@
 #include "core/contact_law.h"
 #include "core/contact_search.h"
 #include "core/damage_law.h"
+#include "core/horizon_rule.h"
 #include "core/material.h"
 #include "core/partial_volume.h"
 #include "pair.h"
@@ -66,6 +67,12 @@ class PairPD : public Pair,
   int scale_class(int i) const override;
   double family_scale(int i, int kind, double sum, double class_max) override;
 
+  // graded node sets (pd/graded's per-node horizons d_pd_delta): each node's horizon when
+  // they are not all the horizons of their types, the rule for bonds across horizons, and
+  // the patch-test correction
+  const double *node_horizons() const override;
+  bool corrects_patch_test() const override { return graded && patch_graded; }
+
   // Silling-Askari bound min_i sqrt(2 rho_i / sum_j V_j c_ij w_ij / |xi_ij|), over intact
   // bonds only or over all bonds of the reference families (c_ij: bond_stiffness)
   double stable_timestep(bool intact_only) override;
@@ -109,6 +116,21 @@ class PairPD : public Pair,
   virtual std::vector<double> build_settings() const;
   std::string build_settings_names;    // what build_settings() holds, for the message
   void check_model_fits_dimension();
+
+  // graded node sets: found at init_style (find_graded_horizons); a leaf that cannot use
+  // them says why (graded_unsupported, empty: it can)
+  bool graded;
+  pdfrac::HorizonRule horizon_rule;
+  bool patch_graded;
+  double graded_hmin, graded_hmax;    // smallest and largest node horizon
+  mutable std::vector<double> node_h;
+  void find_graded_horizons();
+  virtual std::string graded_unsupported() const
+  {
+    return "it has no rule for bonds between nodes of different horizons";
+  }
+  void write_graded_restart(FILE *fp);
+  void read_graded_restart(FILE *fp);
 
   // per type pair: the horizon, and the engineering inputs (0 for raw coefficients)
   double **delta;

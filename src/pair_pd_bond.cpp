@@ -79,7 +79,8 @@ PairPDBond::PairPDBond(LAMMPS *lmp) :
     pmb_per_bond(false), pmb_s00_min(0.0), pmb_alpha_max(0.0), kernel_logged(false)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pdfrac);
-  build_settings_names = "model, kernel, volume rule, thickness, surface and storage";
+  build_settings_names =
+      "model, kernel, volume rule, thickness, surface, storage, horizons and patch";
 }
 
 PairPDBond::~PairPDBond()
@@ -285,6 +286,44 @@ bool PairPDBond::make_bond(int itype, int jtype, const double *xi, double r0, do
   // a weight at round-off level (a conical bond at r0 = delta) is no bond: the family
   // must not depend on the last bit of the coordinates
   return weight > 1.0e-12;
+}
+
+/* ----------------------------------------------------------------------
+   graded node sets: the bonds of the rule (one, or two directed halves for dual), each
+   with the partial volume and kernel shape of its own horizon h and the micromodulus of h
+   relative to the type pair's c0 (core/horizon_rule.h); the loop gives it the critical
+   stretch of h
+------------------------------------------------------------------------- */
+
+bool PairPDBond::make_graded_bond(int itype, int jtype, const double *xi, double r0, double vi,
+                                  double vj, double hi, double hj, double &weight) const
+{
+  const double dx = 0.5 * (node_spacing(vi) + node_spacing(vj));
+  pdfrac::HorizonBond bonds[2];
+  const int n = pdfrac::horizon_bonds(
+      horizon_rule, hi, hj, r0, [&](double h) { return pdfrac::family_cutoff(volume_rule, h, dx); },
+      bonds);
+  const pdfrac::Kernel &k = kernel_of(itype, jtype);
+  weight = 0.0;
+  bool any = false;
+  for (int b = 0; b < n; b++) {
+    const double h = bonds[b].horizon;
+    if (!pdfrac::in_family(volume_rule, r0, h, dx)) continue;
+    const double w = pair_weight(k, xi, r0, h, dx);
+    if (!(w > 1.0e-12)) continue;
+    weight +=
+        bonds[b].share * w * pdfrac::micromodulus_ratio(domain->dimension, delta[itype][jtype], h);
+    any = true;
+  }
+  return any;
+}
+
+std::string PairPDBond::graded_unsupported() const
+{
+  if (compat_pmb) return "compat pmb reproduces peri/pmb, whose horizon is one per type pair";
+  if (any_lamina)
+    return "the fiber bonds of lamina types are scaled for one resolution (use one horizon)";
+  return "";
 }
 
 double PairPDBond::bond_stiffness(int itype, int jtype, int kind) const

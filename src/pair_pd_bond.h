@@ -43,6 +43,8 @@ class PairPDBond : public PairPD {
   // PDBondModel
   bool make_bond(int itype, int jtype, const double *xi, double r0, double vi, double vj,
                  double &weight) const override;
+  bool make_graded_bond(int itype, int jtype, const double *xi, double r0, double vi, double vj,
+                        double hi, double hj, double &weight) const override;
   double bond_stiffness(int itype, int jtype, int kind) const override;
   double bulk_stiffness(int itype) const override;
   bool has_fiber_bonds() const override;
@@ -82,6 +84,7 @@ class PairPDBond : public PairPD {
   void init_model() override;
   void add_stable_bound_inputs(std::vector<double> &in) const override;
   bool contact_same_density() const override { return compat_pmb; }
+  std::string graded_unsupported() const override;
   int pack_reverse_own(int, int, double *) override;
   void unpack_reverse_own(int, int *, double *) override;
 
@@ -171,7 +174,10 @@ class PairPDBond : public PairPD {
   struct LawLoop;
   template <class Law> void bond_loop_law(int ifrom, int ito, LoopOutput &out);
   template <class Law, class Geometry>
+  void bond_loop_graded(int ifrom, int ito, LoopOutput &out, const Geometry &geometry);
+  template <class Law, class Geometry>
   void bond_loop_geometry(int ifrom, int ito, LoopOutput &out, const Geometry &geometry);
+  const double *step_node_h = nullptr;    // graded sets: the nodes' horizons this step
   template <int DIM, class Law, class Geometry, int EVFLAG, int UNIFORM>
   void eval(int ifrom, int ito, LoopOutput &out, const Geometry &geometry);
 };

@@ -89,6 +89,8 @@ void PairPDBond::begin_step(bool contact_scan)
     if (neighbor->ago == 0) recount_node_damage();
     for (int i = 0; i < nall; i++) intact_now[i] = 0.0;
   }
+  // the nodes' horizons of this step (the ghosts' came with them)
+  step_node_h = graded ? node_horizons() : nullptr;
   begin_contact_step(contact_scan);
   // (a threaded variant grows one set per thread before its parallel region)
   grow_partner_rows(1);
@@ -181,7 +183,7 @@ template <class Law> void PairPDBond::bond_loop_law(int ifrom, int ito, LoopOutp
 {
   if (family->table_storage()) {
     const pdfrac::TableGeometry geometry{coefs.data(), family->geometry_index()};
-    bond_loop_geometry<Law>(ifrom, ito, out, geometry);
+    bond_loop_graded<Law>(ifrom, ito, out, geometry);
   } else {
     const pdfrac::DirectGeometry geometry{family->direct_r0(),
                                           family->direct_weight(),
@@ -191,8 +193,21 @@ template <class Law> void PairPDBond::bond_loop_law(int ifrom, int ito, LoopOutp
                                           alpha,
                                           atom->type,
                                           uniform_v};
-    bond_loop_geometry<Law>(ifrom, ito, out, geometry);
+    bond_loop_graded<Law>(ifrom, ito, out, geometry);
   }
+}
+
+// a graded set's bonds break at the critical stretch of their own horizons
+template <class Law, class Geometry>
+void PairPDBond::bond_loop_graded(int ifrom, int ito, LoopOutput &out, const Geometry &geometry)
+{
+  if (!graded) {
+    bond_loop_geometry<Law>(ifrom, ito, out, geometry);
+    return;
+  }
+  const pdfrac::GradedGeometry<Geometry> graded_geometry{geometry, step_node_h, delta, atom->type,
+                                                         horizon_rule};
+  bond_loop_geometry<Law>(ifrom, ito, out, graded_geometry);
 }
 
 template <class Law, class Geometry>

@@ -30,14 +30,16 @@ void PairPDBond::write_restart_settings(FILE *fp)
   fwrite(flags, sizeof(int), 5, fp);
   fwrite(&thickness, sizeof(double), 1, fp);
   // storage + 16: a block of lamina types follows the type pairs; + 32: unstable warn; + 64:
-  // the damage law follows (files without it have beta and phi_c of the law raised here)
+  // the damage law follows (files without it have beta and phi_c of the law raised here);
+  // + 128: the rule for bonds across horizons follows
   const bool raised = damage_law == &pdfrac::damage_law<DamageRaisedCriticalStretch>();
   const double more[4] = {
       surface ? 1.0 : 0.0, raised ? damage_values[0] : 0.0, raised ? damage_values[1] : 0.0,
-      (double) (storage + (any_lamina ? 16 : 0) + (unstable_warn ? 32 : 0) + 64)};
+      (double) (storage + (any_lamina ? 16 : 0) + (unstable_warn ? 32 : 0) + 64 + 128)};
   fwrite(more, sizeof(double), 4, fp);
   write_damage_law(fp);
   write_contact_restart(fp);
+  write_graded_restart(fp);
 }
 
 void PairPDBond::read_restart_settings(FILE *fp)
@@ -71,6 +73,7 @@ void PairPDBond::read_restart_settings(FILE *fp)
   contact = flags[4];
   contact_set = true;
   read_contact_restart(fp);
+  if ((packed / 128) % 2 == 1) read_graded_restart(fp);
   const auto names = pdfrac::kernel_names();
   if (flags[3] < 0 || flags[3] >= (int) names.size())
     error->all(FLERR, "Pair style pd/bond: restart file names kernel {} of {} known", flags[3],

@@ -26,8 +26,8 @@ using pdfrac::CriticalStretch;
 // the keywords of pair_style pd/bond, in the order the unknown-keyword error lists them
 std::vector<std::string> PairPDBond::setting_keywords() const
 {
-  return {"model",   "thickness", "volume",  "kernel",   "contact",
-          "surface", "damage",    "storage", "unstable", "compat"};
+  return {"model",  "thickness", "volume",   "kernel", "contact",  "surface",
+          "damage", "storage",   "unstable", "compat", "horizons", "patch"};
 }
 
 void PairPDBond::reset_settings()

@@ -30,7 +30,8 @@ using pdfrac::DamageRaisedCriticalStretch;
 // its own)
 std::vector<std::string> PairPD::setting_keywords() const
 {
-  return {"model", "thickness", "volume", "contact", "surface", "damage", "storage", "unstable"};
+  return {"model",  "thickness", "volume",   "contact",  "surface",
+          "damage", "storage",   "unstable", "horizons", "patch"};
 }
 
 // every pair_style command starts from the defaults
@@ -46,13 +47,20 @@ void PairPD::reset_settings()
   damage_law = &pdfrac::damage_law<CriticalStretch>();
   std::fill(damage_values, damage_values + pdfrac::kMaxDamageParams, 0.0);
   unstable_warn = false;
+  horizon_rule = pdfrac::HorizonRule::Mean;
+  patch_graded = true;
 }
 
 // what the bonds of built families were made with
 std::vector<double> PairPD::build_settings() const
 {
-  return {(double) static_cast<int>(model), (double) static_cast<int>(volume_rule), thickness,
-          surface ? 1.0 : 0.0, (double) storage};
+  return {(double) static_cast<int>(model),
+          (double) static_cast<int>(volume_rule),
+          thickness,
+          surface ? 1.0 : 0.0,
+          (double) storage,
+          (double) static_cast<int>(horizon_rule),
+          patch_graded ? 1.0 : 0.0};
 }
 
 // one keyword and its value(s) at arg[iarg]: the number of arguments used
@@ -102,6 +110,19 @@ int PairPD::parse_setting(const std::string &key, int iarg, int narg, char **arg
     else
       error->all(FLERR, "Pair style {}: unknown storage '{}', expected auto, table or bond", style,
                  val);
+  } else if (key == "horizons") {
+    if (!pdfrac::parse_horizon_rule(val, horizon_rule))
+      error->all(FLERR,
+                 "Pair style {}: unknown rule 'horizons {}' for bonds between nodes of different "
+                 "horizons, expected {}",
+                 style, val, "min, max, mean or dual");
+  } else if (key == "patch") {
+    if (val == "yes")
+      patch_graded = true;
+    else if (val == "no")
+      patch_graded = false;
+    else
+      error->all(FLERR, "Pair style {}: unknown value 'patch {}', expected yes or no", style, val);
   } else if (key == "damage") {
     return parse_damage(iarg, narg, arg);
   } else if (key == "unstable") {
@@ -278,4 +299,25 @@ void PairPD::read_damage_law(FILE *fp)
     error->all(FLERR, "Pair style {}: restart file names damage law '{}', expected one of: {}",
                style, name, names);
   }
+}
+
+// the rule for bonds across horizons and the patch-test correction (a block of restart
+// files that has it)
+void PairPD::write_graded_restart(FILE *fp)
+{
+  const int v[2] = {static_cast<int>(horizon_rule), patch_graded ? 1 : 0};
+  fwrite(v, sizeof(int), 2, fp);
+}
+
+void PairPD::read_graded_restart(FILE *fp)
+{
+  int v[2] = {0, 0};
+  if (comm->me == 0) utils::sfread(FLERR, v, sizeof(int), 2, fp, nullptr, error);
+  MPI_Bcast(v, 2, MPI_INT, 0, world);
+  const auto names = pdfrac::horizon_rule_names();
+  if (v[0] < 0 || v[0] >= (int) names.size())
+    error->all(FLERR, "Pair style {}: restart file names horizon rule {} of {} known", style, v[0],
+               names.size());
+  horizon_rule = static_cast<pdfrac::HorizonRule>(v[0]);
+  patch_graded = v[1] != 0;
 }

@@ -37,6 +37,20 @@ class PDBondModel {
   virtual bool make_bond(int itype, int jtype, const double *xi, double r0, double vi, double vj,
                          double &weight) const = 0;
 
+  // graded node sets (pd/graded): each node's own horizon, local and ghost nodes (nullptr: the
+  // horizons of the type pairs). Then make_graded_bond decides which pairs are bonds, from
+  // the two nodes' horizons by the model's rule, and the weight holds the bond's
+  // micromodulus relative to bond_stiffness at the type pair's horizon
+  virtual const double *node_horizons() const { return nullptr; }
+  virtual bool make_graded_bond(int itype, int jtype, const double *xi, double r0, double vi,
+                                double vj, double /*hi*/, double /*hj*/, double &weight) const
+  {
+    return make_bond(itype, jtype, xi, r0, vi, vj, weight);
+  }
+  // zero the third moment of every node whose family no free surface cuts (the patch test
+  // of a linear displacement across a change of resolution, core/horizon_rule.h)
+  virtual bool corrects_patch_test() const { return false; }
+
   // what a bond is: a matrix bond (every pair in the horizon), or a fiber bond of a lamina
   // (Hu 2012 ch. 4), in addition to the matrix bond between the same nodes
   enum BondKind { BOND_MATRIX = 0, BOND_FIBER = 1 };

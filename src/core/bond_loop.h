@@ -11,6 +11,7 @@
 
 #include "core/bond_kernel.h"
 #include "core/damage_law.h"
+#include "core/horizon_rule.h"
 
 #include <cfloat>
 #include <cmath>
@@ -78,6 +79,29 @@ struct DirectGeometry {
             w,
             (row.flags[b] & kNofail) != 0,
             (unsigned char) kind};
+  }
+};
+
+// graded node sets: the bonds of a base geometry (table or per bond), each breaking at the
+// critical stretch of its own horizon, s0 (h_ref / h)^1/2, with h the rule's horizon of its
+// two nodes and h_ref the type pair's, for which s0 is given (the micromodulus of h is in
+// the weight)
+template <class Base> struct GradedGeometry {
+  Base base;
+  const double *node_h;    // each node's horizon, local and ghost
+  double *const *h_ref;    // per type pair
+  const int *type;
+  HorizonRule rule;
+  struct Row {
+    typename Base::Row base;
+    double hi;
+  };
+  Row row(int i) const { return {base.row(i), node_h[i]}; }
+  BondCoef get(const Row &r, int b, int itype, int j) const
+  {
+    BondCoef e = base.get(r.base, b, itype, j);
+    e.s0 *= std::sqrt(h_ref[itype][type[j]] / breaking_horizon(rule, r.hi, node_h[j]));
+    return e;
   }
 };
 

@@ -49,6 +49,25 @@ int horizon_bonds(HorizonRule rule, double delta_i, double delta_j, double r0, C
   return 1;
 }
 
+// the horizon with which a bond of the rule breaks: the rule's own; for dual, whose pair
+// may carry two directed bonds, the mean of the two horizons (one bond is stored per pair)
+inline double breaking_horizon(HorizonRule rule, double delta_i, double delta_j)
+{
+  return rule == HorizonRule::Min   ? std::min(delta_i, delta_j)
+         : rule == HorizonRule::Max ? std::max(delta_i, delta_j)
+                                    : 0.5 * (delta_i + delta_j);
+}
+
+// a bond of horizon h in a material of fixed E and G0, from the micromodulus and critical
+// stretch computed at h_ref: c ~ h^-(d+1) (c = 18 K / (pi h^4) in 3D, 9 E / (pi t h^3) in
+// plane stress) and s0 ~ h^-1/2 (s0 = sqrt(5 G0 / (9 K h)) in 3D), whatever the kernel
+inline double micromodulus_ratio(int dimension, double h_ref, double h)
+{
+  const double q = h_ref / h;
+  return dimension == 2 ? q * q * q : q * q * q * q;
+}
+double critical_stretch_ratio(double h_ref, double h);
+
 // ---- the patch-test correction ----
 //
 // Under an affine displacement u = H x the (linearised) bond-based force on node i is
@@ -77,6 +96,27 @@ struct PatchCorrection {
 // cut family's, which is the surface's business)
 PatchCorrection patch_correction(int dimension, int nnodes, const std::vector<PatchBond> &bonds,
                                  const std::vector<char> &held, double tol, int max_iterations);
+
+// the same on a node set split over processes: nodes [0, nowned) are this process's, the
+// others copies of nodes owned elsewhere (ghosts, periodic images). A bond is listed by one
+// process only. The communication: add each copy's entries (width per node) onto its owner,
+// give every copy its owner's entries, and sum or take the max of a number over all processes
+struct PatchComm {
+  virtual ~PatchComm() = default;
+  virtual void sum_to_owners(double * /*values*/, int /*width*/) {}
+  virtual void copy_to_copies(double * /*values*/, int /*width*/) {}
+  virtual double sum_all(double x) { return x; }
+  virtual double max_all(double x) { return x; }
+};
+// held: nowned entries. fixed (empty, or nc per node of nnodes): the third moments of the
+// bonds that are not listed and keep their factor 1, each node's shares on the process
+// that holds the bond (summed onto the owners here)
+PatchCorrection patch_correction(int dimension, int nowned, int nnodes,
+                                 const std::vector<PatchBond> &bonds, const std::vector<char> &held,
+                                 double tol, int max_iterations, PatchComm &comm,
+                                 std::vector<double> fixed = {});
+// the nc components of e^3 (4 in 2D, 10 in 3D) into q; returns nc
+int third_moment_terms(int dimension, const double e[3], double *q);
 
 }    // namespace pdfrac
 

@@ -1,0 +1,200 @@
+/* ----------------------------------------------------------------------
+   PDFRAC: bond families (internal fix PD_FAMILY) of graded node sets: the patch-test
+   correction of the bonds near a change of resolution (core/horizon_rule.h), run on the
+   bonds of this rank with the ghosts' shares communicated, at every build.
+------------------------------------------------------------------------- */
+
+#include "fix_pd_family.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "core/horizon_rule.h"
+#include "core/partial_volume.h"
+#include "domain.h"
+#include "error.h"
+#include "math_const.h"
+#include "neigh_list.h"
+#include "pd_bond_model.h"
+
+#include <cfloat>
+#include <cmath>
+#include <utility>
+
+using namespace LAMMPS_NS;
+using MathConst::MY_PI;
+using pdfrac::PDBondModel;
+
+namespace {
+// a node is held (its third moment is zeroed) when the nodes within its horizon fill this
+// share of the ball (disc) of the horizon: its family is not cut by a free surface (a node
+// 0.9 horizons from a plane face misses 1.9 % of its disc, 0.6 % of its ball). On the grids
+// of pd/graded the full families fill 1.004 (2D, m = 3; the cells the circle cuts are
+// counted by the HHB share of their centres), and 1.00-1.02 next to a change of resolution
+constexpr double kHeldFill = 0.99;
+// the bonds whose factors the correction may change: those within this many bonds of a
+// node whose family spans two horizons (the others keep 1 and their moments)
+constexpr int kPatchHops = 2;
+// the correction's tolerance: the largest third moment left, relative to the largest before
+constexpr double kPatchTolerance = 1.0e-10;
+constexpr int kPatchIterations = 5000;
+
+// the family fix's ghost communication and MPI reductions, for the solver
+struct FamilyPatchComm : pdfrac::PatchComm {
+  FixPDFamily *fix;
+  MPI_Comm world;
+  FamilyPatchComm(FixPDFamily *f, MPI_Comm w) : fix(f), world(w) {}
+  void sum_to_owners(double *v, int width) override { fix->reverse_sum_array(v, width); }
+  void copy_to_copies(double *v, int width) override { fix->forward_array(v, width); }
+  double sum_all(double x) override
+  {
+    double all = 0.0;
+    MPI_Allreduce(&x, &all, 1, MPI_DOUBLE, MPI_SUM, world);
+    return all;
+  }
+  double max_all(double x) override
+  {
+    double all = 0.0;
+    MPI_Allreduce(&x, &all, 1, MPI_DOUBLE, MPI_MAX, world);
+    return all;
+  }
+};
+}    // namespace
+
+/* ----------------------------------------------------------------------
+   held nodes (local): the volume of the nodes within the node's own horizon (each by the
+   HHB share of its cell) against the ball of the horizon. This sees a free surface at any
+   resolution, where a family's own volume cannot: under the mean rule a node next to a
+   coarser region has bonds longer than its horizon, one next to a finer region shorter.
+------------------------------------------------------------------------- */
+
+std::vector<char> FixPDFamily::held_nodes(PDBondModel *model)
+{
+  const int nlocal = atom->nlocal;
+  const double *h = model->node_horizons();
+  const double *vfrac = atom->vfrac;
+  double **x = atom->x;
+  const bool two_d = domain->dimension == 2;
+  std::vector<char> held(nlocal, 0);
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    if (i >= nlocal) continue;
+    double filled = vfrac[i];
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double d[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], two_d ? 0.0 : x[j][2] - x[i][2]};
+      const double r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      const double dx = model->node_spacing(vfrac[j]);
+      filled += vfrac[j] * pdfrac::volume_fraction(pdfrac::VolumeRule::HHB, r, h[i], dx);
+    }
+    const double ball = two_d ? MY_PI * h[i] * h[i] * model->body_thickness()
+                              : 4.0 / 3.0 * MY_PI * h[i] * h[i] * h[i];
+    held[i] = filled >= kHeldFill * ball ? 1 : 0;
+  }
+  return held;
+}
+
+/* ----------------------------------------------------------------------
+   the correction (the model asks for it, on graded sets): bonds with an end within one
+   bond of a node whose family spans two horizons take part; the nodes they reach are
+   constrained (when held), the rest of the set keeps beta = 1 and its zero third moments
+------------------------------------------------------------------------- */
+
+void FixPDFamily::correct_patch_test(PDBondModel *model)
+{
+  patch_summary.clear();
+  const double *h = model->node_horizons();
+  if (!h || !model->corrects_patch_test()) return;
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  const int *type = atom->type;
+  const double *vfrac = atom->vfrac;
+  double **x = atom->x;
+  const int dim = domain->dimension;
+
+  // the nodes next to a change of resolution, then one bond further
+  std::vector<double> near(nall, 0.0);
+  for (int i = 0; i < nlocal; i++)
+    for (int b = 0; b < nbond[i]; b++) {
+      const int j = (int) partner[i][b];
+      if (h[i] != h[j]) near[i] = near[j] = 1.0;
+    }
+  for (int pass = 0; pass < kPatchHops; pass++) {
+    reverse_sum_array(near.data());
+    for (int i = 0; i < nall; i++) near[i] = (i < nlocal && near[i] > 0.0) ? 1.0 : 0.0;
+    forward_array(near.data(), 1);
+    if (pass == kPatchHops - 1) break;
+    std::vector<double> grown(near);
+    for (int i = 0; i < nlocal; i++)
+      for (int b = 0; b < nbond[i]; b++) {
+        const int j = (int) partner[i][b];
+        if (near[i] > 0.0 || near[j] > 0.0) grown[i] = grown[j] = 1.0;
+      }
+    near.swap(grown);
+  }
+
+  // the free bonds, and the third moments of the others at their nodes
+  const int nc = dim == 2 ? 4 : 10;
+  std::vector<pdfrac::PatchBond> bonds;
+  std::vector<std::pair<int, int>> where;
+  std::vector<double> fixed(nc * (size_t) nall, 0.0);
+  double q[10];
+  for (int i = 0; i < nlocal; i++)
+    for (int b = 0; b < nbond[i]; b++) {
+      const int j = (int) partner[i][b];
+      const double d[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1],
+                           dim == 2 ? 0.0 : x[j][2] - x[i][2]};
+      const double r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      const double c = model->bond_stiffness(type[i], type[j], kind(i, b)) * weight(i, b);
+      const pdfrac::PatchBond bond{
+          i, j, {d[0] / r, d[1] / r, d[2] / r}, c * vfrac[j], c * vfrac[i]};
+      if (near[i] > 0.0 || near[j] > 0.0) {
+        bonds.push_back(bond);
+        where.emplace_back(i, b);
+        continue;
+      }
+      pdfrac::third_moment_terms(dim, bond.e, q);
+      for (int k = 0; k < nc; k++) {
+        fixed[nc * (size_t) i + k] += bond.k_i * q[k];
+        fixed[nc * (size_t) j + k] -= bond.k_j * q[k];
+      }
+    }
+  const std::vector<char> held = held_nodes(model);
+  FamilyPatchComm pcomm(this, world);
+  const pdfrac::PatchCorrection fix = pdfrac::patch_correction(
+      dim, nlocal, nall, bonds, held, kPatchTolerance, kPatchIterations, pcomm, std::move(fixed));
+
+  double lo = 1.0, hi = 1.0, changed = 0.0, nheld = 0.0;
+  for (size_t k = 0; k < bonds.size(); k++) {
+    const double beta = fix.beta[k];
+    set_build_weight(where[k].first, where[k].second,
+                     weight(where[k].first, where[k].second) * beta);
+    lo = MIN(lo, beta);
+    hi = MAX(hi, beta);
+    if (beta != 1.0) changed += 1.0;
+  }
+  for (int i = 0; i < nlocal; i++)
+    if (held[i] && near[i] > 0.0) nheld += 1.0;
+  double mine[2] = {-lo, hi}, all[2];
+  MPI_Allreduce(mine, all, 2, MPI_DOUBLE, MPI_MAX, world);
+  double counts[3] = {changed, nheld, (double) bonds.size()}, counts_all[3];
+  MPI_Allreduce(counts, counts_all, 3, MPI_DOUBLE, MPI_SUM, world);
+  patch_summary = {-all[0],       all[1],       fix.residual, (double) fix.iterations,
+                   counts_all[0], counts_all[1]};
+  if (comm->me == 0)
+    utils::logmesg(lmp,
+                   "PD_FAMILY: patch-test correction across resolutions: {:.0f} of {:.0f} bonds "
+                   "near a change of resolution scaled by {:.4g} to {:.4g}, third moments of "
+                   "{:.0f} held nodes there to {:.2e} of before ({} iterations)\n",
+                   counts_all[0], counts_all[2], -all[0], all[1], counts_all[1], fix.residual,
+                   fix.iterations);
+  if (!(all[0] > -1.0e300) || !std::isfinite(fix.residual))
+    error->all(FLERR, "Fix PD_FAMILY: the patch-test correction of the graded bonds failed "
+                      "(non-finite factors); use pair_style ... patch no and report the input");
+  if (-all[0] <= 0.0)
+    error->all(FLERR,
+               "Fix PD_FAMILY: the patch-test correction needs a bond factor {:.4g} <= 0 "
+               "across a change of resolution; grade the node set more gently (a factor 2 "
+               "per level, zones wider than two coarse horizons) or use pair_style ... "
+               "patch no",
+               -all[0]);
+}
