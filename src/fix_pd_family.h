@@ -158,6 +158,9 @@ class FixPDFamily : public Fix {
   int partner_version() const { return partner_version_; }
 
   bool built() const { return built_flag != 0; }
+  // the patch-test correction of the last build on a graded set: smallest and largest bond
+  // factor, residual, iterations, bonds changed, held nodes near a change (empty: none ran)
+  std::vector<double> patch_summary;
   // true until the first force computation after the families were built here
   bool fresh;
   double dt_stable;       // stable time step of the families, set by the pair at setup
@@ -327,7 +330,6 @@ class FixPDFamily : public Fix {
   // graded node sets: the bond factors of the patch-test correction (fix_pd_family_graded.cpp)
   void correct_patch_test(pdfrac::PDBondModel *model);
   std::vector<char> held_nodes(pdfrac::PDBondModel *model);
-  std::vector<double> patch_summary;    // of the last correction, for the log and extract
   void compress_geometry();
   bool distinct_local_geometries(std::vector<Geometry> &mine);
   void set_nofail(int i, int b, bool on);

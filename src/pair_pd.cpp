@@ -38,11 +38,11 @@ PairPD::PairPD(LAMMPS *lmp, const char *style) :
     thickness(1.0), model_set(false), volume_set(false), thickness_set(false), contact_set(false),
     surface(false), storage(STORAGE_AUTO), unstable_warn(false), families_were_built(false),
     damage_law(&pdfrac::damage_law<CriticalStretch>()), damage_values(), step_law(damage_law),
-    graded(false), horizon_rule(pdfrac::HorizonRule::Mean), patch_graded(true), graded_hmin(0.0),
-    graded_hmax(0.0), delta(nullptr), youngs(nullptr), g0(nullptr), cut_global(0.0),
-    max_spacing(0.0), family(nullptr), uniform_volume(false), uniform_v(1.0), dt_stable(0.0),
-    stiffness(nullptr), nmax_stiffness(0), node_damage(nullptr), intact_now(nullptr),
-    nmax_damage(0), energy_broken(0.0), track_broken(false), broke_now(false),
+    graded(false), built_graded(false), horizon_rule(pdfrac::HorizonRule::Mean), patch_graded(true),
+    graded_hmin(0.0), graded_hmax(0.0), delta(nullptr), youngs(nullptr), g0(nullptr),
+    cut_global(0.0), max_spacing(0.0), family(nullptr), uniform_volume(false), uniform_v(1.0),
+    dt_stable(0.0), stiffness(nullptr), nmax_stiffness(0), node_damage(nullptr),
+    intact_now(nullptr), nmax_damage(0), energy_broken(0.0), track_broken(false), broke_now(false),
     reverse_broken(false), contact(CONTACT_NONE), contact_cut(0.0), contact_box_fixed(false),
     contact_counted_ghosts_count(0.0), contact_found_now(false)
 {
@@ -224,6 +224,20 @@ void PairPD::init_style()
   // whose cutoff would be the contact distance plus the whole skin
   contact_cut = contact != CONTACT_NONE ? 1.35 * max_spacing : 0.0;
   init_fixes();
+  // families built on a graded set hold the bonds of its horizons, whose critical stretches
+  // the loop takes from the nodes' horizons: both must still be there, or both absent
+  if (family->built() && built_graded != graded)
+    error->all(FLERR,
+               built_graded
+                   ? "Pair style {}: the bond families were built on a graded node set, but the "
+                     "per-node horizons of pd/graded are gone; after read_restart define 'fix "
+                     "PD_GRADED all property/atom d_pd_dx d_pd_delta i_pd_level ghost yes' "
+                     "again"
+                   : "Pair style {}: the bond families were built with the pair_coeff "
+                     "horizons, but the nodes now have per-node horizons of pd/graded that "
+                     "differ from them; use 'pair_style none' first to build new families",
+               style);
+  if (!family->built()) built_graded = graded;
 }
 
 // node spacing for partial volumes comes from node volumes, no lattice needed

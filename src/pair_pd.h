@@ -119,7 +119,7 @@ class PairPD : public Pair,
 
   // graded node sets: found at init_style (find_graded_horizons); a leaf that cannot use
   // them says why (graded_unsupported, empty: it can)
-  bool graded;
+  bool graded, built_graded;    // built_graded: the families were built on a graded set
   pdfrac::HorizonRule horizon_rule;
   bool patch_graded;
   double graded_hmin, graded_hmax;    // smallest and largest node horizon

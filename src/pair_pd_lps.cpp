@@ -46,7 +46,8 @@ PairPDLPS::PairPDLPS(LAMMPS *lmp) :
     coef_version(-1), build_prd{0.0, 0.0, 0.0}, coef_box_version(-1)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pd_lps);
-  build_settings_names = "model, influence, isotropy, volume rule, thickness, surface, storage, horizons and patch";
+  build_settings_names =
+      "model, influence, isotropy, volume rule, thickness, surface, storage, horizons and patch";
 }
 
 PairPDLPS::~PairPDLPS()

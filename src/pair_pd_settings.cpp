@@ -305,19 +305,20 @@ void PairPD::read_damage_law(FILE *fp)
 // files that has it)
 void PairPD::write_graded_restart(FILE *fp)
 {
-  const int v[2] = {static_cast<int>(horizon_rule), patch_graded ? 1 : 0};
-  fwrite(v, sizeof(int), 2, fp);
+  const int v[3] = {static_cast<int>(horizon_rule), patch_graded ? 1 : 0, built_graded ? 1 : 0};
+  fwrite(v, sizeof(int), 3, fp);
 }
 
 void PairPD::read_graded_restart(FILE *fp)
 {
-  int v[2] = {0, 0};
-  if (comm->me == 0) utils::sfread(FLERR, v, sizeof(int), 2, fp, nullptr, error);
-  MPI_Bcast(v, 2, MPI_INT, 0, world);
+  int v[3] = {0, 0, 0};
+  if (comm->me == 0) utils::sfread(FLERR, v, sizeof(int), 3, fp, nullptr, error);
+  MPI_Bcast(v, 3, MPI_INT, 0, world);
   const auto names = pdfrac::horizon_rule_names();
   if (v[0] < 0 || v[0] >= (int) names.size())
     error->all(FLERR, "Pair style {}: restart file names horizon rule {} of {} known", style, v[0],
                names.size());
   horizon_rule = static_cast<pdfrac::HorizonRule>(v[0]);
   patch_graded = v[1] != 0;
+  built_graded = v[2] != 0;
 }

@@ -4,7 +4,10 @@
 #ifndef PDFRAC_TEST_GRADED_PLATE_H
 #define PDFRAC_TEST_GRADED_PLATE_H
 
+#include "fix_pd_family.h"
+#include "lammps.h"
 #include "lmp_fixture.h"
+#include "modify.h"
 
 #include <map>
 #include <string>
@@ -34,6 +37,17 @@ inline std::map<long, double> property(LAMMPS_NS::LAMMPS *lmp, const std::string
   auto values = per_atom_compute(lmp, id);
   run(lmp, "uncompute " + id);
   return values;
+}
+
+// the smallest and largest bond factor of the last patch-test correction (1, 1: none ran)
+inline void patch_factors(LAMMPS_NS::LAMMPS *lmp, double &lo, double &hi)
+{
+  lo = hi = 1.0;
+  LAMMPS_NS::FixPDFamily *family = LAMMPS_NS::FixPDFamily::find(lmp->modify);
+  if (family && family->patch_summary.size() >= 2) {
+    lo = family->patch_summary[0];
+    hi = family->patch_summary[1];
+  }
 }
 
 }    // namespace pdtest

@@ -50,8 +50,9 @@ TEST(PairStyle, UnknownKeyword)
   Lmp l;
   const std::string msg = l.err(k3D + "pair_style pd/bond bogus 1");
   EXPECT_NE(msg.find("unknown keyword 'bogus'"), std::string::npos) << msg;
-  EXPECT_TRUE(
-      has(msg, "model, thickness, volume, kernel, contact, surface, damage, storage, unstable or compat"))
+  EXPECT_TRUE(has(
+      msg, "model, thickness, volume, kernel, contact, surface, damage, storage, unstable, compat, "
+           "horizons or patch"))
       << msg;
 }
 

@@ -2,8 +2,8 @@
    count of nested zones, the smallest node distance, per-node spacing, horizon and level,
    the values after write_restart/read_restart, a single-level set that is the same model
    as create_atoms's grid under pair_style pd/bond, and a multi-level set refused by the
-   pair style. (Bad arguments: misuse/graded.cases; 1 against 2 ranks:
-   unittest/mpi/test_graded_ranks.cpp.) */
+   state-based pair style (pd/bond on graded sets: test_pair_pd_graded.cpp). (Bad arguments:
+   misuse/graded.cases; 1 against 2 ranks: unittest/mpi/test_graded_ranks.cpp.) */
 
 #include "graded_plate.h"
 #include "lmp_fixture.h"
@@ -206,13 +206,13 @@ run 0
   pdtest::close_lammps(graded);
 }
 
-TEST_F(PDgraded, PairStyleRefusesPerNodeHorizonsItDoesNotUse)
+TEST_F(PDgraded, StateBasedPairRefusesPerNodeHorizons)
 {
   run(lmp, kGradedPlate);
-  const std::string msg =
-      pdtest::error_of(lmp, "pair_style pd/bond thickness 0.002\npair_coeff 1 1 72e9 3.8 0.01\n"
-                            "run 0");
-  EXPECT_NE(msg.find("Pair style pd/bond: per-node horizons of pd/graded are not used yet"),
+  const std::string msg = pdtest::error_of(
+      lmp, "pair_style pd/lps model plane/stress thickness 0.002\npair_coeff 1 1 72e9 0.22 3.8 "
+           "0.01\nrun 0");
+  EXPECT_NE(msg.find("Pair style pd/lps: the node set has per-node horizons of pd/graded"),
             std::string::npos)
       << msg;
 }

@@ -1,12 +1,14 @@
 /* command pd/graded on 1 and on 2 MPI ranks: the same node set, atom ID for atom ID
    (positions, volumes, spacings, horizons, levels), after the nodes are sheared across the rank
-   boundary (reneighbouring every step, atoms sorted) and after write_restart/read_restart.
-   Run through mpirun -np 2. */
+   boundary (reneighbouring every step, atoms sorted) and after write_restart/read_restart;
+   pair_style pd/bond on it, bonds breaking, the same by atom ID. Run through mpirun -np 2. */
 
 #include "graded_plate.h"
 #include "lmp_fixture.h"
 
 #include "atom.h"
+#include "fix_pd_family.h"
+#include "modify.h"
 #include "lammps.h"
 
 #include <gtest/gtest.h>
@@ -19,6 +21,7 @@
 #include <unistd.h>
 #include <vector>
 
+using LAMMPS_NS::FixPDFamily;
 using LAMMPS_NS::LAMMPS;
 
 namespace {
@@ -112,4 +115,53 @@ TEST(PDgradedRanks, SameNodeSetByAtomIdOnOneAndTwoRanks)
   pdtest::report(pdtest::format("1 and 2 ranks: %g nodes, identical by atom ID; %g nodes changed "
                                 "rank in the drift",
                                 (double) two.created.size(), two.moved));
+}
+
+namespace {
+
+// pd/bond on the graded plate (three levels around x = 10 mm), stretched along x until bonds
+// break: the patch-test correction runs over both ranks (its sums in another order), the
+// bonds of the rule cross the rank boundary
+struct GradedRun {
+  std::map<long, std::vector<double>> x;
+  double broken = 0.0, lo = 0.0, hi = 0.0;
+};
+
+GradedRun pd_bond_on(MPI_Comm comm)
+{
+  LAMMPS *lmp = pdtest::open_lammps(comm);
+  pdtest::run(lmp, std::string(pdtest::kGradedPlate) + R"(
+pair_style pd/bond model plane/stress thickness 0.002
+pair_coeff 1 1 72e9 3.8 0.0025
+fix nve all nve
+timestep 5e-8
+run 0
+variable vx atom 6.0*x/0.05
+velocity all set v_vx NULL NULL
+run 200
+)");
+  GradedRun r;
+  r.x = pdtest::positions(lmp);
+  r.broken = pdtest::evaluate(lmp, "f_PD_FAMILY[2]");
+  pdtest::patch_factors(lmp, r.lo, r.hi);
+  pdtest::close_lammps(lmp);
+  return r;
+}
+
+}    // namespace
+
+TEST(PDgradedRanks, PdBondOnAGradedSetIsTheSameOnOneAndTwoRanks)
+{
+  GradedRun one, two;
+  if (!pdtest::on_one_and_all_ranks(pd_bond_on, one, two)) return;
+  EXPECT_GT(one.broken, 100.0);
+  EXPECT_EQ(one.broken, two.broken);
+  EXPECT_LT(one.lo, 0.99);
+  EXPECT_NEAR(one.lo, two.lo, 1e-9);
+  EXPECT_NEAR(one.hi, two.hi, 1e-9);
+  const double dx = pdtest::max_difference(one.x, two.x);
+  EXPECT_LT(dx, 1e-13);
+  pdtest::report(pdtest::format("pd/bond on the graded plate: %g bonds broken on 1 and 2 ranks, "
+                                "positions within %.2g m, bond factors %.4g to %.4g",
+                                one.broken, dx, one.lo, one.hi));
 }

@@ -1,0 +1,232 @@
+/* pair_style pd/bond on graded node sets (pd/graded): the patch test of each rule for bonds
+   across horizons, with and without the patch-test correction, on a free 2D strip whose
+   right half has half the spacing (and horizon) of its left half: under an affine
+   displacement the nodes away from the free edges feel the ghost forces of the change of
+   resolution, against the largest force of a free edge. Newton's third law; bonds of a
+   one-level set whose horizon differs from pair_coeff's are those of a pair_coeff at that
+   horizon (micromodulus and critical stretch scaled from the reference, breaking
+   included); the stable time step of the finest nodes; restart continues bit for bit.
+   (1 against 2 ranks: unittest/mpi/test_graded_ranks.cpp.) */
+
+#include "graded_plate.h"
+#include "lmp_fixture.h"
+
+#include "fix_pd_family.h"
+#include "lammps.h"
+#include "modify.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <unistd.h>
+#include <string>
+#include <vector>
+
+using LAMMPS_NS::FixPDFamily;
+using LAMMPS_NS::LAMMPS;
+using pdtest::evaluate;
+using pdtest::format;
+using pdtest::run;
+
+namespace {
+
+// an empty 2D box [0, lx] x [0, 0.02] (units si) for 1 mm thick nodes
+std::string box(double lx)
+{
+  return format("units si\ndimension 2\nboundary s s p\natom_style peri\natom_modify map "
+                "array\nregion box block 0 %g 0 0.02 -0.001 0.001 units box\ncreate_box 1 box\n",
+                lx);
+}
+
+// 80 x 20 mm, 1 mm thick; cells of 2 mm for x < 40 mm and 1 mm beyond, m = 3
+const char *kStripNodes =
+    "pd/graded 1 0.002 m 3 density 2440 thickness 0.001 region box zone 1 0.04 INF EDGE EDGE\n";
+const std::string kStrip = box(0.08) + kStripNodes;
+
+// an affine displacement of the built families, and the largest force of the nodes farther
+// than 8 mm (1.33 coarse horizons) from every edge (c_inner) and of the others (c_edge)
+const char *kAffine = R"lmp(
+run 0
+variable ux atom x+1e-4*x+0.5e-4*y
+variable uy atom y+0.3e-4*x-0.7e-4*y
+set group all x v_ux
+set group all y v_uy
+variable fm atom sqrt(fx*fx+fy*fy)
+variable inner atom "(x>0.0080001)*(x<0.0720001)*(y>0.008)*(y<0.0120001)"
+variable fin atom v_fm*v_inner
+variable fout atom v_fm*(1-v_inner)
+compute vol all property/atom vfrac
+variable vfx atom c_vol*fx
+variable vfy atom c_vol*fy
+variable fa atom c_vol*(abs(fx)+abs(fy))
+compute inner all reduce max v_fin
+compute edge all reduce max v_fout
+compute fsum all reduce sum v_vfx v_vfy v_fa
+thermo_style custom step pe c_inner c_edge c_fsum[*]
+run 0
+)lmp";
+
+struct Patch {
+  double ghost;       // largest inner force / largest edge force
+  double momentum;    // |sum V f| / sum V |f| (f: force densities)
+  double lo, hi;      // the correction's bond factors (1, 1 without it)
+};
+
+Patch patch_test(const std::string &rule, bool corrected)
+{
+  LAMMPS *lmp = pdtest::open_lammps();
+  run(lmp, kStrip + format("pair_style pd/bond model plane/stress thickness 0.001 volume hhb ") +
+               "horizons " + rule + (corrected ? " patch yes" : " patch no") +
+               "\npair_coeff 1 1 72e9 3.8 0.003\n" + kAffine);
+  Patch p;
+  p.ghost = evaluate(lmp, "c_inner") / evaluate(lmp, "c_edge");
+  p.momentum = std::hypot(evaluate(lmp, "c_fsum[1]"), evaluate(lmp, "c_fsum[2]")) /
+               evaluate(lmp, "c_fsum[3]");
+  pdtest::patch_factors(lmp, p.lo, p.hi);
+  pdtest::close_lammps(lmp);
+  return p;
+}
+
+}    // namespace
+
+// every rule leaves ghost forces of 0.2-0.4 of a free edge's force without the correction,
+// and below 1e-4 with it (measured 6e-6 to 5e-5); momentum to round-off either way
+TEST(PairPDGraded, PatchTestOfEachRuleWithAndWithoutTheCorrection)
+{
+  for (const char *rule : {"mean", "min", "max", "dual"}) {
+    const Patch plain = patch_test(rule, false);
+    const Patch fixed = patch_test(rule, true);
+    EXPECT_GT(plain.ghost, 0.05) << rule;
+    EXPECT_LT(fixed.ghost, 1.0e-4) << rule;
+    EXPECT_LT(plain.momentum, 1.0e-12) << rule;
+    EXPECT_LT(fixed.momentum, 1.0e-12) << rule;
+    EXPECT_EQ(plain.lo, 1.0);
+    EXPECT_GT(fixed.lo, 0.3) << rule;
+    EXPECT_LT(fixed.hi, 2.5) << rule;
+    pdtest::report(std::string("patch test, rule ") + rule +
+                   format(": ghost force / free-edge force %.3g uncorrected, %.3g corrected "
+                          "(bond factors %.3g to %.3g); momentum %.2g",
+                          plain.ghost, fixed.ghost, fixed.lo, fixed.hi, fixed.momentum));
+  }
+}
+
+namespace {
+
+// a one-level 2D plate (1 mm cells, m = 3: horizon 3 mm) pulled by a smooth displacement
+// that breaks bonds where it stretches most
+std::string one_level_plate(const std::string &pair_coeff_horizon)
+{
+  return box(0.03) + R"(
+pd/graded 1 0.001 m 3 density 2440 thickness 0.001 region box
+pair_style pd/bond model plane/stress thickness 0.001
+pair_coeff 1 1 72e9 3.8 )" +
+         pair_coeff_horizon + R"(
+run 0
+variable ux atom x+4e-4*x*x/0.03
+variable uy atom y-1e-4*y*x/0.03
+set group all x v_ux
+set group all y v_uy
+run 0
+)";
+}
+
+}    // namespace
+
+// the nodes' horizons (3 mm) differ from pair_coeff's (2 mm): every bond gets c and s0 of
+// 3 mm from those of 2 mm, which is pair_coeff at 3 mm on the same nodes (breaking too)
+TEST(PairPDGraded, NodeHorizonsScaleTheBondsFromThePairCoeffHorizon)
+{
+  LAMMPS *graded = pdtest::open_lammps();
+  run(graded, one_level_plate("0.002"));
+  LAMMPS *plain = pdtest::open_lammps();
+  run(plain, one_level_plate("0.003"));
+  const double broken = evaluate(plain, "f_PD_FAMILY[2]");
+  EXPECT_GT(broken, 100.0);
+  EXPECT_EQ(evaluate(graded, "f_PD_FAMILY[2]"), broken);
+  EXPECT_EQ(evaluate(graded, "f_PD_FAMILY[1]"), evaluate(plain, "f_PD_FAMILY[1]"));
+  const double diff =
+      pdtest::max_relative_difference(pdtest::forces(plain), pdtest::forces(graded));
+  EXPECT_LT(diff, 1.0e-12);
+  EXPECT_NEAR(evaluate(graded, "pe") / evaluate(plain, "pe"), 1.0, 1.0e-12);
+  pdtest::report(format("horizon 3 mm on nodes, 2 mm in pair_coeff: %g bonds broken as at 3 mm, "
+                        "forces within %.2g",
+                        broken, diff));
+  pdtest::close_lammps(graded);
+  pdtest::close_lammps(plain);
+}
+
+namespace {
+double stable_step(const std::string &nodes)
+{
+  LAMMPS *lmp = pdtest::open_lammps();
+  run(lmp, box(0.08) + nodes + R"(
+pair_style pd/bond model plane/stress thickness 0.001
+pair_coeff 1 1 72e9 3.8 0.003
+run 0
+)");
+  const double dt = evaluate(lmp, "f_PD_FAMILY[3]");
+  pdtest::close_lammps(lmp);
+  return dt;
+}
+}    // namespace
+
+// the finest nodes set the stable time step: the graded strip's is that of the uniform
+// fine strip (within the few per cent its interface nodes add), half the coarse one's
+TEST(PairPDGraded, FinestNodesSetTheStableTimeStep)
+{
+  const double graded = stable_step(kStripNodes);
+  const double fine =
+      stable_step("pd/graded 1 0.001 m 3 density 2440 thickness 0.001 region box\n");
+  const double coarse =
+      stable_step("pd/graded 1 0.002 m 3 density 2440 thickness 0.001 region box\n");
+  EXPECT_LE(graded, 1.0001 * fine);
+  EXPECT_GT(graded, 0.8 * fine);
+  EXPECT_GT(coarse, 1.8 * graded);
+  pdtest::report(format("stable time step: graded %.4g s, uniform fine %.4g s, uniform coarse "
+                        "%.4g s",
+                        graded, fine, coarse));
+}
+
+// a graded strip stretched until bonds break: the run continued from a restart file is the
+// run continued in memory, bit for bit
+TEST(PairPDGraded, RestartContinuesBitForBit)
+{
+  const std::string file = "test_pair_pd_graded_" + std::to_string(getpid()) + ".restart";
+  const std::string motion = R"(
+fix nve all nve
+timestep 2e-8
+run 0
+variable vx atom 4.0*(x-0.04)/0.04
+velocity all set v_vx NULL NULL
+run 150
+)";
+  LAMMPS *lmp = pdtest::open_lammps();
+  run(lmp, kStrip +
+               "pair_style pd/bond model plane/stress thickness 0.001\npair_coeff 1 1 72e9 3.8 "
+               "0.003\n" +
+               motion + "write_restart " + file + "\nrun 150\n");
+  const auto x_memory = pdtest::positions(lmp);
+  const double broken = evaluate(lmp, "f_PD_FAMILY[2]");
+  pdtest::close_lammps(lmp);
+  EXPECT_GT(broken, 50.0);
+
+  LAMMPS *again = pdtest::open_lammps();
+  const std::string forgot =
+      pdtest::error_of(again, "read_restart " + file + "\nfix nve all nve\nrun 1");
+  EXPECT_NE(forgot.find("were built on a graded node set, but the per-node horizons of "
+                        "pd/graded are gone"),
+            std::string::npos)
+      << forgot;
+  pdtest::close_lammps(again);
+  LAMMPS *restarted = pdtest::open_lammps();
+  run(restarted, "read_restart " + file +
+                     "\nfix PD_GRADED all property/atom d_pd_dx d_pd_delta i_pd_level ghost "
+                     "yes\nfix nve all nve\nrun 150\n");
+  std::remove(file.c_str());
+  EXPECT_EQ(pdtest::positions(restarted), x_memory);
+  EXPECT_EQ(evaluate(restarted, "f_PD_FAMILY[2]"), broken);
+  pdtest::report(format("graded restart: %g bonds broken, positions equal", broken));
+  pdtest::close_lammps(restarted);
+}
