@@ -117,10 +117,12 @@ void FixPDFamily::init()
     if (!built_flag || rebuild_pending) {
       check_neighbor_bins(model);
       check_node_volumes(model);
-      check_build_memory(model);
+      if (!model->node_horizons()) check_build_memory(model);
     }
   }
-  if (!built_flag || rebuild_pending)
+  // a graded set finds its candidates itself (core/graded_search.h): a list at the largest
+  // horizon would hold (delta_max / dx_min)^d partners of every fine node
+  if ((!built_flag || rebuild_pending) && !model->node_horizons())
     pdfrac::compat::request_occasional_full_list(neighbor, this, instance_me);
 }
 

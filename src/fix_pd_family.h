@@ -241,6 +241,19 @@ class FixPDFamily : public Fix {
   int comm_width;
   bool comm_reverse_min;    // reverse communication keeps the smaller value, not the sum
 
+  // the candidate pairs of a build: the occasional list's, or a graded set's own
+  struct Candidates {
+    int inum;
+    const int *ilist, *numneigh;
+    int *const *firstneigh;
+  };
+  Candidates candidates{0, nullptr, nullptr, nullptr};
+  std::vector<int> graded_ilist, graded_numneigh, graded_partners;
+  std::vector<int *> graded_firstneigh;
+  void find_candidates(pdfrac::PDBondModel *model);
+  void find_graded_candidates(pdfrac::PDBondModel *model);
+  void release_candidates();
+
   void build_families(bool from_reference = false);
   std::vector<double> move_to_reference_positions();
   std::vector<double> count_partners(pdfrac::PDBondModel *model);
@@ -329,7 +342,7 @@ class FixPDFamily : public Fix {
   void scale_bond_stiffness(pdfrac::PDBondModel *model);
   // graded node sets: the bond factors of the patch-test correction (fix_pd_family_graded.cpp)
   void correct_patch_test(pdfrac::PDBondModel *model);
-  std::vector<char> held_nodes(pdfrac::PDBondModel *model);
+  std::vector<char> held_nodes(pdfrac::PDBondModel *model, const std::vector<char> &which);
   void compress_geometry();
   bool distinct_local_geometries(std::vector<Geometry> &mine);
   void set_nofail(int i, int b, bool on);

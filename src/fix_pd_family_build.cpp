@@ -22,6 +22,7 @@
 #include "neighbor.h"
 #include "pair.h"
 #include "core/family_scaling.h"
+#include "core/graded_search.h"
 #include "pd_bond_model.h"
 #include "pdfrac_compat.h"
 
@@ -59,9 +60,10 @@ void FixPDFamily::build_families(bool from_reference)
                  "largest bond length {} (each pair of nodes may be bonded once)",
                  prd[d], axis[d], rmax);
 
-  neighbor->build_one(list);
+  if (!model->node_horizons()) neighbor->build_one(list);
   std::vector<double> xnow;
   if (from_reference) xnow = move_to_reference_positions();
+  find_candidates(model);
 
   scaling->prepare_bonds();
   fibers = scaling->has_fiber_bonds();
@@ -96,6 +98,51 @@ void FixPDFamily::build_families(bool from_reference)
   precrack_cut = 0;
   check_families_not_empty(model, nearest);
   log_build(model);
+  release_candidates();
+}
+
+// the occasional list's pairs, or (graded sets) those of the nodes' own reaches at the
+// positions of the build (the reference positions of a rebuild)
+void FixPDFamily::find_candidates(PDBondModel *model)
+{
+  if (model->node_horizons()) {
+    find_graded_candidates(model);
+    return;
+  }
+  candidates = {list->inum, list->ilist, list->numneigh, list->firstneigh};
+}
+
+void FixPDFamily::find_graded_candidates(PDBondModel *model)
+{
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  const double *h = model->node_horizons();
+  double **x = atom->x;
+  std::vector<pdfrac::SearchNode> nodes(nall);
+  for (int i = 0; i < nall; i++)
+    nodes[i] = {{x[i][0], x[i][1], x[i][2]}, h[i], model->node_spacing(atom->vfrac[i])};
+  pdfrac::CandidateRows rows = pdfrac::graded_candidates(
+      domain->dimension, nlocal, nodes, [model](double hi, double dxi, double hj, double dxj) {
+        return model->graded_reach(hi, dxi, hj, dxj);
+      });
+  graded_partners.swap(rows.partners);
+  graded_ilist.resize(nlocal);
+  graded_numneigh.resize(nlocal);
+  graded_firstneigh.resize(nlocal);
+  for (int i = 0; i < nlocal; i++) {
+    graded_ilist[i] = i;
+    graded_numneigh[i] = (int) (rows.start[i + 1] - rows.start[i]);
+    graded_firstneigh[i] = graded_partners.data() + rows.start[i];
+  }
+  candidates = {nlocal, graded_ilist.data(), graded_numneigh.data(), graded_firstneigh.data()};
+}
+
+void FixPDFamily::release_candidates()
+{
+  std::vector<int>().swap(graded_ilist);
+  std::vector<int>().swap(graded_numneigh);
+  std::vector<int>().swap(graded_partners);
+  std::vector<int *>().swap(graded_firstneigh);
+  candidates = {0, nullptr, nullptr, nullptr};
 }
 
 // a rebuild takes the bond vectors at the reference positions x0, of which the nodes may
@@ -251,10 +298,10 @@ void FixPDFamily::scan_candidate_bonds(PDBondModel *model, Visit visit, Each eac
   // owner rule and the lengths
   const double zon = domain->dimension == 2 ? 0.0 : 1.0;
   const double *node_h = model->node_horizons();
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    const int *jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+  for (int ii = 0; ii < candidates.inum; ii++) {
+    const int i = candidates.ilist[ii];
+    const int *jlist = candidates.firstneigh[i];
+    for (int jj = 0; jj < candidates.numneigh[i]; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
       const double xi[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], zon * (x[j][2] - x[i][2])};
       each(i, j, xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);

@@ -9,34 +9,32 @@
 #include "atom.h"
 #include "comm.h"
 #include "core/horizon_rule.h"
-#include "core/partial_volume.h"
 #include "domain.h"
 #include "error.h"
-#include "math_const.h"
-#include "neigh_list.h"
+#include "neighbor.h"
 #include "pd_bond_model.h"
 
 #include <cfloat>
+#include <array>
 #include <cmath>
 #include <utility>
 
 using namespace LAMMPS_NS;
-using MathConst::MY_PI;
 using pdfrac::PDBondModel;
 
 namespace {
-// a node is held (its third moment is zeroed) when the nodes within its horizon fill this
-// share of the ball (disc) of the horizon: its family is not cut by a free surface (a node
-// 0.9 horizons from a plane face misses 1.9 % of its disc, 0.6 % of its ball). On the grids
-// of pd/graded the full families fill 1.004 (2D, m = 3; the cells the circle cuts are
-// counted by the HHB share of their centres), and 1.00-1.02 next to a change of resolution
-constexpr double kHeldFill = 0.99;
-// the bonds whose factors the correction may change: those within this many bonds of a
-// node whose family spans two horizons (the others keep 1 and their moments)
-constexpr int kPatchHops = 2;
+// a node is held (its third moment is zeroed) when the body reaches beyond its horizon in
+// every direction: a probe point at kProbeReach horizons along each of the 8 (2D) or 26
+// (3D) directions to the neighbouring cells of a grid lies in the cell of a node. A node
+// a free surface cuts keeps the moment of its cut family, which no factor of the bonds
+// near a change of resolution should try to cancel.
+constexpr double kProbeReach = 1.05;
 // the correction's tolerance: the largest third moment left, relative to the largest before
 constexpr double kPatchTolerance = 1.0e-10;
 constexpr int kPatchIterations = 5000;
+// the bonds whose factors the correction may change: those within this many bonds of a
+// node whose family spans two horizons (the others keep 1 and their moments)
+constexpr int kPatchHops = 2;
 
 // the family fix's ghost communication and MPI reductions, for the solver
 struct FamilyPatchComm : pdfrac::PatchComm {
@@ -61,35 +59,49 @@ struct FamilyPatchComm : pdfrac::PatchComm {
 }    // namespace
 
 /* ----------------------------------------------------------------------
-   held nodes (local): the volume of the nodes within the node's own horizon (each by the
-   HHB share of its cell) against the ball of the horizon. This sees a free surface at any
-   resolution, where a family's own volume cannot: under the mean rule a node next to a
-   coarser region has bonds longer than its horizon, one next to a finer region shorter.
+   held nodes (local, of those flagged in `which`): the probes of kProbeReach. A node's
+   candidates hold every node within kProbeReach h_i + dx_j (PairPD::graded_reach), so
+   every cell a probe point can lie in. The family volume cannot tell a free surface at
+   this accuracy: on 3D grids the HHB shares overfill the ball by 1-2 %, as much as a
+   surface at 0.9 horizons takes away.
 ------------------------------------------------------------------------- */
 
-std::vector<char> FixPDFamily::held_nodes(PDBondModel *model)
+std::vector<char> FixPDFamily::held_nodes(PDBondModel *model, const std::vector<char> &which)
 {
   const int nlocal = atom->nlocal;
   const double *h = model->node_horizons();
   const double *vfrac = atom->vfrac;
   double **x = atom->x;
-  const bool two_d = domain->dimension == 2;
+  const int dim = domain->dimension;
+  // the probe directions: the offsets to the 8 or 26 neighbouring cells, unit length
+  std::vector<std::array<double, 3>> probes;
+  for (int a = -1; a <= 1; a++)
+    for (int b = -1; b <= 1; b++)
+      for (int c = (dim == 3 ? -1 : 0); c <= (dim == 3 ? 1 : 0); c++) {
+        if (a == 0 && b == 0 && c == 0) continue;
+        const double n = sqrt((double) (a * a + b * b + c * c));
+        probes.push_back({a / n, b / n, c / n});
+      }
   std::vector<char> held(nlocal, 0);
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    if (i >= nlocal) continue;
-    double filled = vfrac[i];
-    const int *jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double d[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], two_d ? 0.0 : x[j][2] - x[i][2]};
-      const double r = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-      const double dx = model->node_spacing(vfrac[j]);
-      filled += vfrac[j] * pdfrac::volume_fraction(pdfrac::VolumeRule::HHB, r, h[i], dx);
+  for (int ii = 0; ii < candidates.inum; ii++) {
+    const int i = candidates.ilist[ii];
+    if (i >= nlocal || !which[i]) continue;
+    const int *jlist = candidates.firstneigh[i];
+    const int n = candidates.numneigh[i];
+    bool inside = true;
+    for (size_t k = 0; k < probes.size() && inside; k++) {
+      double p[3];
+      for (int d = 0; d < 3; d++) p[d] = x[i][d] + kProbeReach * h[i] * probes[k][d];
+      inside = false;
+      for (int jj = 0; jj < n && !inside; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        const double half = 0.5 * model->node_spacing(vfrac[j]) * (1.0 + 1.0e-9);
+        bool in_cell = true;
+        for (int d = 0; d < dim; d++) in_cell = in_cell && fabs(x[j][d] - p[d]) <= half;
+        inside = in_cell;
+      }
     }
-    const double ball = two_d ? MY_PI * h[i] * h[i] * model->body_thickness()
-                              : 4.0 / 3.0 * MY_PI * h[i] * h[i] * h[i];
-    held[i] = filled >= kHeldFill * ball ? 1 : 0;
+    held[i] = inside ? 1 : 0;
   }
   return held;
 }
@@ -158,7 +170,14 @@ void FixPDFamily::correct_patch_test(PDBondModel *model)
         fixed[nc * (size_t) j + k] -= bond.k_j * q[k];
       }
     }
-  const std::vector<char> held = held_nodes(model);
+  // only nodes a free bond reaches can be held: the others keep their moments whatever the
+  // factors
+  std::vector<double> reached(nall, 0.0);
+  for (const pdfrac::PatchBond &bond : bonds) reached[bond.i] = reached[bond.j] = 1.0;
+  reverse_sum_array(reached.data());
+  std::vector<char> reachable(nlocal, 0);
+  for (int i = 0; i < nlocal; i++) reachable[i] = reached[i] > 0.0 ? 1 : 0;
+  const std::vector<char> held = held_nodes(model, reachable);
   FamilyPatchComm pcomm(this, world);
   const pdfrac::PatchCorrection fix = pdfrac::patch_correction(
       dim, nlocal, nall, bonds, held, kPatchTolerance, kPatchIterations, pcomm, std::move(fixed));
@@ -173,7 +192,8 @@ void FixPDFamily::correct_patch_test(PDBondModel *model)
     if (beta != 1.0) changed += 1.0;
   }
   for (int i = 0; i < nlocal; i++)
-    if (held[i] && near[i] > 0.0) nheld += 1.0;
+    if (held[i]) nheld += 1.0;
+
   double mine[2] = {-lo, hi}, all[2];
   MPI_Allreduce(mine, all, 2, MPI_DOUBLE, MPI_MAX, world);
   double counts[3] = {changed, nheld, (double) bonds.size()}, counts_all[3];

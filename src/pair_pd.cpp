@@ -158,6 +158,17 @@ const double *PairPD::node_horizons() const
   return node_h.data();
 }
 
+// the longest bond of the rule (dual: that of the larger horizon), or the cells of the
+// nodes the patch-test correction probes for free surfaces, 1.05 horizons away
+double PairPD::graded_reach(double hi, double dxi, double hj, double dxj) const
+{
+  const double h = horizon_rule == pdfrac::HorizonRule::Dual
+                       ? MAX(hi, hj)
+                       : pdfrac::breaking_horizon(horizon_rule, hi, hj);
+  const double bond = pdfrac::family_cutoff(volume_rule, h, 0.5 * (dxi + dxj));
+  return (1.0 + 1.0e-9) * MAX(bond, 1.05 * hi + dxj);
+}
+
 // the ghosts must also hold every contact partner (contact distance + skin)
 double PairPD::pair_cutoff(int i, int j)
 {

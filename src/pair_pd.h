@@ -72,6 +72,7 @@ class PairPD : public Pair,
   // the patch-test correction
   const double *node_horizons() const override;
   bool corrects_patch_test() const override { return graded && patch_graded; }
+  double graded_reach(double hi, double dxi, double hj, double dxj) const override;
 
   // Silling-Askari bound min_i sqrt(2 rho_i / sum_j V_j c_ij w_ij / |xi_ij|), over intact
   // bonds only or over all bonds of the reference families (c_ij: bond_stiffness)

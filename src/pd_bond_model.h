@@ -47,6 +47,13 @@ class PDBondModel {
   {
     return make_bond(itype, jtype, xi, r0, vi, vj, weight);
   }
+  // graded sets: the largest distance at which nodes of these horizons and spacings may
+  // share a bond or be counted in each other's family volume; it must not decrease when
+  // the second node's horizon or spacing grows (core/graded_search.h)
+  virtual double graded_reach(double /*hi*/, double /*dxi*/, double /*hj*/, double /*dxj*/) const
+  {
+    return 0.0;
+  }
   // zero the third moment of every node whose family no free surface cuts (the patch test
   // of a linear displacement across a change of resolution, core/horizon_rule.h)
   virtual bool corrects_patch_test() const { return false; }

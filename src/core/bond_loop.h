@@ -95,12 +95,21 @@ template <class Base> struct GradedGeometry {
   struct Row {
     typename Base::Row base;
     double hi;
+    double own;    // the factor of a bond to a node of the same type and horizon
   };
-  Row row(int i) const { return {base.row(i), node_h[i]}; }
+  Row row(int i) const
+  {
+    const int t = type[i];
+    return {base.row(i), node_h[i], std::sqrt(h_ref[t][t] / node_h[i])};
+  }
   BondCoef get(const Row &r, int b, int itype, int j) const
   {
     BondCoef e = base.get(r.base, b, itype, j);
-    e.s0 *= std::sqrt(h_ref[itype][type[j]] / breaking_horizon(rule, r.hi, node_h[j]));
+    const int jtype = type[j];
+    // (most bonds join nodes of one level: no square root for them)
+    e.s0 *= (node_h[j] == r.hi && jtype == itype)
+                ? r.own
+                : std::sqrt(h_ref[itype][jtype] / breaking_horizon(rule, r.hi, node_h[j]));
     return e;
   }
 };

@@ -74,7 +74,10 @@ namespace {
     const std::vector<char> &held;    // the nodes whose third moment is to vanish
     PatchComm &comm;
     std::vector<double> q;    // nc per bond
-    // T = M g: the third moments of factor changes g (per bond), at the held nodes
+    // each node's row scale (owned nodes; empty: 1): the solver works on W M, whose rows
+    // are of one size (nodes of different spacings have stiffnesses of different sizes)
+    std::vector<double> row_scale;
+    // T = W M g: the (scaled) third moments of factor changes g (per bond), at the held nodes
     void apply(const std::vector<double> &g, std::vector<double> &t) const
     {
       t.assign(nc * (size_t) nnodes, 0.0);
@@ -85,18 +88,45 @@ namespace {
         }
       if (nnodes > nowned) comm.sum_to_owners(t.data(), nc);
       for (int i = 0; i < nnodes; i++)
-        if (i >= nowned || !held[i])
-          for (int c = 0; c < nc; c++) t[nc * i + c] = 0.0;
+        for (int c = 0; c < nc; c++)
+          t[nc * i + c] *= (i >= nowned || !held[i]) ? 0.0 : row_scale.empty() ? 1.0 : row_scale[i];
     }
-    // g = M^T lambda (lambda: the owners' entries, given to the copies here)
-    void transpose(std::vector<double> &lambda, std::vector<double> &g) const
+    // g = (W M)^T lambda (lambda: the owners' entries)
+    void transpose(const std::vector<double> &lambda, std::vector<double> &g) const
     {
-      if (nnodes > nowned) comm.copy_to_copies(lambda.data(), nc);
+      std::vector<double> l(nc * (size_t) nnodes, 0.0);
+      for (int i = 0; i < nowned; i++)
+        for (int c = 0; c < nc; c++)
+          l[nc * i + c] = lambda[nc * i + c] * (row_scale.empty() ? 1.0 : row_scale[i]);
+      if (nnodes > nowned) comm.copy_to_copies(l.data(), nc);
       g.assign(bonds.size(), 0.0);
       for (size_t b = 0; b < bonds.size(); b++)
         for (int c = 0; c < nc; c++)
-          g[b] += q[nc * b + c] * (bonds[b].k_i * lambda[nc * bonds[b].i + c] -
-                                   bonds[b].k_j * lambda[nc * bonds[b].j + c]);
+          g[b] += q[nc * b + c] *
+                  (bonds[b].k_i * l[nc * bonds[b].i + c] - bonds[b].k_j * l[nc * bonds[b].j + c]);
+    }
+    // 1 / sqrt of each node's diagonal of M M^T, sum_b (k q_b)^2 over its bonds
+    void scale_rows()
+    {
+      std::vector<double> diag(nnodes, 0.0);
+      for (size_t b = 0; b < bonds.size(); b++) {
+        double q2 = 0.0;
+        for (int c = 0; c < nc; c++) q2 += q[nc * b + c] * q[nc * b + c];
+        diag[bonds[b].i] += bonds[b].k_i * bonds[b].k_i * q2;
+        diag[bonds[b].j] += bonds[b].k_j * bonds[b].k_j * q2;
+      }
+      if (nnodes > nowned) comm.sum_to_owners(diag.data(), 1);
+      row_scale.assign(nowned, 1.0);
+      for (int i = 0; i < nowned; i++)
+        if (diag[i] > 0.0) row_scale[i] = 1.0 / std::sqrt(diag[i] / nc);
+    }
+    // the largest moment of scaled residuals r, unscaled
+    double largest_unscaled(const std::vector<double> &r) const
+    {
+      std::vector<double> u(r);
+      for (int i = 0; i < nowned && !row_scale.empty(); i++)
+        for (int c = 0; c < nc; c++) u[nc * i + c] /= row_scale[i];
+      return largest_moment(u);
     }
     // over the owned entries of all processes
     double dot(const std::vector<double> &a, const std::vector<double> &b) const
@@ -148,27 +178,41 @@ PatchCorrection patch_correction(int dimension, int nowned, int nnodes,
   const double before = map.largest_moment(t0);
   PatchCorrection out{ones, 0.0, 0};
   if (before == 0.0) return out;
-  // conjugate gradients on (M M^T) lambda = -T0 (every process runs the same iterations)
-  std::vector<double> lambda(t0.size(), 0.0), r(t0.size()), p, ap;
-  for (size_t k = 0; k < r.size(); k++) r[k] = -t0[k];
-  p = r;
-  double rr = map.dot(r, r);
-  while (out.iterations < max_iterations && std::sqrt(rr) > 0.0) {
-    map.transpose(p, w);
-    map.apply(w, ap);
-    const double alpha = rr / map.dot(p, ap);
-    for (size_t k = 0; k < r.size(); k++) {
-      lambda[k] += alpha * p[k];
-      r[k] -= alpha * ap[k];
-    }
+  // CGLS on min |M g + T0| (every process runs the same iterations): the least-norm factor
+  // changes that zero the moments where they can be zeroed, bounded where a node's listed
+  // bonds cannot cancel all of its moment
+  map.scale_rows();
+  std::vector<double> r(t0.size()), s_bond, p_bond, q;
+  for (int i = 0; i < nowned; i++)
+    for (int c = 0; c < nc; c++) r[nc * i + c] = -t0[nc * i + c] * map.row_scale[i];
+  g.assign(bonds.size(), 0.0);
+  auto bond_dot = [&](const std::vector<double> &a, const std::vector<double> &b) {
+    double sum = 0.0;
+    for (size_t k = 0; k < a.size(); k++) sum += a[k] * b[k];
+    return comm.sum_all(sum);
+  };
+  map.transpose(r, s_bond);
+  p_bond = s_bond;
+  double gamma = bond_dot(s_bond, s_bond);
+  const double gamma0 = gamma;
+  while (out.iterations < max_iterations && gamma > 0.0) {
+    map.apply(p_bond, q);
+    const double qq = map.dot(q, q);
+    if (!(qq > 0.0)) break;
+    const double alpha = gamma / qq;
+    for (size_t k = 0; k < g.size(); k++) g[k] += alpha * p_bond[k];
+    for (size_t k = 0; k < r.size(); k++) r[k] -= alpha * q[k];
     out.iterations++;
-    if (map.largest_moment(r) <= tol * before) break;
-    const double rr_new = map.dot(r, r);
-    for (size_t k = 0; k < r.size(); k++) p[k] = r[k] + (rr_new / rr) * p[k];
-    rr = rr_new;
+    if (map.largest_unscaled(r) <= tol * before) break;
+    map.transpose(r, s_bond);
+    const double gamma_new = bond_dot(s_bond, s_bond);
+    // (an inconsistent rest: the gradient vanishes while the moments do not)
+    if (gamma_new <= tol * tol * gamma0) break;
+    for (size_t k = 0; k < g.size(); k++) p_bond[k] = s_bond[k] + (gamma_new / gamma) * p_bond[k];
+    gamma = gamma_new;
   }
-  map.transpose(lambda, g);
   for (size_t b = 0; b < bonds.size(); b++) out.beta[b] = 1.0 + g[b];
+  map.row_scale.clear();
   map.apply(out.beta, w);
   for (size_t k = 0; !fixed.empty() && k < nc * (size_t) nowned; k++)
     if (held[k / nc]) w[k] += fixed[k];

@@ -108,9 +108,11 @@ struct PatchComm {
   virtual double sum_all(double x) { return x; }
   virtual double max_all(double x) { return x; }
 };
-// held: nowned entries. fixed (empty, or nc per node of nnodes): the third moments of the
-// bonds that are not listed and keep their factor 1, each node's shares on the process
-// that holds the bond (summed onto the owners here)
+// held: nowned entries. The factors are the least-norm ones that minimise the moments left
+// at the held nodes (CGLS): where a node's listed bonds cannot cancel all of its moment, the
+// rest stays and the factors stay bounded. fixed (empty, or nc per node of nnodes): the third
+// moments of the bonds that are not listed and keep their factor 1, each node's shares on the
+// process that holds the bond (summed onto the owners here)
 PatchCorrection patch_correction(int dimension, int nowned, int nnodes,
                                  const std::vector<PatchBond> &bonds, const std::vector<char> &held,
                                  double tol, int max_iterations, PatchComm &comm,
