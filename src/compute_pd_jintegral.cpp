@@ -70,8 +70,8 @@ double distance_to_contour(const pdfrac::Contour &c, double x, double y)
 ComputePDJIntegral::ComputePDJIntegral(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), direction{{1.0, 0.0}}, spacing(0.0), radius(0.0), spacing_set(false),
     radius_set(false), gradient(GRADIENT_AUTO), warned_no_gradient(false), family(nullptr),
-    model(nullptr), thickness(1.0), node_spacing(0.0), horizon(0.0), band(0.0), nmax(0),
-    sums(nullptr), grad(nullptr), near(nullptr), comm_mode(COMM_SUMS)
+    model(nullptr), thickness(1.0), node_spacing(0.0), horizon(0.0), band(0.0), graded(false),
+    nmax(0), sums(nullptr), grad(nullptr), near(nullptr), comm_mode(COMM_SUMS)
 {
   if (lmp->citeme) lmp->citeme->add(cite_jintegral);
   if (domain->dimension != 2)
@@ -220,9 +220,22 @@ void ComputePDJIntegral::init()
   if (!(vall > 0.0))
     error->all(FLERR, "Compute pd/jintegral: group {} has no nodes", group->names[igroup]);
   node_spacing = model->node_spacing(vall);
-  if (!spacing_set) spacing = node_spacing;
-  if (!radius_set) radius = 2.0 * node_spacing;
-  band = model->max_bond_length() + radius;
+  // a graded node set (pd/graded's per-node horizons): each contour takes the spacing and
+  // horizon of the level it lies in; otherwise those of the largest node volume and of the
+  // type pairs, for every contour
+  const double *h = model->node_horizons();
+  graded = h != nullptr;
+  resolution.clear();
+  if (graded)
+    graded_resolution(h, vall);
+  else
+    for (size_t k = 0; k < contours.size(); k++) {
+      const double r = radius_set ? radius : 2.0 * node_spacing;
+      resolution.push_back(
+          {spacing_set ? spacing : node_spacing, r, model->max_bond_length() + r, horizon});
+    }
+  band = 0.0;
+  for (const auto &r : resolution) band = std::max(band, r.band);
   setup_contours();
   check_contours_in_body();
 }
@@ -230,7 +243,97 @@ void ComputePDJIntegral::init()
 void ComputePDJIntegral::setup_contours()
 {
   points.clear();
-  for (const auto &c : contours) points.push_back(pdfrac::contour_points(c, direction, spacing));
+  for (size_t k = 0; k < contours.size(); k++)
+    points.push_back(pdfrac::contour_points(contours[k], direction, resolution[k].spacing));
+}
+
+/* ----------------------------------------------------------------------
+   graded node sets: J is that of a body of one horizon where every node that enters it has
+   a family of one horizon. A contour takes the horizon h and spacing dx of the nodes along
+   it (within the largest spacing of the group); the nodes inside it and those within
+   radius + 2 (h + dx) of it (the fit of W, the bonds across it, up to h + dx long, and the
+   bonds of their gradients) must all have that horizon, else an ERROR names the contour:
+   W and the bond forces of a family that spans two horizons are not those of the continuum
+   of either, and a change of horizon inside R adds its own energy flux to J.
+------------------------------------------------------------------------- */
+
+void ComputePDJIntegral::graded_resolution(const double *h, double vall)
+{
+  double **x0 = atom->x0;
+  const int *mask = atom->mask;
+  const double *vfrac = atom->vfrac;
+  const int nlocal = atom->nlocal;
+  const double probe = model->node_spacing(vall);
+  for (size_t k = 0; k < contours.size(); k++) {
+    const auto &c = contours[k];
+    // the nodes along the contour: -min h, max h, max volume, count
+    double mine[4] = {-1e300, -1e300, 0.0, 0.0}, all[4];
+    for (int i = 0; i < nlocal; i++) {
+      if (!(mask[i] & groupbit) || distance_to_contour(c, x0[i][0], x0[i][1]) > probe) continue;
+      mine[0] = std::max(mine[0], -h[i]);
+      mine[1] = std::max(mine[1], h[i]);
+      mine[2] = std::max(mine[2], vfrac[i]);
+      mine[3] += 1.0;
+    }
+    MPI_Allreduce(mine, all, 3, MPI_DOUBLE, MPI_MAX, world);
+    MPI_Allreduce(&mine[3], &all[3], 1, MPI_DOUBLE, MPI_SUM, world);
+    if (!(all[3] > 0.0)) {
+      // no node along it: outside the body, which check_contours_in_body() reports
+      const double r = radius_set ? radius : 2.0 * node_spacing;
+      resolution.push_back(
+          {spacing_set ? spacing : node_spacing, r, model->max_bond_length() + r, horizon});
+      continue;
+    }
+    const double hlo = -all[0], hhi = all[1];
+    if (hhi > hlo * (1.0 + 1e-9))
+      error->all(
+          FLERR,
+          "Compute pd/jintegral: contour {} ({:.6g} {:.6g} {:.6g} {:.6g}) crosses a change of "
+          "resolution of the graded node set: the nodes along it have horizons from {:.6g} to "
+          "{:.6g}; place each contour in a region of one horizon, at least its radius + 2 "
+          "(horizon + spacing) of that region from any other",
+          k + 1, c.xlo, c.xhi, c.ylo, c.yhi, hlo, hhi);
+    const double dx = model->node_spacing(all[2]);
+    const double r = radius_set ? radius : 2.0 * dx;
+    const double bond = hhi + dx;    // the longest bond of the level under any volume rule
+    const Resolution res{spacing_set ? spacing : dx, r, bond + r, hhi};
+    const double reach = res.band + bond;
+
+    // the nearest node of another horizon, inside the contour (distance 0) or near it
+    double best[4] = {1e300, 0.0, 0.0, 0.0};    // distance, x, y, horizon
+    for (int i = 0; i < nlocal; i++) {
+      if (!(mask[i] & groupbit) || std::fabs(h[i] - hhi) <= 1e-9 * hhi) continue;
+      const double d =
+          c.contains(x0[i][0], x0[i][1]) ? 0.0 : distance_to_contour(c, x0[i][0], x0[i][1]);
+      if (d <= reach && d < best[0])
+        best[0] = d, best[1] = x0[i][0], best[2] = x0[i][1], best[3] = h[i];
+    }
+    struct {
+      double d;
+      int rank;
+    } in{best[0], comm->me}, out{};
+    MPI_Allreduce(&in, &out, 1, MPI_DOUBLE_INT, MPI_MINLOC, world);
+    if (out.d < 1e300) {
+      MPI_Bcast(best, 4, MPI_DOUBLE, out.rank, world);
+      if (best[0] == 0.0)
+        error->all(
+            FLERR,
+            "Compute pd/jintegral: contour {} ({:.6g} {:.6g} {:.6g} {:.6g}) of horizon {:.6g} "
+            "holds nodes of horizon {:.6g} (one at ({:.6g}, {:.6g})): a change of "
+            "resolution inside a contour adds to J; the region inside it and {:.6g} around it "
+            "must have one horizon",
+            k + 1, c.xlo, c.xhi, c.ylo, c.yhi, hhi, best[3], best[1], best[2], reach);
+      error->all(
+          FLERR,
+          "Compute pd/jintegral: contour {} ({:.6g} {:.6g} {:.6g} {:.6g}) of horizon {:.6g} is "
+          "{:.6g} from a node of horizon {:.6g} at ({:.6g}, {:.6g}), closer than {:.6g} (radius "
+          "{:.6g} + 2 x (horizon + spacing)): the fit of W and the bonds across the contour "
+          "would reach a change of resolution of the graded node set; move the contour or "
+          "widen the zone",
+          k + 1, c.xlo, c.xhi, c.ylo, c.yhi, hhi, best[0], best[3], best[1], best[2], reach, r);
+    }
+    resolution.push_back(res);
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -242,23 +345,27 @@ void ComputePDJIntegral::setup_contours()
 
 void ComputePDJIntegral::check_contours_in_body()
 {
+  // graded sets: each node's own cell (half its spacing beyond it)
   double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
   double **x0 = atom->x0;
   for (int i = 0; i < atom->nlocal; i++)
-    if (atom->mask[i] & groupbit)
+    if (atom->mask[i] & groupbit) {
+      const double e = graded ? 0.5 * model->node_spacing(atom->vfrac[i]) : 0.0;
       for (int d = 0; d < 2; d++) {
-        lo[d] = std::min(lo[d], x0[i][d]);
-        hi[d] = std::max(hi[d], x0[i][d]);
+        lo[d] = std::min(lo[d], x0[i][d] - e);
+        hi[d] = std::max(hi[d], x0[i][d] + e);
       }
+    }
   double lo_all[2], hi_all[2];
   MPI_Allreduce(lo, lo_all, 2, MPI_DOUBLE, MPI_MIN, world);
   MPI_Allreduce(hi, hi_all, 2, MPI_DOUBLE, MPI_MAX, world);
-  const double edge = 0.5 * node_spacing;
+  const double edge = graded ? 0.0 : 0.5 * node_spacing;
   const double blo[2] = {lo_all[0] - edge, lo_all[1] - edge};
   const double bhi[2] = {hi_all[0] + edge, hi_all[1] + edge};
   const double tol = 1e-6 * node_spacing;
   for (size_t k = 0; k < contours.size(); k++) {
     const auto &c = contours[k];
+    const double horizon = resolution[k].horizon;
     if (c.xlo < blo[0] || c.xhi > bhi[0] || c.ylo < blo[1] || c.yhi > bhi[1])
       error->all(FLERR,
                  "Compute pd/jintegral: contour {} ({} {} {} {}) is not inside the body "
@@ -308,8 +415,8 @@ void ComputePDJIntegral::bond_sums()
     std::fill(sums[i], sums[i] + NSUMS, 0.0);
     near[i] = 0;
     if (!(mask[i] & groupbit)) continue;
-    for (const auto &c : contours)
-      if (distance_to_contour(c, x0[i][0], x0[i][1]) <= band) near[i] = 1;
+    for (size_t k = 0; k < contours.size(); k++)
+      if (distance_to_contour(contours[k], x0[i][0], x0[i][1]) <= resolution[k].band) near[i] = 1;
   }
 
   for (int i = 0; i < nlocal; i++) {
@@ -328,7 +435,14 @@ void ComputePDJIntegral::bond_sums()
       double v[NSUMS] = {0.25 * c * s * s * r0};
       const double xi1 = xi[0] * e1[0] + xi[1] * e1[1];
       const double xi2 = xi[1] * e1[0] - xi[0] * e1[1];
-      if (std::fabs(xi2) <= 1e-6 * r0 && r0 <= aligned_max) {
+      // the nearest nodes on the x1 line: within 1.5 spacings (on a graded set, of each end's
+      // own spacing, so a node next to a coarser or finer one has no central difference)
+      bool aligned_i = false, aligned_j = false;
+      if (std::fabs(xi2) <= 1e-6 * r0) {
+        aligned_i = r0 <= (graded ? 1.5 * model->node_spacing(vfrac[i]) : aligned_max);
+        aligned_j = r0 <= (graded ? 1.5 * model->node_spacing(vfrac[j]) : aligned_max);
+      }
+      if (aligned_i || aligned_j) {
         // per unit volume of the other node, which sum() multiplies back in below
         v[SUM_D1] = du[0] / xi1;
         v[SUM_D2] = du[1] / xi1;
@@ -344,8 +458,13 @@ void ComputePDJIntegral::bond_sums()
       for (int k = 0; k < NSUMS; k++) {
         // the difference sums count neighbours; the others are volume integrals
         const bool counted = (k == SUM_D1 || k == SUM_D2 || k == SUM_ND);
-        sums[i][k] += counted ? v[k] : v[k] * vfrac[j];
-        sums[j][k] += counted ? v[k] : v[k] * vfrac[i];
+        if (!counted) {
+          sums[i][k] += v[k] * vfrac[j];
+          sums[j][k] += v[k] * vfrac[i];
+        } else {
+          if (aligned_i) sums[i][k] += v[k];
+          if (aligned_j) sums[j][k] += v[k];
+        }
       }
     }
   }
@@ -407,6 +526,7 @@ void ComputePDJIntegral::gradients()
 double ComputePDJIntegral::contour_term(int k)
 {
   const auto &pts = points[k];
+  const double radius = resolution[k].radius;
   std::vector<double> moments(pts.size() * pdfrac::LinearFit::kMoments, 0.0);
   double **x0 = atom->x0;
   for (int i = 0; i < atom->nlocal; i++) {

@@ -49,6 +49,13 @@ class ComputePDJIntegral : public Compute {
   double thickness;
   double node_spacing, horizon, band;
   std::vector<std::vector<pdfrac::ContourPoint>> points;
+  // per contour: the point spacing, the fit radius, the band of nodes whose sums enter it
+  // and the horizon of its nodes (a graded set's are those of the level around it)
+  struct Resolution {
+    double spacing, radius, band, horizon;
+  };
+  std::vector<Resolution> resolution;
+  bool graded;    // the pair's nodes have per-node horizons (pd/graded): each node's own spacing
 
   // per node (local + ghost): bond sums, then du/dx1
   int nmax;
@@ -63,6 +70,7 @@ class ComputePDJIntegral : public Compute {
   int parse_direction(int iarg, int narg, char **arg);
   int parse_gradient(int iarg, int narg, char **arg);
   void setup_contours();
+  void graded_resolution(const double *h, double vall);
   void check_contours_in_body();
   void grow();
   void bond_sums();

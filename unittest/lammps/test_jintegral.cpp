@@ -717,6 +717,91 @@ TEST(JIntegral, FollowsADynamicRun)
   pdtest::close_lammps(lmp);
 }
 
+namespace {
+// The SENT plate of sent() (40 x 80 mm, crack a = 16 mm) as a pd/graded set: cells of 2 mm
+// (delta 6 mm) and zones of level 1 (1 mm, delta 3 mm, the nodes of the uniform plate there)
+// from the left edge to x = 32 mm, |y| < 16 mm, and along the right edge, x > 36 mm (a coarse
+// free edge, whose soft layer is one coarse horizon deep, would raise J by 0.7 %): 1808 nodes
+// against 3200. pair_coeff's horizon is only the reference of the micromodulus of each bond;
+// the coarsest, as pd/bond's family check compares it with every node's spacing. Relaxed by
+// FIRE (unequal volumes), the uniform plate by cg.
+std::string graded_tip_plate()
+{
+  std::string s = "units si\ndimension 2\nboundary s s p\natom_style peri\natom_modify map array\n";
+  s += "region box block 0 0.04 -0.04 0.04 -0.001 0.001 units box\ncreate_box 1 box\n";
+  s += "pd/graded 1 0.002 m 3 density 2440 region box zone 1 EDGE 0.032 -0.016 0.016 zone 1 "
+       "0.036 EDGE EDGE EDGE\n";
+  s += format("pair_style pd/bond model plane/stress thickness 1\npair_coeff * * %.17g 1.0e12 "
+              "0.006\n",
+              kE);
+  s += "fix crack all pd/precrack segment -0.001 0 0.016 0\n";
+  s += "region top block INF INF 0.038 INF INF INF units box\n";
+  s += "region bottom block INF INF INF -0.038 INF INF units box\n";
+  s += "group top region top\ngroup bottom region bottom\n";
+  s += format("fix up top addforce 0 %.17g 0\n", kSigma / 0.002);
+  s += format("fix down bottom addforce 0 %.17g 0\n", -kSigma / 0.002);
+  s += "fix_modify up energy yes\nfix_modify down energy yes\n";
+  s += "thermo_style custom step pe\nthermo 100000\n";
+  return s;
+}
+// two squares of half-sizes 4 and 5 mm around the tip: the fine zone holds each with the
+// 10 mm (radius 2 mm + 2 x (delta 3 mm + dx 1 mm)) that the compute asks of a graded set
+const char *kTipContours = " contour 0.012 0.020 -0.004 0.004 contour 0.011 0.021 -0.005 0.005";
+}    // namespace
+
+// A graded set whose fine zone holds the contours gives the J of the uniform plate of the
+// fine spacing: the compute takes the fit radius, the point spacing and the central
+// differences from the nodes of the contour's level. Measured +0.063 % on both contours;
+// bound 0.3 % (with the spacing of the largest node volume instead, a radius of 4 mm and
+// differences over the whole horizon, the two contours were 1.17 % and 0.71 % low). A
+// contour across the change of resolution, or closer to it than the nodes of its J reach,
+// is an ERROR naming the contour.
+TEST(JIntegral, GradedSetGivesTheJOfTheUniformPlate)
+{
+  Plate p;
+  double j_uniform[2];
+  {
+    LAMMPS *lmp = pdtest::open_lammps();
+    run(lmp, sent(p) + "compute J all pd/jintegral" + kTipContours + "\n" + kMinimize);
+    for (int k = 0; k < 2; k++) j_uniform[k] = pdtest::compute_vector(lmp, "J", 3 * k + 1);
+    pdtest::close_lammps(lmp);
+  }
+  LAMMPS *lmp = pdtest::open_lammps();
+  run(lmp, graded_tip_plate() + "compute J all pd/jintegral" + kTipContours + "\nrun 0\n" +
+               "min_style fire\nmin_modify tmax 1.0\ntimestep $(0.8*f_PD_FAMILY[3])\n"
+               "minimize 0 0 1500 100000\n");
+  EXPECT_EQ(evaluate(lmp, "count(all)"), 1808.0);
+  const double j_before = pdtest::compute_vector(lmp, "J", 1);
+  run(lmp, "minimize 0 0 300 100000\n");
+  EXPECT_LT(std::fabs(pdtest::compute_vector(lmp, "J", 1) / j_before - 1.0), 1e-6)
+      << "not at equilibrium";
+  for (int k = 0; k < 2; k++) {
+    const double j = pdtest::compute_vector(lmp, "J", 3 * k + 1);
+    report(format("graded set, contour %.0f: J = %.6g J/m^2, uniform plate %.6g (%+.3g %%)", k + 1,
+                  j, j_uniform[k], 100.0 * (j / j_uniform[k] - 1.0)));
+    EXPECT_NEAR(j / j_uniform[k], 1.0, 3e-3);
+  }
+  struct Case {
+    const char *commands, *expected, *also;
+  };
+  const Case cases[] = {
+      // across x = 32 mm, where the 1 mm cells meet the 2 mm ones
+      {"compute Jx all pd/jintegral contour 0.010 0.034 -0.010 0.010\nrun 0",
+       "contour 1 (0.01 0.034 -0.01 0.01) crosses a change of resolution", "from 0.003 to 0.006"},
+      // in the fine zone, 9 mm from the nearest coarse node (10 needed)
+      {"compute Jx all pd/jintegral contour 0.011 0.021 -0.005 0.005 contour 0.012 0.024 "
+       "-0.006 0.006\nrun 0",
+       "contour 2 (0.012 0.024 -0.006 0.006) of horizon", "from a node of horizon"},
+  };
+  for (const auto &c : cases) {
+    const std::string msg = error_of(lmp, c.commands);
+    EXPECT_NE(msg.find(c.expected), std::string::npos) << c.commands << " -> " << msg;
+    EXPECT_NE(msg.find(c.also), std::string::npos) << c.commands << " -> " << msg;
+    error_of(lmp, "uncompute Jx");
+  }
+  pdtest::close_lammps(lmp);
+}
+
 TEST(JIntegral, BadInputIsAnError)
 {
   LAMMPS *lmp = pdtest::open_lammps();
