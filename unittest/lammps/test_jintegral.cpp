@@ -754,8 +754,8 @@ const char *kTipContours = " contour 0.012 0.020 -0.004 0.004 contour 0.011 0.02
 // differences from the nodes of the contour's level. Measured +0.063 % on both contours;
 // bound 0.3 % (with the spacing of the largest node volume instead, a radius of 4 mm and
 // differences over the whole horizon, the two contours were 1.17 % and 0.71 % low). A
-// contour across the change of resolution, or closer to it than the nodes of its J reach,
-// is an ERROR naming the contour.
+// contour across the change of resolution, closer to it than the nodes of its J reach, or
+// around a region of another resolution is an ERROR naming the contour.
 TEST(JIntegral, GradedSetGivesTheJOfTheUniformPlate)
 {
   Plate p;
@@ -799,6 +799,20 @@ TEST(JIntegral, GradedSetGivesTheJOfTheUniformPlate)
     EXPECT_NE(msg.find(c.also), std::string::npos) << c.commands << " -> " << msg;
     error_of(lmp, "uncompute Jx");
   }
+  pdtest::close_lammps(lmp);
+
+  // a contour in the coarse nodes around a fine island: a change of resolution inside it
+  lmp = pdtest::open_lammps();
+  run(lmp, "units si\ndimension 2\nboundary s s p\natom_style peri\natom_modify map array\n"
+           "region box block 0 0.04 -0.04 0.04 -0.001 0.001 units box\ncreate_box 1 box\n"
+           "pd/graded 1 0.002 m 3 density 2440 region box zone 1 0.016 0.024 -0.004 0.004\n"
+           "pair_style pd/bond\npair_coeff * * 72e9 1.0e12 0.006\n");
+  const std::string msg =
+      error_of(lmp, "compute Jx all pd/jintegral contour 0.008 0.032 -0.012 0.012\nrun 0");
+  EXPECT_NE(msg.find("contour 1 (0.008 0.032 -0.012 0.012) of horizon 0.006 holds nodes of "
+                     "horizon 0.003"),
+            std::string::npos)
+      << msg;
   pdtest::close_lammps(lmp);
 }
 
