@@ -297,8 +297,10 @@ void FixPDFamily::check_node_volumes(PDBondModel *model)
   tagint bad = 0;
   bigint nbad = 0;
   double what[5] = {0, 0, 0, 0, 0};    // position, volume, type
+  // (a graded set: each node's own horizon)
+  const double *node_h = model->node_horizons();
   for (int i = 0; i < nlocal; i++) {
-    if (!(model->node_spacing(vfrac[i]) > reach[type[i]])) continue;
+    if (!(model->node_spacing(vfrac[i]) > (node_h ? node_h[i] : reach[type[i]]))) continue;
     nbad++;
     if (bad == 0 || atom->tag[i] < bad) {
       bad = atom->tag[i];
@@ -330,7 +332,10 @@ void FixPDFamily::check_node_volumes(PDBondModel *model)
                                   : fmt::format("its nearest node is {:.6g} away", sqrt(near_all));
   const double volume = all[3], spacing = model->node_spacing(volume);
   const int itype = (int) all[4];
-  const double horizon = reach[itype];
+  double horizon = 0.0, mine_h = 0.0;
+  for (int i = 0; i < nlocal; i++)
+    if (atom->tag[i] == first) mine_h = node_h ? node_h[i] : reach[itype];
+  MPI_Allreduce(&mine_h, &horizon, 1, MPI_DOUBLE, MPI_MAX, world);
   const std::string others =
       nbad_all > 1 ? fmt::format("; {} such nodes in all", nbad_all) : std::string();
   if (near_all != DBL_MAX && spacing > 2.0 * sqrt(near_all))

@@ -45,12 +45,13 @@ const char *kStripNodes =
     "pd/graded 1 0.002 m 3 density 2440 thickness 0.001 region box zone 1 0.04 INF EDGE EDGE\n";
 const std::string kStrip = box(0.08) + kStripNodes;
 
-// an affine displacement of the built families, and the largest force of the nodes farther
+// an affine displacement of the built families (strains of 1e-6: no bond breaks, the forces
+// are linear in it to 1e-6), and the largest force of the nodes farther
 // than 8 mm (1.33 coarse horizons) from every edge (c_inner) and of the others (c_edge)
 const char *kAffine = R"lmp(
 run 0
-variable ux atom x+1e-4*x+0.5e-4*y
-variable uy atom y+0.3e-4*x-0.7e-4*y
+variable ux atom x+1e-6*x+0.5e-6*y
+variable uy atom y+0.3e-6*x-0.7e-6*y
 set group all x v_ux
 set group all y v_uy
 variable fm atom sqrt(fx*fx+fy*fy)
@@ -92,14 +93,14 @@ Patch patch_test(const std::string &rule, bool corrected)
 }    // namespace
 
 // every rule leaves ghost forces of 0.2-0.4 of a free edge's force without the correction,
-// and below 1e-4 with it (measured 6e-6 to 5e-5); momentum to round-off either way
+// and below 1e-5 with it (measured 6e-8 to 5e-7); momentum to round-off either way
 TEST(PairPDGraded, PatchTestOfEachRuleWithAndWithoutTheCorrection)
 {
   for (const char *rule : {"mean", "min", "max", "dual"}) {
     const Patch plain = patch_test(rule, false);
     const Patch fixed = patch_test(rule, true);
     EXPECT_GT(plain.ghost, 0.05) << rule;
-    EXPECT_LT(fixed.ghost, 1.0e-4) << rule;
+    EXPECT_LT(fixed.ghost, 1.0e-5) << rule;
     EXPECT_LT(plain.momentum, 1.0e-12) << rule;
     EXPECT_LT(fixed.momentum, 1.0e-12) << rule;
     EXPECT_EQ(plain.lo, 1.0);
@@ -229,4 +230,55 @@ run 150
   EXPECT_EQ(evaluate(restarted, "f_PD_FAMILY[2]"), broken);
   pdtest::report(format("graded restart: %g bonds broken, positions equal", broken));
   pdtest::close_lammps(restarted);
+}
+
+// 3D: a free 48 x 24 x 24 mm block, 2 mm cells (horizon 6 mm) for x < 24 mm and 1 mm beyond;
+// every node of the interface is within two coarse horizons of a free face, the held nodes
+// are told from those a face cuts by the probes
+TEST(PairPDGraded, PatchTestIn3DOnAFreeBlock)
+{
+  auto ghost = [](bool corrected, double &lo, double &hi) {
+    LAMMPS *lmp = pdtest::open_lammps();
+    run(lmp, std::string(R"(
+units si
+boundary s s s
+atom_style peri
+atom_modify map array
+region box block 0 0.048 0 0.024 0 0.024 units box
+create_box 1 box
+pd/graded 1 0.002 m 3 density 2440 region box zone 1 0.024 INF EDGE EDGE EDGE EDGE
+pair_style pd/bond patch )") +
+                 (corrected ? "yes" : "no") + R"lmp(
+pair_coeff 1 1 72e9 3.8 0.003
+run 0
+variable ux atom x+1e-6*x+0.5e-6*y-0.2e-6*z
+variable uy atom y+0.3e-6*x-0.7e-6*y+0.4e-6*z
+variable uz atom z+0.1e-6*x+0.2e-6*y-0.3e-6*z
+set group all x v_ux
+set group all y v_uy
+set group all z v_uz
+variable fm atom sqrt(fx*fx+fy*fy+fz*fz)
+variable inner atom "(x>0.008001)*(x<0.040001)*(y>0.008)*(y<0.0160001)*(z>0.008)*(z<0.0160001)"
+variable fin atom v_fm*v_inner
+variable fout atom v_fm*(1-v_inner)
+compute inner all reduce max v_fin
+compute edge all reduce max v_fout
+thermo_style custom step pe c_inner c_edge
+run 0
+)lmp");
+    const double g = evaluate(lmp, "c_inner") / evaluate(lmp, "c_edge");
+    pdtest::patch_factors(lmp, lo, hi);
+    pdtest::close_lammps(lmp);
+    return g;
+  };
+  double lo, hi;
+  const double plain = ghost(false, lo, hi);
+  const double fixed = ghost(true, lo, hi);
+  EXPECT_GT(plain, 0.1);
+  EXPECT_LT(fixed, 1.0e-5);
+  EXPECT_GT(lo, 0.4);
+  EXPECT_LT(hi, 2.0);
+  pdtest::report(format("3D patch test, mean rule: ghost force / free-face force %.3g "
+                        "uncorrected, %.3g corrected (bond factors %.3g to %.3g)",
+                        plain, fixed, lo, hi));
 }
