@@ -43,6 +43,14 @@ foreach(src ${MPI_TESTS})
   set_tests_properties(mpi.${name} PROPERTIES ENVIRONMENT "${PDFRAC_TEST_ENV}" TIMEOUT 600)
 endforeach()
 
+# load balance of a graded node set by its bonds on 3 ranks as well (an odd split of the box)
+if(TARGET test_graded_balance)
+  add_test(NAME mpi.test_graded_balance_3ranks COMMAND ${MPIEXEC_PROGRAM} -np 3 --oversubscribe
+    $<TARGET_FILE:test_graded_balance> --gtest_catch_exceptions=0)
+  set_tests_properties(mpi.test_graded_balance_3ranks PROPERTIES ENVIRONMENT "${PDFRAC_TEST_ENV}"
+    TIMEOUT 600)
+endif()
+
 # the speed-accuracy trade tool end to end on a tiny crack-branching scene (tools/pdtrade)
 find_program(BASH_PROGRAM bash)
 add_test(NAME tools.pdtrade COMMAND ${BASH_PROGRAM} ${PDFRAC_DIR}/tools/pdtrade/test_pdtrade.sh)

@@ -6,6 +6,7 @@
 #include "version.h"
 
 #include "compute_pd_bonds.h"
+#include "compute_pd_bonds_atom.h"
 #include "compute_pd_cracktip.h"
 #include "compute_pd_jintegral.h"
 #include "compute_pd_damage_atom.h"
@@ -94,6 +95,8 @@ pdfrac_register_styles(void *lmp, void *handle, void *regfunc)
                  nullptr, (lammpsplugin_factory2 *) &make_compute<ComputePDEnergyAtom>);
   register_style(reg, lmp, handle, "compute", "pd/bonds", "PDFRAC bond counts", nullptr,
                  (lammpsplugin_factory2 *) &make_compute<ComputePDBonds>);
+  register_style(reg, lmp, handle, "compute", "pd/bonds/atom", "PDFRAC intact bonds per node",
+                 nullptr, (lammpsplugin_factory2 *) &make_compute<ComputePDBondsAtom>);
   register_style(reg, lmp, handle, "compute", "pd/cracktip", "PDFRAC crack tips", nullptr,
                  (lammpsplugin_factory2 *) &make_compute<ComputePDCrackTip>);
   register_style(reg, lmp, handle, "compute", "pd/jintegral", "PDFRAC peridynamic J-integral",
