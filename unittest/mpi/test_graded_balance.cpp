@@ -2,7 +2,8 @@
    pre-cracked glass plate of pd/graded whose fine zones lie in its left half puts most of the
    bonds on the left ranks of the plain brick split. The balance command between runs (brick
    shift, and rcb with comm_style tiled) and fix balance during a run, weighted by each node's
-   stored intact bonds, must bring the bonds per rank to within 10 % of their mean, and the
+   stored intact bonds, must bring the bonds per rank to within 1 % (the balance command) or
+   10 % (fix balance, threshold 1.02, between rebalancings) of their mean, and the
    run must give what the same input gives on 1 rank: the same broken bonds, damage per node
    to round-off, positions to 1e-13 m. The families are built without the patch-test
    correction (patch no), whose iterations end at a tolerance that the number of ranks moves
@@ -164,15 +165,15 @@ Result run_balance_command(MPI_Comm comm, const std::string &comm_style, const s
   return r;
 }
 
-// fix balance every 50 steps weighted by the compute itself, 600 steps; the imbalance at
-// every 100
+// fix balance every 50 steps weighted by the compute itself (or as given), 600 steps; the
+// imbalance at every 100
 Result run_fix_balance(MPI_Comm comm, const std::string &comm_style, const std::string &style,
-                       bool patch)
+                       bool patch, const std::string &weight = " weight var w")
 {
   Result r;
   LAMMPS *lmp = pdtest::open_lammps(comm);
   pdtest::run(lmp, comm_style + "\n" + plate(patch) + "fix lb all balance 50 1.02 " + style +
-                       " weight var w\n");
+                       weight + "\n");
   for (int k = 0; k < 6; k++) {
     pdtest::run(lmp, "run 100");
     if (k == 2) r.broken_before = pdtest::compute_vector(lmp, "bonds", 2);
@@ -226,9 +227,10 @@ void balance_command_case(const std::string &comm_style, const std::string &bala
   ASSERT_EQ(all.stages.size(), 3u);
   // the fine zones in the left half: the brick split is far off, by bonds and by atoms
   EXPECT_GT(all.stages[0].bonds, 1.4);
-  // by bonds the balanced ranks are within 10 % of the mean bonds
-  EXPECT_LT(all.stages[2].bonds, 1.1);
-  EXPECT_LT(all.stages[2].bonds, all.stages[0].bonds);
+  // by bonds the balanced ranks are within 1 % of the mean bonds (a column of fine nodes is
+  // about 2 % of the bonds), closer than by atom count
+  EXPECT_LT(all.stages[2].bonds, 1.01);
+  EXPECT_LT(all.stages[2].bonds, all.stages[1].bonds);
   compare(one, all, what);
 }
 
@@ -273,6 +275,26 @@ TEST(GradedBalance, FixBalanceRcbByBondsAgreesWithOneRank)
 TEST(GradedBalance, FixBalanceShiftWithThePatchTestCorrectionAgreesWithOneRank)
 {
   fix_balance_case("comm_style brick", "shift x 10 1.02", "fix balance shift, patch yes", true);
+}
+
+// fix balance by atom count: as bonds break in the damage zone, its nodes cost less than the
+// others, and the bonds per rank drift away from their mean, which the weight by bonds keeps
+TEST(GradedBalance, FixBalanceByAtomCountLeavesTheBondsLessBalanced)
+{
+  const Result atoms =
+      run_fix_balance(MPI_COMM_WORLD, "comm_style brick", "shift x 10 1.02", false, "");
+  const Result bonds =
+      run_fix_balance(MPI_COMM_WORLD, "comm_style brick", "shift x 10 1.02", false);
+  ASSERT_EQ(atoms.stages.size(), 6u);
+  ASSERT_EQ(bonds.stages.size(), 6u);
+  std::string line;
+  for (size_t k = 0; k < atoms.stages.size(); k++)
+    line += " | " + atoms.stages[k].what +
+            pdtest::format(": by atoms: bonds %.3f atoms %.3f, by bonds: bonds %.3f atoms %.3f",
+                           atoms.stages[k].bonds, atoms.stages[k].atoms, bonds.stages[k].bonds,
+                           bonds.stages[k].atoms);
+  pdtest::report("fix balance shift" + line);
+  EXPECT_GT(atoms.stages.back().bonds, bonds.stages.back().bonds + 0.03);
 }
 
 // the compute straight in the balance command's variable: LAMMPS from 15 Jun 2023 on invokes
