@@ -105,8 +105,9 @@ void ComputePDBondsAtom::count_family()
   if (missing_all)
     error->all(FLERR,
                "Compute pd/bonds/atom {}: count family needs the partner node of every bond on "
-               "its rank, but {} are not there (no ghost nodes, as inside the balance "
-               "command); use count stored, which needs no partners, as a balance weight",
+               "its rank, but {} partner nodes are missing (no ghost nodes, as inside the "
+               "balance command); use count stored, which needs no partners, as a balance "
+               "weight",
                id, missing_all);
   family->reverse_sum_array(count);
 }
