@@ -280,6 +280,16 @@ void FixPDFamily::to_local()
                    "Fix PD_FAMILY: {} bonds to deleted atoms removed; their nodes count them as "
                    "broken",
                    deleted);
+  // between runs LAMMPS may hold no ghost atoms (the balance command weighing the atoms):
+  // a compute that needs the partners cannot be evaluated there
+  bigint ghosts = atom->nghost, ghosts_all = 0;
+  MPI_Allreduce(&ghosts, &ghosts_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (lost_all > deleted && update->whichflag == 0 && ghosts_all == 0 && comm->nprocs > 1)
+    error->all(FLERR,
+               "Fix PD_FAMILY: the bonds' partners on other processors are not there now (no "
+               "ghost atoms between runs, e.g. in a balance command's weight variable): a "
+               "compute that reads the bonds cannot be evaluated here; keep its values in fix "
+               "store/state during a run and weigh by those (see compute pd/bonds/atom)");
   if (lost_all > deleted)
     error->all(FLERR,
                "Fix PD_FAMILY: {} intact bonds lost their partner node (it moved beyond the "

@@ -24,6 +24,8 @@ TEST(Plugin, LoadsAndRegistersAllStyles)
   EXPECT_GE(LAMMPS_NS::plugin_find("fix", "pd/nofail"), 0);
   EXPECT_GE(LAMMPS_NS::plugin_find("compute", "pd/damage/atom"), 0);
   EXPECT_GE(LAMMPS_NS::plugin_find("compute", "pd/bonds"), 0);
+  EXPECT_GE(LAMMPS_NS::plugin_find("compute", "pd/bonds/atom"), 0);
+  EXPECT_GE(LAMMPS_NS::plugin_find("command", "pd/graded"), 0);
   EXPECT_GE(LAMMPS_NS::plugin_find("compute", "pd/energy/atom"), 0);
   EXPECT_GE(LAMMPS_NS::plugin_find("compute", "pd/cracktip"), 0);
 
