@@ -27,6 +27,7 @@ FixStyle(PD_FAMILY,FixPDFamily);
 #include <unordered_map>
 #include <vector>
 
+#include "core/horizon_rule.h"
 #include "core/lamina_fit.h"
 
 namespace pdfrac {
@@ -342,6 +343,16 @@ class FixPDFamily : public Fix {
   void scale_bond_stiffness(pdfrac::PDBondModel *model);
   // graded node sets: the bond factors of the patch-test correction (fix_pd_family_graded.cpp)
   void correct_patch_test(pdfrac::PDBondModel *model);
+  struct PatchBonds {
+    std::vector<pdfrac::PatchBond> bonds;      // those the correction may scale
+    std::vector<std::pair<int, int>> where;    // their rows and places
+    std::vector<double> fixed;                 // the others' third moments, per node
+  };
+  std::vector<double> patch_band(const double *h);
+  void list_patch_bonds(pdfrac::PDBondModel *model, const std::vector<double> &near,
+                        PatchBonds &out);
+  void report_patch_correction(const pdfrac::PatchCorrection &result, size_t nlisted,
+                               const std::vector<char> &held);
   std::vector<char> held_nodes(pdfrac::PDBondModel *model, const std::vector<char> &which);
   void compress_geometry();
   bool distinct_local_geometries(std::vector<Geometry> &mine);

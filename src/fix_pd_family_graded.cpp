@@ -32,6 +32,8 @@ constexpr double kProbeReach = 1.05;
 // the correction's tolerance: the largest third moment left, relative to the largest before
 constexpr double kPatchTolerance = 1.0e-10;
 constexpr int kPatchIterations = 5000;
+// moments left above this share of those before are a WARNING
+constexpr double kPatchLeft = 1.0e-6;
 // the bonds whose factors the correction may change: those within this many bonds of a
 // node whose family spans two horizons (the others keep 1 and their moments)
 constexpr int kPatchHops = 2;
@@ -118,12 +120,33 @@ void FixPDFamily::correct_patch_test(PDBondModel *model)
   const double *h = model->node_horizons();
   if (!h || !model->corrects_patch_test()) return;
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
-  const int *type = atom->type;
-  const double *vfrac = atom->vfrac;
-  double **x = atom->x;
-  const int dim = domain->dimension;
+  const std::vector<double> near = patch_band(h);
+  PatchBonds listed;
+  list_patch_bonds(model, near, listed);
+  // only nodes a listed bond reaches can be held: the others keep their moments whatever
+  // the factors
+  std::vector<double> reached(nall, 0.0);
+  for (const pdfrac::PatchBond &bond : listed.bonds) reached[bond.i] = reached[bond.j] = 1.0;
+  reverse_sum_array(reached.data());
+  std::vector<char> reachable(nlocal, 0);
+  for (int i = 0; i < nlocal; i++) reachable[i] = reached[i] > 0.0 ? 1 : 0;
+  const std::vector<char> held = held_nodes(model, reachable);
+  FamilyPatchComm pcomm(this, world);
+  const pdfrac::PatchCorrection result =
+      pdfrac::patch_correction(domain->dimension, nlocal, nall, listed.bonds, held, kPatchTolerance,
+                               kPatchIterations, pcomm, std::move(listed.fixed));
+  for (size_t k = 0; k < listed.bonds.size(); k++) {
+    const int i = listed.where[k].first, b = listed.where[k].second;
+    set_build_weight(i, b, weight(i, b) * result.beta[k]);
+  }
+  report_patch_correction(result, listed.bonds.size(), held);
+}
 
-  // the nodes next to a change of resolution, then one bond further
+// the nodes next to a change of resolution, then kPatchHops - 1 bonds further (1: in the
+// band; local and ghost nodes)
+std::vector<double> FixPDFamily::patch_band(const double *h)
+{
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   std::vector<double> near(nall, 0.0);
   for (int i = 0; i < nlocal; i++)
     for (int b = 0; b < nbond[i]; b++) {
@@ -143,12 +166,20 @@ void FixPDFamily::correct_patch_test(PDBondModel *model)
       }
     near.swap(grown);
   }
+  return near;
+}
 
-  // the free bonds, and the third moments of the others at their nodes
-  const int nc = dim == 2 ? 4 : 10;
-  std::vector<pdfrac::PatchBond> bonds;
-  std::vector<std::pair<int, int>> where;
-  std::vector<double> fixed(nc * (size_t) nall, 0.0);
+// the bonds with an end in the band (the correction may scale them), and the third moments
+// the others give their nodes
+void FixPDFamily::list_patch_bonds(PDBondModel *model, const std::vector<double> &near,
+                                   PatchBonds &out)
+{
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  const int *type = atom->type;
+  const double *vfrac = atom->vfrac;
+  double **x = atom->x;
+  const int dim = domain->dimension, nc = dim == 2 ? 4 : 10;
+  out.fixed.assign(nc * (size_t) nall, 0.0);
   double q[10];
   for (int i = 0; i < nlocal; i++)
     for (int b = 0; b < nbond[i]; b++) {
@@ -160,54 +191,45 @@ void FixPDFamily::correct_patch_test(PDBondModel *model)
       const pdfrac::PatchBond bond{
           i, j, {d[0] / r, d[1] / r, d[2] / r}, c * vfrac[j], c * vfrac[i]};
       if (near[i] > 0.0 || near[j] > 0.0) {
-        bonds.push_back(bond);
-        where.emplace_back(i, b);
+        out.bonds.push_back(bond);
+        out.where.emplace_back(i, b);
         continue;
       }
       pdfrac::third_moment_terms(dim, bond.e, q);
       for (int k = 0; k < nc; k++) {
-        fixed[nc * (size_t) i + k] += bond.k_i * q[k];
-        fixed[nc * (size_t) j + k] -= bond.k_j * q[k];
+        out.fixed[nc * (size_t) i + k] += bond.k_i * q[k];
+        out.fixed[nc * (size_t) j + k] -= bond.k_j * q[k];
       }
     }
-  // only nodes a free bond reaches can be held: the others keep their moments whatever the
-  // factors
-  std::vector<double> reached(nall, 0.0);
-  for (const pdfrac::PatchBond &bond : bonds) reached[bond.i] = reached[bond.j] = 1.0;
-  reverse_sum_array(reached.data());
-  std::vector<char> reachable(nlocal, 0);
-  for (int i = 0; i < nlocal; i++) reachable[i] = reached[i] > 0.0 ? 1 : 0;
-  const std::vector<char> held = held_nodes(model, reachable);
-  FamilyPatchComm pcomm(this, world);
-  const pdfrac::PatchCorrection fix = pdfrac::patch_correction(
-      dim, nlocal, nall, bonds, held, kPatchTolerance, kPatchIterations, pcomm, std::move(fixed));
+}
 
+// the log line and patch_summary; factors that are not finite or not positive are ERRORs,
+// moments left above kPatchLeft a WARNING
+void FixPDFamily::report_patch_correction(const pdfrac::PatchCorrection &result, size_t nlisted,
+                                          const std::vector<char> &held)
+{
   double lo = 1.0, hi = 1.0, changed = 0.0, nheld = 0.0;
-  for (size_t k = 0; k < bonds.size(); k++) {
-    const double beta = fix.beta[k];
-    set_build_weight(where[k].first, where[k].second,
-                     weight(where[k].first, where[k].second) * beta);
+  for (double beta : result.beta) {
     lo = MIN(lo, beta);
     hi = MAX(hi, beta);
     if (beta != 1.0) changed += 1.0;
   }
-  for (int i = 0; i < nlocal; i++)
-    if (held[i]) nheld += 1.0;
-
+  for (char c : held)
+    if (c) nheld += 1.0;
   double mine[2] = {-lo, hi}, all[2];
   MPI_Allreduce(mine, all, 2, MPI_DOUBLE, MPI_MAX, world);
-  double counts[3] = {changed, nheld, (double) bonds.size()}, counts_all[3];
+  double counts[3] = {changed, nheld, (double) nlisted}, counts_all[3];
   MPI_Allreduce(counts, counts_all, 3, MPI_DOUBLE, MPI_SUM, world);
-  patch_summary = {-all[0],       all[1],       fix.residual, (double) fix.iterations,
+  patch_summary = {-all[0],       all[1],       result.residual, (double) result.iterations,
                    counts_all[0], counts_all[1]};
   if (comm->me == 0)
     utils::logmesg(lmp,
                    "PD_FAMILY: patch-test correction across resolutions: {:.0f} of {:.0f} bonds "
                    "near a change of resolution scaled by {:.4g} to {:.4g}, third moments of "
                    "{:.0f} held nodes there to {:.2e} of before ({} iterations)\n",
-                   counts_all[0], counts_all[2], -all[0], all[1], counts_all[1], fix.residual,
-                   fix.iterations);
-  if (!(all[0] > -1.0e300) || !std::isfinite(fix.residual))
+                   counts_all[0], counts_all[2], -all[0], all[1], counts_all[1], result.residual,
+                   result.iterations);
+  if (!(all[0] > -1.0e300) || !std::isfinite(result.residual))
     error->all(FLERR, "Fix PD_FAMILY: the patch-test correction of the graded bonds failed "
                       "(non-finite factors); use pair_style ... patch no and report the input");
   if (-all[0] <= 0.0)
@@ -217,4 +239,10 @@ void FixPDFamily::correct_patch_test(PDBondModel *model)
                "per level, zones wider than two coarse horizons) or use pair_style ... "
                "patch no",
                -all[0]);
+  if (result.residual > kPatchLeft && comm->me == 0)
+    error->warning(FLERR,
+                   "Fix PD_FAMILY: the patch-test correction left {:.2e} of the third moments "
+                   "near the changes of resolution ({} iterations): ghost forces of about that "
+                   "share of the uncorrected ones remain there",
+                   result.residual, result.iterations);
 }

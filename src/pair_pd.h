@@ -130,6 +130,7 @@ class PairPD : public Pair,
   {
     return "it has no rule for bonds between nodes of different horizons";
   }
+  void parse_graded_setting(const std::string &key, const std::string &val);
   void write_graded_restart(FILE *fp);
   void read_graded_restart(FILE *fp);
 

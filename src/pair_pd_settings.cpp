@@ -110,19 +110,8 @@ int PairPD::parse_setting(const std::string &key, int iarg, int narg, char **arg
     else
       error->all(FLERR, "Pair style {}: unknown storage '{}', expected auto, table or bond", style,
                  val);
-  } else if (key == "horizons") {
-    if (!pdfrac::parse_horizon_rule(val, horizon_rule))
-      error->all(FLERR,
-                 "Pair style {}: unknown rule 'horizons {}' for bonds between nodes of different "
-                 "horizons, expected {}",
-                 style, val, "min, max, mean or dual");
-  } else if (key == "patch") {
-    if (val == "yes")
-      patch_graded = true;
-    else if (val == "no")
-      patch_graded = false;
-    else
-      error->all(FLERR, "Pair style {}: unknown value 'patch {}', expected yes or no", style, val);
+  } else if (key == "horizons" || key == "patch") {
+    parse_graded_setting(key, val);
   } else if (key == "damage") {
     return parse_damage(iarg, narg, arg);
   } else if (key == "unstable") {
@@ -299,6 +288,21 @@ void PairPD::read_damage_law(FILE *fp)
     error->all(FLERR, "Pair style {}: restart file names damage law '{}', expected one of: {}",
                style, name, names);
   }
+}
+
+// graded node sets: horizons <rule>, patch yes|no
+void PairPD::parse_graded_setting(const std::string &key, const std::string &val)
+{
+  if (key == "horizons") {
+    if (!pdfrac::parse_horizon_rule(val, horizon_rule))
+      error->all(FLERR,
+                 "Pair style {}: unknown rule 'horizons {}' for bonds between nodes of different "
+                 "horizons, expected min, max, mean or dual",
+                 style, val);
+  } else if (val == "yes" || val == "no") {
+    patch_graded = val == "yes";
+  } else
+    error->all(FLERR, "Pair style {}: unknown value 'patch {}', expected yes or no", style, val);
 }
 
 // the rule for bonds across horizons and the patch-test correction (a block of restart
