@@ -162,6 +162,11 @@ std::map<long, std::vector<double>> reference_positions(LAMMPS *lmp)
   return per_atom3(lmp, lmp->atom->x0);
 }
 
+std::map<long, std::vector<double>> velocities(LAMMPS *lmp)
+{
+  return per_atom3(lmp, lmp->atom->v);
+}
+
 std::map<long, double> per_atom_compute(LAMMPS *lmp, const std::string &id)
 {
   int icompute = lmp->modify->find_compute(id);

@@ -75,6 +75,7 @@ std::map<long, std::vector<double>> forces(LAMMPS_NS::LAMMPS *lmp);
 std::map<long, std::vector<double>> positions(LAMMPS_NS::LAMMPS *lmp);
 // reference positions (atom_style peri x0)
 std::map<long, std::vector<double>> reference_positions(LAMMPS_NS::LAMMPS *lmp);
+std::map<long, std::vector<double>> velocities(LAMMPS_NS::LAMMPS *lmp);
 std::map<long, double> per_atom_compute(LAMMPS_NS::LAMMPS *lmp, const std::string &id);
 
 // max over atoms and components of |a - b|, absolute, and relative to max |a|

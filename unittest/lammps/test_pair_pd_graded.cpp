@@ -282,3 +282,108 @@ run 0
                         "uncorrected, %.3g corrected (bond factors %.3g to %.3g)",
                         plain, fixed, lo, hi));
 }
+
+namespace {
+
+// a right-going P-wave pulse (Gaussian displacement exp(-(x - x0)^2 / s^2), s = lambda/4,
+// lambda = 10 horizons of the fine spacing h = 1 mm, m = 3) launched at x0 = 2 lambda in
+// the fine part x < 120 mm of a strip
+// 216 x 16 mm, periodic along y, whose part beyond is 2x coarser (or, uniform, not); the
+// velocities of the fine nodes farther than lambda from the change by reference position,
+// once the pulse's centre is lambda past the change, with the launch's kinetic energy (as
+// tools/graded_waves measures it, there with the bonds' energy too)
+struct Pulse {
+  std::map<std::pair<long, long>, std::vector<double>> v;    // by x0, y0 in um
+  double launch_ke = 0.0;
+};
+
+Pulse pulse(const std::string &zone_and_patch, double width = 0.016)
+{
+  const std::string zone = zone_and_patch.substr(0, zone_and_patch.find('|'));
+  const std::string patch = zone_and_patch.substr(zone_and_patch.find('|') + 1);
+  LAMMPS *lmp = pdtest::open_lammps();
+  run(lmp, R"(
+units si
+dimension 2
+boundary s p p
+atom_style peri
+atom_modify map array
+region box block 0 0.216 0 )" +
+               format("%g", width) + R"( -0.001 0.001 units box
+create_box 1 box
+)" + zone + "\npair_style pd/bond model plane/stress thickness 0.002 patch " +
+               patch +
+               R"(
+pair_coeff 1 1 72e9 1e6 0.003
+run 0
+variable c equal sqrt(72e9/(2440*(1-1/9)))
+variable lam equal 0.03
+variable x0 equal 0.06
+variable s equal 0.25*v_lam
+variable g atom exp(-(((x-v_x0)/v_s)^2))
+variable ux atom x+1e-6*v_g
+variable vx atom 2e-6*v_c*(x-v_x0)/(v_s*v_s)*v_g
+set group all x v_ux
+velocity all set v_vx 0 0
+compute ke all ke/atom
+compute ket all reduce sum c_ke
+thermo_style custom step c_ket
+run 0
+variable ke0 equal c_ket
+)");
+  Pulse p;
+  p.launch_ke = evaluate(lmp, "c_ket");
+  run(lmp, "fix nve all nve\ntimestep $(0.5*f_PD_FAMILY[3])\nrun $(ceil(3*v_lam/v_c/dt))");
+  const auto x0 = pdtest::reference_positions(lmp);
+  const auto vel = pdtest::velocities(lmp);
+  for (const auto &kv : x0)
+    if (kv.second[0] < 0.09)
+      p.v[{std::lround(kv.second[0] * 1e6), std::lround(kv.second[1] * 1e6)}] = vel.at(kv.first);
+  pdtest::close_lammps(lmp);
+  return p;
+}
+
+// kinetic energy of the difference of two fields over the fine part, against the launch's
+double reflected_share(const Pulse &graded, const Pulse &uniform)
+{
+  double dv2 = 0.0;
+  for (const auto &kv : uniform.v) {
+    const auto &g = graded.v.at(kv.first);
+    for (int d = 0; d < 2; d++) dv2 += std::pow(g[d] - kv.second[d], 2);
+  }
+  // ke/atom is 1/2 rho v^2 per node (a density): over the fine nodes, of equal volumes, the
+  // same sum as the launch's, which lies in the fine part
+  return 0.5 * 2440.0 * dv2 / graded.launch_ke;
+}
+
+}    // namespace
+
+// a pulse of 10 horizons crossing from the fine part into a 2x or 4x coarser one: the mean
+// rule reflects tenths of a per cent of its energy (2x) or more without the correction and
+// a few hundredths with it (tools/graded_waves' strips: 0.19 % and 0.007 % at 2x, 1.5 % and
+// 0.021 % at 4x)
+TEST(PairPDGraded, PulseReflectedAtAFineToCoarseChange)
+{
+  const std::string fine = "pd/graded 1 0.002 m 3 density 2440 thickness 0.002 region box zone 1 "
+                           "EDGE 0.12 EDGE EDGE";
+  const Pulse uniform = pulse("pd/graded 1 0.001 m 3 density 2440 thickness 0.002 region box|yes");
+  const double plain = reflected_share(pulse(fine + "|no"), uniform);
+  const double fixed = reflected_share(pulse(fine + "|yes"), uniform);
+  EXPECT_GT(plain, 1e-3);
+  EXPECT_LT(fixed, 2e-4);
+  pdtest::report(format("pulse of 10 horizons, fine to 2x coarser: reflected %.3g %% of its "
+                        "energy uncorrected, %.3g %% corrected",
+                        100 * plain, 100 * fixed));
+  // 4x in one step (a strip 32 mm wide: the coarse horizon is 12 mm); below 1 % corrected
+  const std::string fine4 = "pd/graded 1 0.004 m 3 density 2440 thickness 0.002 region box zone 1 "
+                            "EDGE 0.12 EDGE EDGE zone 2 EDGE 0.12 EDGE EDGE";
+  const Pulse uniform4 =
+      pulse("pd/graded 1 0.001 m 3 density 2440 thickness 0.002 region box|yes", 0.032);
+  const double plain4 = reflected_share(pulse(fine4 + "|no", 0.032), uniform4);
+  const double fixed4 = reflected_share(pulse(fine4 + "|yes", 0.032), uniform4);
+  EXPECT_GT(plain4, 5e-3);
+  EXPECT_LT(fixed4, 1e-3);
+  pdtest::report(format("pulse of 10 horizons, fine to 4x coarser: reflected %.3g %% of its "
+                        "energy uncorrected, %.3g %% corrected",
+                        100 * plain4, 100 * fixed4));
+}
