@@ -22,6 +22,7 @@
 #include "update.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 using namespace LAMMPS_NS;
@@ -138,6 +139,22 @@ void FixPDFamily::init_list(int, NeighList *ptr)
 void FixPDFamily::setup_pre_exchange()
 {
   if (local_mode) to_tags();
+  // a position made non-finite between runs (set, displace_atoms with a variable that
+  // overflows) would crash LAMMPS's atom sorting and binning before any force is computed
+  tagint bad = 0;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (!(std::isfinite(atom->x[i][0]) && std::isfinite(atom->x[i][1]) &&
+          std::isfinite(atom->x[i][2])) &&
+        (bad == 0 || atom->tag[i] < bad))
+      bad = atom->tag[i];
+  tagint key = bad ? bad : MAXTAGINT, first = MAXTAGINT;
+  MPI_Allreduce(&key, &first, 1, MPI_LMP_TAGINT, MPI_MIN, world);
+  if (first != MAXTAGINT)
+    error->all(FLERR,
+               "Fix PD_FAMILY: atom {} has a position that is not finite at the start of the "
+               "run: check the commands that moved the nodes since the last run (set, "
+               "displace_atoms, velocity with a variable)",
+               first);
 }
 
 void FixPDFamily::pre_exchange()
