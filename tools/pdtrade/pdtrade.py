@@ -4,11 +4,11 @@ ratio m = delta/dx (delta-, m- and delta-m-convergence in the sense of Bobaru et
 
   pdtrade.py SCENE.in --mode delta|m|deltam|grid --delta LIST --m LIST [--var NAME=VALUE ...]
              [--profile FILE] [--param NAME=EXPR ...] [--np N | --jobs J] [--out DIR]
-             [--reference METRIC=VALUE ...] [--metric NAME --tolerance TOL] [--force]
-             [--timeout S]
+             [--sweep NAME=LIST ...] [--reference METRIC=VALUE ...]
+             [--metric NAME --tolerance TOL] [--force] [--timeout S]
 
 Each run is one LAMMPS process (or one mpirun -np N) in its own folder OUT/runs/<run>/, with
--var delta D -var m M and the --var values. Per run it records nodes, bonds, steps, wall and
+-var delta D -var m M, the --var values and one value of each --sweep variable. Per run it records nodes, bonds, steps, wall and
 loop time, peak memory and the scene's accuracy metrics (read from the thermo output through
 a profile, see profiles/ and README.md), and writes OUT/sweep.csv (one row per run),
 OUT/history-<run>.csv (time histories), OUT/path-<run>.csv (crack path) and PNG plots.
@@ -97,8 +97,9 @@ def parse_list(s):
     return [float(w) for w in re.split(r"[,\s]+", s.strip()) if w]
 
 
-def run_name(delta, m):
-    return f"d{delta:g}-m{m:g}"
+def run_name(delta, m, sweep=()):
+    """d<delta>-m<m>, then -<NAME><value> for each --sweep variable"""
+    return f"d{delta:g}-m{m:g}" + "".join(f"-{k}{v}" for k, v in sweep)
 
 
 def scene_defaults(path):
@@ -613,7 +614,7 @@ def add_errors(rows, refs, out):
 
 
 # ---------------------------------------------------------------- plots
-def plot_all(rows, mode, out, ref, finest, tol, metric):
+def plot_all(rows, mode, out, ref, finest, tol, metric, sweeps=()):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -641,6 +642,8 @@ def plot_all(rows, mode, out, ref, finest, tol, metric):
         return fig, ax.flat
 
     def vs(xkey, gkey, fname, title):
+        if sweeps and len({fnum(r[xkey]) for r in ok}) < 2:
+            return    # one delta (or m) and a --sweep: the sweep's own plot instead
         fig, axes = grid_axes(len(quantities))
         groups = sorted({fnum(r[gkey]) for r in ok}) if gkey else [None]
         for q, a in zip(quantities, axes):
@@ -656,7 +659,8 @@ def plot_all(rows, mode, out, ref, finest, tol, metric):
                         a.annotate(f"m={fnum(r['m']):g}", (x_, y_), fontsize=7)
             if q in ref and q in METRICS and ref[q][1] == "given":
                 a.axhline(ref[q][0], color="k", ls=":", lw=1)
-            a.set_xlabel(xkey + (" (m)" if xkey == "delta" else ""))
+            a.set_xlabel(xkey + (" (m)" if xkey == "delta" else "")
+                         + (" (-var)" if xkey in sweeps else ""))
             u = UNITS.get(q, "")
             a.set_ylabel(q + (f" ({u})" if u else ""))
             if xkey == "delta":
@@ -679,6 +683,13 @@ def plot_all(rows, mode, out, ref, finest, tol, metric):
            "metrics vs delta (finer to the right)" + (", m annotated" if mode == "deltam" else ""))
     if mode in ("m", "deltam", "grid"):
         vs("m", "delta" if mode == "grid" else None, "metrics-vs-m.png", "metrics vs m")
+    for k in sweeps:     # each swept variable, one line per horizon when there are several
+        if not all(np.isfinite(fnum(r.get(k))) for r in ok):
+            continue     # values that are not numbers (yes/no, names): no plot against them
+        many = len({fnum(r["delta"]) for r in ok}) > 1
+        vs(k, "delta" if many else None, f"metrics-vs-{k}.png",
+           f"metrics vs {k}" + ("" if many else f" (delta = {fnum(ok[0]['delta']):g} m, "
+                                                f"m = {fnum(ok[0]['m']):g})"))
 
     # error against cost
     errs = [k for k in shown if k in ref] + ([] if SCALARS else ["path_rms"])
@@ -778,6 +789,9 @@ def main(argv=None):
     ap.add_argument("--m", required=True, help="grid ratios delta/dx")
     ap.add_argument("--var", action="append", default=[], metavar="NAME=VALUE",
                     help="more LAMMPS -var values (repeatable)")
+    ap.add_argument("--sweep", action="append", default=[], metavar="NAME=LIST",
+                    help="also sweep the scene's variable NAME over LIST (comma separated; "
+                    "repeatable: every combination), for every (delta, m) of the mode")
     ap.add_argument("--profile", default=os.path.join(HERE, "profiles", "crack-branching.json"))
     ap.add_argument("--variant", help="profile variant (default: the profile's, e.g. auto)")
     ap.add_argument("--param", action="append", default=[], metavar="NAME=EXPR",
@@ -826,6 +840,21 @@ def main(argv=None):
         if not _ or k in ("delta", "m"):
             ap.error(f"--var {kv}: expected NAME=VALUE (not delta or m)")
         user_vars[k] = v
+    sweeps = []
+    for kv in args.sweep:
+        k, _, v = kv.partition("=")
+        vals = [w for w in re.split(r"[,\s]+", v.strip()) if w]
+        if not _ or not vals or k in ("delta", "m", "outdir") or not re.fullmatch(r"\w+", k):
+            ap.error(f"--sweep {kv}: expected NAME=V1,V2,... (NAME a variable other than "
+                     f"delta, m and outdir)")
+        if k in dict(sweeps):
+            ap.error(f"--sweep {k} given twice")
+        if any(kv2.partition("=")[0] == k for kv2 in args.var):
+            ap.error(f"--sweep {k} and --var {k} both given")
+        sweeps.append((k, vals))
+    combos = [[]]
+    for k, vals in sweeps:
+        combos = [c + [(k, v)] for c in combos for v in vals]
     params = {}
     for kv in args.param:
         k, _, v = kv.partition("=")
@@ -847,11 +876,13 @@ def main(argv=None):
     os.makedirs(args.out, exist_ok=True)
     csv_path = os.path.join(args.out, "sweep.csv")
 
-    cases = [dict(run=run_name(d, m), delta=d, m=m, vars=user_vars, scene=scene,
-                  params=params, variant=args.variant) for d, m in pairs]
+    cases = [dict(run=run_name(d, m, sw), delta=d, m=m, vars=dict(user_vars, **dict(sw)),
+                  sweep=dict(sw), scene=scene, params=params, variant=args.variant)
+             for d, m in pairs for sw in combos]
     names = [c["run"] for c in cases]
     if len(set(names)) != len(names):
-        ap.error("the same (delta, m) appears twice")
+        ap.error("the same (delta, m" + (", " + ", ".join(k for k, _ in sweeps) if sweeps
+                                         else "") + ") appears twice")
     old = read_sweep(csv_path)
     rows = {r["run"]: r for r in old}
     todo, done = [], []
@@ -869,7 +900,8 @@ def main(argv=None):
     say(f"pdtrade: scene {scene}, profile {os.path.basename(args.profile)}, mode {args.mode}")
     say(f"  lmp: {lmp}{f' via {args.mpirun} -np {args.np}' if args.np else ''}"
         f"{f', {args.jobs} runs at once' if args.jobs > 1 else ''}")
-    say(f"  vars: {vars_str(user_vars) or '-'}; params: {vars_str(params) or '-'}")
+    say(f"  vars: {vars_str(user_vars) or '-'}; params: {vars_str(params) or '-'}"
+        + "".join(f"; sweep {k}: {' '.join(v)}" for k, v in sweeps))
     say(f"  machine: {lmpbench.machine_line()}; {l0}")
     say(f"  out: {args.out}")
     say(f"  {len(cases)} runs in the sweep: {len(done)} done already (kept; --force runs them "
@@ -879,7 +911,8 @@ def main(argv=None):
             f"{' '.join(others)}")
     if args.dry_run:
         for c in todo:
-            say(f"    would run {c['run']}: delta {c['delta']:g} m, m {c['m']:g}")
+            say(f"    would run {c['run']}: delta {c['delta']:g} m, m {c['m']:g}"
+                + "".join(f", {k} {v}" for k, v in c["sweep"].items()))
         return 0
 
     runner = Runner(args, lmp)
@@ -927,7 +960,12 @@ def main(argv=None):
     ordered = [rows[n] for n in names if n in rows]
     ref, finest = add_errors(ordered, refs, args.out)
     write_sweep(csv_path, ordered + [rows[n] for n in others])
-    plots = [] if args.no_plots else plot_all(ordered, args.mode, args.out, ref, finest, args.tolerance, args.metric)
+    by_run = {c["run"]: c for c in cases}
+    for r in ordered:    # the swept values as columns of the rows, for the plots
+        r.update(by_run[r["run"]]["sweep"])
+    plots = [] if args.no_plots else plot_all(ordered, args.mode, args.out, ref, finest,
+                                              args.tolerance, args.metric,
+                                              [k for k, _ in sweeps])
     la1, l1 = lmpbench.load_line("after")
     say("")
     say(f"summary ({len(ordered)} of {len(cases)} runs have rows; times in s, speeds in m/s; "

@@ -4,7 +4,8 @@
 # resume after a real interruption (SIGINT), a run through mpirun -np 2, a timeout, a failing
 # run (m = 0: LAMMPS stops with "Divide by 0") reported with its ERROR line and a non-zero exit
 # status, the pd/cracktip profile variant on a synthetic thermo table, and a profile with its
-# own metrics (examples/j-integral's PDTRADE lines), including a metric the scene never prints.
+# own metrics (examples/j-integral's PDTRADE lines), including a metric the scene never prints,
+# and --sweep of another deck variable (G0) with its plot and resume.
 # Exit status 0 only if every check holds. About 30-40 s on 2 cores.
 # Environment: PYTHON (default /usr/bin/python3), LMP (LAMMPS binary), KEEP=1 keeps the output,
 #              SCENE (default examples/crack-branching/in.crack-branching).
@@ -203,6 +204,30 @@ rc=$?
 grep -q "did not print PDTRADE lines for J_missing" "$OUT/jm.txt" && [ $rc = 1 ] \
   && ok "a metric the scene does not print: the run fails and says which" \
   || { tail -5 "$OUT/jm.txt"; bad "missing scalar metric (rc $rc)"; }
+
+# ---- 8. --sweep: a deck variable other than delta and m
+echo "== 8. --sweep G0=3.8,7.6 (delta 2 mm, m 3) into $OUT/s"
+SW="--mode delta --delta 2e-3 --m 3 $TINY --sweep G0=3.8,7.6"
+$TOOL $SW --out "$OUT/s" > "$OUT/s.txt" 2>&1
+rc=$?
+"$PY" -c "
+import csv, sys
+r = {x['run']: x for x in csv.DictReader(open('$OUT/s/sweep.csv'))}
+a, b = r.get('d0.002-m3-G03.8'), r.get('d0.002-m3-G07.6')
+ok = (len(r) == 2 and a and b and a['status'] == b['status'] == 'ok'
+      and 'G0=3.8' in a['vars'].split() and 'G0=7.6' in b['vars'].split()
+      and a['nodes'] == b['nodes'] and 'G0 7.6' in open('$OUT/s/runs/d0.002-m3-G07.6/command.txt').read())
+sys.exit(0 if ok else 1)" && [ $rc = 0 ] && [ -s "$OUT/s/metrics-vs-G0.png" ] && [ ! -e "$OUT/s/metrics-vs-delta.png" ] \
+  && ok "--sweep: one run per value, named and passed as -var, metrics-vs-G0.png" \
+  || { tail -5 "$OUT/s.txt"; bad "--sweep runs (rc $rc)"; }
+$TOOL $SW --out "$OUT/s" --no-plots > "$OUT/s2.txt" 2>&1
+rc=$?
+"$PY" -c "import json,sys; s=json.load(open('$OUT/s/summary.json')); sys.exit(0 if s['ran']==[] and len(s['skipped'])==2 else 1)" \
+  && [ $rc = 0 ] && ok "--sweep: the same command again runs nothing" || bad "--sweep resume (rc $rc)"
+$TOOL $SW --var G0=3.8 --out "$OUT/s" --dry-run > "$OUT/s3.txt" 2>&1
+rc=$?
+[ $rc = 2 ] && grep -q "both given" "$OUT/s3.txt" && ok "--sweep and --var of one name: usage error" \
+  || bad "--sweep with --var of the same name (rc $rc)"
 
 t1=$(date +%s.%N)
 echo "test_pdtrade: $(awk -v a="$t0" -v b="$t1" "BEGIN { print b - a }") s wall; output in $OUT"
