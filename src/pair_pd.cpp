@@ -417,8 +417,39 @@ double PairPD::stable_timestep(bool intact_only)
   double all;
   MPI_Allreduce(&dtmin, &all, 1, MPI_DOUBLE, MPI_MIN, world);
   all = all == DBL_MAX ? 0.0 : all;
-  if (!intact_only) family->dt_reference = all;
+  if (!intact_only) {
+    family->dt_reference = all;
+    if (graded) log_stable_step_by_level();
+  }
   return all;
+}
+
+// graded sets: each level's own bound (from this build's stiffness sums), which the run's
+// time step, the finest's, undercuts on the coarser levels
+void PairPD::log_stable_step_by_level()
+{
+  int flag = -1, cols = -1;
+  const int index = atom->find_custom("pd_level", flag, cols);
+  if (index < 0 || flag != 0 || cols != 0) return;
+  const int *level = atom->ivector[index];
+  const int nlevels = 16;
+  std::vector<double> dt(nlevels, DBL_MAX), dt_all(nlevels), h(nlevels, 0.0), h_all(nlevels);
+  const double *node_h_now = node_horizons();
+  for (int i = 0; i < atom->nlocal; i++) {
+    const int l = level[i];
+    if (l < 0 || l >= nlevels || !(stiffness[i] > 0.0)) continue;
+    dt[l] = MIN(dt[l], sqrt(2.0 * atom->rmass[i] / (force->ftm2v * stiffness[i])));
+    h[l] = MAX(h[l], node_h_now[i]);
+  }
+  MPI_Allreduce(dt.data(), dt_all.data(), nlevels, MPI_DOUBLE, MPI_MIN, world);
+  MPI_Allreduce(h.data(), h_all.data(), nlevels, MPI_DOUBLE, MPI_MAX, world);
+  std::string line;
+  for (int l = 0; l < nlevels; l++)
+    if (dt_all[l] < DBL_MAX)
+      line += fmt::format("{}level {} (horizon {:.4g}) {:.4g}", line.empty() ? "" : ", ", l,
+                          h_all[l], dt_all[l]);
+  if (comm->me == 0 && !line.empty())
+    utils::logmesg(lmp, "{}: stable time step by level of pd/graded: {}\n", style, line);
 }
 
 /* ----------------------------------------------------------------------

@@ -131,6 +131,7 @@ class PairPD : public Pair,
     return "it has no rule for bonds between nodes of different horizons";
   }
   void parse_graded_setting(const std::string &key, const std::string &val);
+  void log_stable_step_by_level();
   void write_graded_restart(FILE *fp);
   void read_graded_restart(FILE *fp);
 
