@@ -130,6 +130,22 @@ void FixPDFamily::correct_patch_test(PDBondModel *model)
   reverse_sum_array(reached.data());
   std::vector<char> reachable(nlocal, 0);
   for (int i = 0; i < nlocal; i++) reachable[i] = reached[i] > 0.0 ? 1 : 0;
+  // and only nodes of one material: a family across two materials has a third moment of
+  // its own (the contrast of their micromoduli), which is the interface's physics
+  std::vector<double> mixed(nall, 0.0);
+  const int *type = atom->type;
+  for (int i = 0; i < nlocal; i++)
+    for (int b = 0; b < nbond[i]; b++) {
+      const int j = (int) partner[i][b];
+      const double cij = model->bond_stiffness(type[i], type[j], kind(i, b));
+      const double cii = model->bond_stiffness(type[i], type[i], kind(i, b));
+      const double cjj = model->bond_stiffness(type[j], type[j], kind(i, b));
+      if (fabs(cij - cii) > 1.0e-9 * cii || fabs(cij - cjj) > 1.0e-9 * cjj)
+        mixed[i] = mixed[j] = 1.0;
+    }
+  reverse_sum_array(mixed.data());
+  for (int i = 0; i < nlocal; i++)
+    if (mixed[i] > 0.0) reachable[i] = 0;
   const std::vector<char> held = held_nodes(model, reachable);
   FamilyPatchComm pcomm(this, world);
   const pdfrac::PatchCorrection result =
