@@ -33,11 +33,11 @@ using pdtest::run;
 namespace {
 
 // an empty 2D box [0, lx] x [0, 0.02] (units si) for 1 mm thick nodes
-std::string box(double lx)
+std::string box(double lx, int ntypes = 1, double ly = 0.02)
 {
   return format("units si\ndimension 2\nboundary s s p\natom_style peri\natom_modify map "
-                "array\nregion box block 0 %g 0 0.02 -0.001 0.001 units box\ncreate_box 1 box\n",
-                lx);
+                "array\nregion box block 0 %g 0 %g -0.001 0.001 units box\ncreate_box %g box\n",
+                lx, ly, ntypes);
 }
 
 // 80 x 20 mm, 1 mm thick; cells of 2 mm for x < 40 mm and 1 mm beyond, m = 3
@@ -386,4 +386,50 @@ TEST(PairPDGraded, PulseReflectedAtAFineToCoarseChange)
   pdtest::report(format("pulse of 10 horizons, fine to 4x coarser: reflected %.3g %% of its "
                         "energy uncorrected, %.3g %% corrected",
                         100 * plain4, 100 * fixed4));
+}
+
+// two materials across the strip (glass for y < 20 mm, polycarbonate above) and the change
+// of resolution at x = 40 mm: the nodes whose families span both materials are not held (the
+// contrast of the micromoduli gives them a moment of their own), so the correction stays
+// bounded and still cancels the ghost forces of the change away from the material interface
+TEST(PairPDGraded, PatchTestAcrossAChangeOfResolutionInABimaterialStrip)
+{
+  auto ghost = [](bool corrected, double &lo, double &hi) {
+    LAMMPS *lmp = pdtest::open_lammps();
+    run(lmp, box(0.08, 2, 0.04) + R"(
+pd/graded 1 0.002 m 3 density 2440 thickness 0.001 body 0 0.08 0 0.02 zone 1 0.04 INF EDGE EDGE
+pd/graded 2 0.002 m 3 density 1200 thickness 0.001 body 0 0.08 0.02 0.04 zone 1 0.04 INF EDGE EDGE
+pair_style pd/bond model plane/stress thickness 0.001 patch )" +
+                 std::string(corrected ? "yes" : "no") + R"lmp(
+pair_coeff 1 1 72e9 3.8 0.003
+pair_coeff 2 2 2.4e9 2000 0.003
+run 0
+variable ux atom x+1e-6*x+0.5e-6*y
+variable uy atom y+0.3e-6*x-0.7e-6*y
+set group all x v_ux
+set group all y v_uy
+variable fm atom sqrt(fx*fx+fy*fy)
+variable inner atom "(abs(x-0.04)<0.008)*(y>0.007)*(y<0.013)"
+variable fin atom v_fm*v_inner
+variable fout atom v_fm*(1-v_inner)*(type==1)
+compute inner all reduce max v_fin
+compute edge all reduce max v_fout
+thermo_style custom step pe c_inner c_edge
+run 0
+)lmp");
+    const double g = evaluate(lmp, "c_inner") / evaluate(lmp, "c_edge");
+    pdtest::patch_factors(lmp, lo, hi);
+    pdtest::close_lammps(lmp);
+    return g;
+  };
+  double lo, hi;
+  const double plain = ghost(false, lo, hi);
+  const double fixed = ghost(true, lo, hi);
+  EXPECT_GT(lo, 0.3);
+  EXPECT_LT(hi, 2.5);
+  EXPECT_GT(plain, 0.1);
+  EXPECT_LT(fixed, 1.0e-5);
+  pdtest::report(format("bimaterial strip: ghost force near the change / free-edge force %.3g "
+                        "uncorrected, %.3g corrected (bond factors %.3g to %.3g)",
+                        plain, fixed, lo, hi));
 }
