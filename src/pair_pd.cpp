@@ -172,11 +172,13 @@ double PairPD::graded_reach(double hi, double dxi, double hj, double dxj) const
 // the ghosts must also hold every contact partner (contact distance + skin)
 double PairPD::pair_cutoff(int i, int j)
 {
-  // a graded set's longest bond: that of its largest horizon (no rule makes a longer one)
+  // a graded set's longest bond: that of its largest horizon (no rule makes a longer one);
+  // the ghosts also hold the cells the patch-test correction probes (graded_reach)
   const double h = graded ? MAX(delta[i][j], graded_hmax) : delta[i][j];
   const double cut = MAX(pdfrac::family_cutoff(volume_rule, h, max_spacing), contact_cut);
   if (i == 1 && j == 1) cut_global = 0.0;
   cut_global = MAX(cut_global, cut);
+  if (graded && patch_graded) return MAX(cut, (1.0 + 1.0e-9) * (1.05 * h + max_spacing));
   return cut;
 }
 
