@@ -89,8 +89,11 @@ void PairPDBond::begin_step(bool contact_scan)
     if (neighbor->ago == 0) recount_node_damage();
     for (int i = 0; i < nall; i++) intact_now[i] = 0.0;
   }
-  // the nodes' horizons of this step (the ghosts' came with them)
-  step_node_h = graded ? node_horizons() : nullptr;
+  // the nodes' horizons: they change only with the atoms' order and ghosts (reneighbouring)
+  if (!graded)
+    step_node_h = nullptr;
+  else if (neighbor->ago == 0 || step_node_h != node_h.data() || (int) node_h.size() < nall)
+    step_node_h = node_horizons();
   begin_contact_step(contact_scan);
   // (a threaded variant grows one set per thread before its parallel region)
   grow_partner_rows(1);

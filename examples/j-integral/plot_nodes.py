@@ -6,6 +6,8 @@ crack, and the three contours around each tip; the whole plate and the right tip
     /usr/bin/python3 plot_nodes.py out/cct-graded-nodes.dump ../../doc/images/j-graded-nodes.png
 """
 import argparse
+import os
+import sys
 
 import matplotlib
 
@@ -14,20 +16,16 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import PatchCollection  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
+import plot_graded_nodes as graded_nodes  # noqa: E402
+
 A = 12.0                      # half crack length (mm)
 HALF_SIZES = (3.0, 3.5, 4.0)  # contours around each tip (mm)
 
 
 def read_dump(path):
     """x, y, d_pd_dx (mm) and i_pd_level of the last snapshot of a dump custom file"""
-    with open(path) as f:
-        lines = f.read().splitlines()
-    start = max(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
-    names = lines[start].split()[2:]
-    col = {n: names.index(n) for n in ("x", "y", "d_pd_dx", "i_pd_level")}
-    rows = [line.split() for line in lines[start + 1:] if line.strip()]
-    return [(1e3 * float(r[col["x"]]), 1e3 * float(r[col["y"]]), 1e3 * float(r[col["d_pd_dx"]]),
-             int(r[col["i_pd_level"]])) for r in rows]
+    return [(1e3 * x, 1e3 * y, 1e3 * dx, level) for x, y, dx, level in graded_nodes.read_dump(path)]
 
 
 def draw(ax, nodes, cmap, legend):

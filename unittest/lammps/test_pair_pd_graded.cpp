@@ -69,6 +69,34 @@ thermo_style custom step pe c_inner c_edge c_fsum[*]
 run 0
 )lmp";
 
+// after the nodes and pair lines of setup: a run 0, an affine displacement of strains 1e-6
+// (3D: z too), then the largest force of the nodes flagged by the atom-style formula inner,
+// against the largest of the others for which counted is nonzero; and the correction's
+// bond factors
+double ghost_ratio(const std::string &setup, int dim, const std::string &inner,
+                   const std::string &counted, double &lo, double &hi)
+{
+  LAMMPS *lmp = pdtest::open_lammps();
+  std::string affine =
+      "run 0\nvariable ux atom x+1e-6*x+0.5e-6*y" + std::string(dim == 3 ? "-0.2e-6*z" : "") +
+      "\nvariable uy atom y+0.3e-6*x-0.7e-6*y" + std::string(dim == 3 ? "+0.4e-6*z" : "") +
+      "\nset group all x v_ux\nset group all y v_uy\n";
+  if (dim == 3)
+    affine += "variable uz atom z+0.1e-6*x+0.2e-6*y-0.3e-6*z\nset group all z v_uz\n"
+              "variable fm atom sqrt(fx*fx+fy*fy+fz*fz)\n";
+  else
+    affine += "variable fm atom sqrt(fx*fx+fy*fy)\n";
+  run(lmp, setup + affine + "variable inner atom \"" + inner +
+               "\"\nvariable fin atom v_fm*v_inner\nvariable fout atom v_fm*(1-v_inner)*(" +
+               counted +
+               ")\ncompute inner all reduce max v_fin\ncompute edge all reduce max v_fout\n"
+               "thermo_style custom step pe c_inner c_edge\nrun 0\n");
+  const double g = evaluate(lmp, "c_inner") / evaluate(lmp, "c_edge");
+  pdtest::patch_factors(lmp, lo, hi);
+  pdtest::close_lammps(lmp);
+  return g;
+}
+
 struct Patch {
   double ghost;       // largest inner force / largest edge force
   double momentum;    // |sum V f| / sum V |f| (f: force densities)
@@ -238,8 +266,7 @@ run 150
 TEST(PairPDGraded, PatchTestIn3DOnAFreeBlock)
 {
   auto ghost = [](bool corrected, double &lo, double &hi) {
-    LAMMPS *lmp = pdtest::open_lammps();
-    run(lmp, std::string(R"(
+    return ghost_ratio(std::string(R"(
 units si
 boundary s s s
 atom_style peri
@@ -248,29 +275,12 @@ region box block 0 0.048 0 0.024 0 0.024 units box
 create_box 1 box
 pd/graded 1 0.002 m 3 density 2440 region box zone 1 0.024 INF EDGE EDGE EDGE EDGE
 pair_style pd/bond patch )") +
-                 (corrected ? "yes" : "no") + R"lmp(
-pair_coeff 1 1 72e9 3.8 0.003
-run 0
-variable ux atom x+1e-6*x+0.5e-6*y-0.2e-6*z
-variable uy atom y+0.3e-6*x-0.7e-6*y+0.4e-6*z
-variable uz atom z+0.1e-6*x+0.2e-6*y-0.3e-6*z
-set group all x v_ux
-set group all y v_uy
-set group all z v_uz
-variable fm atom sqrt(fx*fx+fy*fy+fz*fz)
-variable inner atom "(x>0.008001)*(x<0.040001)*(y>0.008)*(y<0.0160001)*(z>0.008)*(z<0.0160001)"
-variable fin atom v_fm*v_inner
-variable fout atom v_fm*(1-v_inner)
-compute inner all reduce max v_fin
-compute edge all reduce max v_fout
-thermo_style custom step pe c_inner c_edge
-run 0
-)lmp");
-    const double g = evaluate(lmp, "c_inner") / evaluate(lmp, "c_edge");
-    pdtest::patch_factors(lmp, lo, hi);
-    pdtest::close_lammps(lmp);
-    return g;
+                           (corrected ? "yes" : "no") + "\npair_coeff 1 1 72e9 3.8 0.003\n",
+                       3,
+                       "(x>0.008001)*(x<0.040001)*(y>0.008)*(y<0.0160001)*(z>0.008)*(z<0.0160001)",
+                       "1", lo, hi);
   };
+
   double lo, hi;
   const double plain = ghost(false, lo, hi);
   const double fixed = ghost(true, lo, hi);
@@ -395,33 +405,15 @@ TEST(PairPDGraded, PulseReflectedAtAFineToCoarseChange)
 TEST(PairPDGraded, PatchTestAcrossAChangeOfResolutionInABimaterialStrip)
 {
   auto ghost = [](bool corrected, double &lo, double &hi) {
-    LAMMPS *lmp = pdtest::open_lammps();
-    run(lmp, box(0.08, 2, 0.04) + R"(
+    return ghost_ratio(box(0.08, 2, 0.04) + R"(
 pd/graded 1 0.002 m 3 density 2440 thickness 0.001 body 0 0.08 0 0.02 zone 1 0.04 INF EDGE EDGE
 pd/graded 2 0.002 m 3 density 1200 thickness 0.001 body 0 0.08 0.02 0.04 zone 1 0.04 INF EDGE EDGE
 pair_style pd/bond model plane/stress thickness 0.001 patch )" +
-                 std::string(corrected ? "yes" : "no") + R"lmp(
-pair_coeff 1 1 72e9 3.8 0.003
-pair_coeff 2 2 2.4e9 2000 0.003
-run 0
-variable ux atom x+1e-6*x+0.5e-6*y
-variable uy atom y+0.3e-6*x-0.7e-6*y
-set group all x v_ux
-set group all y v_uy
-variable fm atom sqrt(fx*fx+fy*fy)
-variable inner atom "(abs(x-0.04)<0.008)*(y>0.007)*(y<0.013)"
-variable fin atom v_fm*v_inner
-variable fout atom v_fm*(1-v_inner)*(type==1)
-compute inner all reduce max v_fin
-compute edge all reduce max v_fout
-thermo_style custom step pe c_inner c_edge
-run 0
-)lmp");
-    const double g = evaluate(lmp, "c_inner") / evaluate(lmp, "c_edge");
-    pdtest::patch_factors(lmp, lo, hi);
-    pdtest::close_lammps(lmp);
-    return g;
+                           std::string(corrected ? "yes" : "no") +
+                           "\npair_coeff 1 1 72e9 3.8 0.003\npair_coeff 2 2 2.4e9 2000 0.003\n",
+                       2, "(abs(x-0.04)<0.008)*(y>0.007)*(y<0.013)", "type==1", lo, hi);
   };
+
   double lo, hi;
   const double plain = ghost(false, lo, hi);
   const double fixed = ghost(true, lo, hi);
