@@ -1,7 +1,8 @@
 /* -*- c++ -*- ----------------------------------------------------------
    PDFRAC: bond families of peridynamic nodes (internal fix, created by the pair style).
    Each bond is stored once, on the node from which its reference vector points into the
-   lower half space (z first), as its partner and its geometry (types, reference length,
+   lower half space (z first; between two horizons of a graded set on the node of the
+   smaller), as its partner and its geometry (types, reference length,
    weight, no-fail flag; on graded sets also the partner's volume and the breaking horizon).
    On grids a family holds few distinct geometries: they are kept in one global table and a
    bond stores a 2-byte index into it; node sets with more distinct geometries store them
@@ -218,7 +219,7 @@ class FixPDFamily : public Fix {
   double **r0_direct, **weight_direct;
   unsigned char **nofail_direct;
   // while the families are built: each bond's geometry an index into the distinct values
-  // found so far (4 bytes per bond instead of 16 for length and weight) until
+  // found so far (2 bytes per bond instead of 16 for length and weight) until
   // compress_geometry() makes the table, or the per-bond arrays if there are too many
   struct GeometryHash {
     std::size_t operator()(const Geometry &g) const;
@@ -227,7 +228,7 @@ class FixPDFamily : public Fix {
     bool operator()(const Geometry &a, const Geometry &b) const;
   };
   bool build_indexed;
-  std::uint32_t **build_index;
+  std::uint16_t **build_index;
   std::vector<Geometry> build_table;
   std::unordered_map<Geometry, std::uint32_t, GeometryHash, GeometryEqual> build_lookup;
   bool intern_build_geometry(const Geometry &g, std::uint32_t &index);
@@ -261,7 +262,10 @@ class FixPDFamily : public Fix {
     int *const *firstneigh;
   };
   Candidates candidates{0, nullptr, nullptr, nullptr};
-  std::vector<int> graded_ilist, graded_numneigh, graded_partners;
+  std::vector<int> graded_ilist, graded_numneigh;
+  std::vector<std::vector<int>> graded_blocks;    // the rows of graded_firstneigh
+  std::vector<int> graded_block_end;              // one past the last row of each block
+  std::vector<double> graded_nearest2;
   std::vector<int *> graded_firstneigh;
   void find_candidates(pdfrac::PDBondModel *model);
   void find_graded_candidates(pdfrac::PDBondModel *model);
@@ -272,9 +276,17 @@ class FixPDFamily : public Fix {
   std::vector<double> count_partners(pdfrac::PDBondModel *model);
   void store_bonds(pdfrac::PDBondModel *model);
   void log_build(pdfrac::PDBondModel *model);
-  // visit(i, j, r0, weight, kind) for each bond; each(i, j, r0^2) for every pair of the list
+  // which node of a pair stores its bond (xi = x_j - x_i; node_h null on uniform sets)
+  static bool owns_bond(const double *xi, const double *node_h, int i, int j);
+  // visit(i, j, r0, weight, kind) for each bond; each(i, j, r0^2) for every pair of the list;
+  // row_done(ii) after the ii-th row
+  template <class Visit, class Each, class RowDone>
+  void scan_candidate_bonds(pdfrac::PDBondModel *model, Visit visit, Each each, RowDone row_done);
   template <class Visit, class Each>
-  void scan_candidate_bonds(pdfrac::PDBondModel *model, Visit visit, Each each);
+  void scan_candidate_bonds(pdfrac::PDBondModel *model, Visit visit, Each each)
+  {
+    scan_candidate_bonds(model, visit, each, [](int) {});
+  }
   template <class Visit> void scan_candidate_bonds(pdfrac::PDBondModel *model, Visit visit)
   {
     scan_candidate_bonds(model, visit, [](int, int, double) {});

@@ -87,6 +87,8 @@ void FixPDFamily::build_families(bool from_reference)
   fit_lamina_moments(model);
   scale_bond_stiffness(model);
   correct_patch_test(model);
+  // (before the table is made: the build's peak memory)
+  release_candidates();
   report_lamina(model);
   compress_geometry();
   compute_family_volumes();
@@ -98,7 +100,6 @@ void FixPDFamily::build_families(bool from_reference)
   precrack_cut = 0;
   check_families_not_empty(model, nearest);
   log_build(model);
-  release_candidates();
 }
 
 // the occasional list's pairs, or (graded sets) those of the nodes' own reaches at the
@@ -120,19 +121,31 @@ void FixPDFamily::find_graded_candidates(PDBondModel *model)
   std::vector<pdfrac::SearchNode> nodes(nall);
   for (int i = 0; i < nall; i++)
     nodes[i] = {{x[i][0], x[i][1], x[i][2]}, h[i], model->node_spacing(atom->vfrac[i])};
+  // the bonds' owners' rows, and the pairs the check of duplicate nodes looks at; the
+  // patch-test correction probes every node's whole neighbourhood
+  const double zon = domain->dimension == 2 ? 0.0 : 1.0;
+  double *vfrac = atom->vfrac;
+  pdfrac::SearchKeep keep = [&](int i, int j, double r2) {
+    const double xi[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], zon * (x[j][2] - x[i][2])};
+    const double tiny = kDuplicateFraction * model->node_spacing(vfrac[i]);
+    return owns_bond(xi, h, i, j) || r2 <= tiny * tiny;
+  };
   pdfrac::CandidateRows rows = pdfrac::graded_candidates(
-      domain->dimension, nlocal, nodes, [model](double hi, double dxi, double hj, double dxj) {
+      domain->dimension, nlocal, nodes,
+      [model](double hi, double dxi, double hj, double dxj) {
         return model->graded_reach(hi, dxi, hj, dxj);
-      });
-  graded_partners.swap(rows.partners);
+      },
+      model->corrects_patch_test() ? pdfrac::SearchKeep() : keep);
   graded_ilist.resize(nlocal);
-  graded_numneigh.resize(nlocal);
   graded_firstneigh.resize(nlocal);
   for (int i = 0; i < nlocal; i++) {
     graded_ilist[i] = i;
-    graded_numneigh[i] = (int) (rows.start[i + 1] - rows.start[i]);
-    graded_firstneigh[i] = graded_partners.data() + rows.start[i];
+    graded_firstneigh[i] = const_cast<int *>(rows.row(i));
   }
+  graded_numneigh.swap(rows.count);
+  graded_blocks.swap(rows.blocks);
+  graded_block_end.swap(rows.block_end);
+  graded_nearest2.swap(rows.nearest2);
   candidates = {nlocal, graded_ilist.data(), graded_numneigh.data(), graded_firstneigh.data()};
 }
 
@@ -140,7 +153,9 @@ void FixPDFamily::release_candidates()
 {
   std::vector<int>().swap(graded_ilist);
   std::vector<int>().swap(graded_numneigh);
-  std::vector<int>().swap(graded_partners);
+  std::vector<std::vector<int>>().swap(graded_blocks);
+  std::vector<int>().swap(graded_block_end);
+  std::vector<double>().swap(graded_nearest2);
   std::vector<int *>().swap(graded_firstneigh);
   candidates = {0, nullptr, nullptr, nullptr};
 }
@@ -206,6 +221,9 @@ std::vector<double> FixPDFamily::count_partners(PDBondModel *model)
           }
         }
       });
+  // (a graded set's rows may hold one end of each pair only: its search saw both)
+  for (size_t i = 0; i < graded_nearest2.size() && i < nearest.size(); i++)
+    nearest[i] = MIN(nearest[i], graded_nearest2[i]);
   for (double &r : nearest)
     if (r != DBL_MAX) r = sqrt(r);
   check_nearest_nodes(model, nearest, dup_lo, dup_hi);
@@ -232,7 +250,15 @@ void FixPDFamily::store_bonds(PDBondModel *model)
 
   const double *node_h = model->node_horizons();
   for (int i = 0; i < nlocal; i++) nbond[i] = nbroken[i] = 0;
-  scan_candidate_bonds(model, [&](int i, int j, double r, double w, int kind) {
+  // the last look at a graded set's candidates, unless the patch-test correction probes
+  // them: each block goes as soon as its rows are stored, so that the rows take its place
+  const bool release = !graded_blocks.empty() && !model->corrects_patch_test();
+  size_t next_block = 0;
+  auto row_done = [&](int ii) {
+    while (release && next_block < graded_blocks.size() && ii + 1 >= graded_block_end[next_block])
+      std::vector<int>().swap(graded_blocks[next_block++]);
+  };
+  auto store = [&](int i, int j, double r, double w, int kind) {
     const int b = nbond[i];
     partner[i][b] = j;
     nofail_direct[i][b] = kind == PDBondModel::BOND_FIBER ? DIRECT_FIBER : 0;
@@ -241,13 +267,15 @@ void FixPDFamily::store_bonds(PDBondModel *model)
         !intern_build_geometry(bond_geometry(model, node_h, i, j, r, w, kind), index))
       expand_build_geometry();
     if (build_indexed)
-      build_index[i][b] = index;
+      build_index[i][b] = (std::uint16_t) index;
     else {
       r0_direct[i][b] = r;
       weight_direct[i][b] = w;
     }
     nbond[i] = b + 1;
-  });
+  };
+  scan_candidate_bonds(
+      model, store, [](int, int, double) {}, row_done);
   local_mode = true;
   keep_index_tags();
   bigint mine = 0;
@@ -285,11 +313,20 @@ void FixPDFamily::log_build(PDBondModel *model)
    IDs. LAMMPS orders atoms with z slowest (create_atoms, atom sorting): the bonds across a
    periodic z boundary then sit on the first rows, which pd/bond/omp's first thread (the
    one writing the ghosts) keeps whole, and partners come before their owner in memory
-   (measured 1.5 % faster on a periodic block than the other way round).
+   (measured 1.5 % faster on a periodic block than the other way round). On graded sets a
+   bond between two horizons belongs to the node of the smaller one: a coarse node next to
+   finer ones has up to 8 times (3D) more partners than the fine node it borders, so rows,
+   padded to the longest, would double.
 ------------------------------------------------------------------------- */
 
-template <class Visit, class Each>
-void FixPDFamily::scan_candidate_bonds(PDBondModel *model, Visit visit, Each each)
+bool FixPDFamily::owns_bond(const double *xi, const double *node_h, int i, int j)
+{
+  if (node_h && node_h[i] != node_h[j]) return node_h[i] < node_h[j];
+  return xi[2] < 0.0 || (xi[2] == 0.0 && (xi[1] < 0.0 || (xi[1] == 0.0 && xi[0] < 0.0)));
+}
+
+template <class Visit, class Each, class RowDone>
+void FixPDFamily::scan_candidate_bonds(PDBondModel *model, Visit visit, Each each, RowDone row_done)
 {
   double **x = atom->x;
   double *vfrac = atom->vfrac;
@@ -306,9 +343,7 @@ void FixPDFamily::scan_candidate_bonds(PDBondModel *model, Visit visit, Each eac
       const int j = jlist[jj] & NEIGHMASK;
       const double xi[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], zon * (x[j][2] - x[i][2])};
       each(i, j, xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
-      const bool owner =
-          xi[2] < 0.0 || (xi[2] == 0.0 && (xi[1] < 0.0 || (xi[1] == 0.0 && xi[0] < 0.0)));
-      if (!owner) continue;
+      if (!owns_bond(xi, node_h, i, j)) continue;
       const double r = sqrt(xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
       const bool bond = node_h ? model->make_graded_bond(type[i], type[j], xi, r, vfrac[i],
                                                          vfrac[j], node_h[i], node_h[j], w)
@@ -318,6 +353,7 @@ void FixPDFamily::scan_candidate_bonds(PDBondModel *model, Visit visit, Each eac
       if (fibers && scaling->make_fiber_bond(i, j, xi, r, w))
         visit(i, j, r, w, PDBondModel::BOND_FIBER);
     }
+    row_done(ii);
   }
 }
 

@@ -43,9 +43,9 @@ bool geometry_equal(const FixPDFamily::Geometry &a, const FixPDFamily::Geometry 
          a.kind == b.kind && a.vj == b.vj && a.hbreak == b.hbreak;
 }
 
-// distinct values the build keeps before it stores them per bond: the table's limit, with
-// room for the values that scaling replaces
-constexpr std::size_t kMaxBuildTable = 1 << 18;
+// distinct values the build keeps before it stores them per bond (a 2-byte index): twice
+// the table's limit, room for the values that scaling replaces
+constexpr std::size_t kMaxBuildTable = 1 << 16;
 // bonds broken between two renumberings that node_damage subtracts one by one (24 MB)
 constexpr std::size_t kMaxBrokenLog = 1 << 20;
 }    // namespace
@@ -405,19 +405,21 @@ void FixPDFamily::compress_geometry()
     return;
   }
 
-  memory->create(gindex, nrows, MAX(maxbond, 1), "pd_family:geometry_index");
   auto entry = [&](const Geometry &g) {
     return 2 * (std::lower_bound(all.begin(), all.end(), g, geometry_less) - all.begin());
   };
   if (build_indexed) {
-    // each value found once, not once per bond
+    // each value found once, not once per bond; the build's rows of indices become the
+    // table's (both 2 bytes: no second copy at the build's peak)
     std::vector<std::uint16_t> to_table(build_table.size(), 0);
     for (const auto &g : mine) to_table[build_lookup.at(g)] = (std::uint16_t) entry(g);
     for (int i = 0; i < nlocal; i++)
       for (int b = 0; b < nbond[i]; b++)
-        gindex[i][b] = static_cast<std::uint16_t>(
+        build_index[i][b] = static_cast<std::uint16_t>(
             to_table[build_index[i][b]] + ((nofail_direct[i][b] & DIRECT_NOFAIL) ? NOFAIL_BIT : 0));
-  } else
+    std::swap(gindex, build_index);
+  } else {
+    memory->create(gindex, nrows, MAX(maxbond, 1), "pd_family:geometry_index");
     for (int i = 0; i < nlocal; i++)
       for (int b = 0; b < nbond[i]; b++) {
         const Geometry g = bond_geometry(model, node_h, i, partner[i][b], r0_direct[i][b],
@@ -425,6 +427,7 @@ void FixPDFamily::compress_geometry()
         gindex[i][b] = static_cast<std::uint16_t>(
             entry(g) + ((nofail_direct[i][b] & DIRECT_NOFAIL) ? NOFAIL_BIT : 0));
       }
+  }
   release_build_geometry();
   memory->destroy(r0_direct);
   memory->destroy(weight_direct);
@@ -543,7 +546,7 @@ void FixPDFamily::set_build_weight(int i, int b, double w)
     g.weight = w;
     std::uint32_t index = 0;
     if (intern_build_geometry(g, index)) {
-      build_index[i][b] = index;
+      build_index[i][b] = (std::uint16_t) index;
       return;
     }
     expand_build_geometry();

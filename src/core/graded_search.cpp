@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pdfrac {
 namespace {
@@ -72,10 +73,12 @@ namespace {
 }    // namespace
 
 CandidateRows graded_candidates(int dim, int nquery, const std::vector<SearchNode> &nodes,
-                                const SearchReach &reach)
+                                const SearchReach &reach, const SearchKeep &keep)
 {
   CandidateRows out;
-  out.start.assign(nquery + 1, 0);
+  out.first.assign(nquery, nullptr);
+  out.count.assign(nquery, 0);
+  out.nearest2.assign(nquery, std::numeric_limits<double>::infinity());
   if (nodes.empty()) return out;
   double hmin = nodes[0].horizon;
   for (const SearchNode &p : nodes) hmin = std::min(hmin, p.horizon);
@@ -114,15 +117,40 @@ CandidateRows graded_candidates(int dim, int nquery, const std::vector<SearchNod
             double r2 = 0.0;
             for (int d = 0; d < dim; d++) r2 += (b.x[d] - a.x[d]) * (b.x[d] - a.x[d]);
             const double rij = reach(a.horizon, a.spacing, b.horizon, b.spacing);
-            if (r2 <= rij * rij) row.push_back(j);
+            if (!(r2 <= rij * rij)) continue;
+            out.nearest2[i] = std::min(out.nearest2[i], r2);
+            if (!keep || keep(i, j, r2)) row.push_back(j);
           }
         }
     }
     std::sort(row.begin(), row.end());
-    out.partners.insert(out.partners.end(), row.begin(), row.end());
-    out.start[i + 1] = (long) out.partners.size();
+    out.append(i, row);
   }
   return out;
+}
+
+// a block never grows past the capacity it was given, so the rows' addresses stay valid
+// (moving a block with the outer vector keeps its storage)
+void CandidateRows::append(int i, const std::vector<int> &row)
+{
+  constexpr size_t kBlock = 1u << 20;
+  if (blocks.empty() || blocks.back().size() + row.size() > blocks.back().capacity()) {
+    blocks.emplace_back();
+    blocks.back().reserve(std::max(kBlock, row.size()));
+    block_end.push_back(i);
+  }
+  block_end.back() = i + 1;
+  std::vector<int> &block = blocks.back();
+  first[i] = block.data() + block.size();
+  count[i] = (int) row.size();
+  block.insert(block.end(), row.begin(), row.end());
+}
+
+long CandidateRows::total() const
+{
+  long n = 0;
+  for (int c : count) n += c;
+  return n;
 }
 
 }    // namespace pdfrac

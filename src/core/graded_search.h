@@ -19,19 +19,35 @@ struct SearchNode {
   double horizon, spacing;
 };
 
-// the partners of each query node in rows: partners[start[i] ... start[i + 1]), ascending
+// the partners of each query node in rows, ascending: row(i)[0 ... size(i)). The rows lie
+// in blocks of about a million entries, not in one array: a growing array (1e8 candidates
+// per rank on the seed's impact deck) needs up to three times its size while it doubles.
 struct CandidateRows {
-  std::vector<long> start;
-  std::vector<int> partners;
+  std::vector<std::vector<int>> blocks;
+  std::vector<int> block_end;    // one past the last query node of each block
+  std::vector<const int *> first;
+  std::vector<int> count;
+  // each query node's smallest squared distance to a node within its reach, stored or not
+  // (infinity if none)
+  std::vector<double> nearest2;
+
+  const int *row(int i) const { return first[i]; }
+  int size(int i) const { return count[i]; }
+  long total() const;
+  void append(int i, const std::vector<int> &row);
 };
 
 // reach(horizon_i, spacing_i, horizon_j, spacing_j)
 using SearchReach = std::function<double(double, double, double, double)>;
+// keep(i, j, r2): whether row i stores partner j (a build that needs one end of each pair
+// only stores half the rows)
+using SearchKeep = std::function<bool(int, int, double)>;
 
 // nodes [0, nquery) of nodes[0, n) are queried; every other node j (query node or not) with
-// |x_j - x_i| <= reach(i, j) is a partner of i; dim 2: z is ignored
+// |x_j - x_i| <= reach(i, j) is a partner of i, stored if keep is empty or keeps it; dim 2:
+// z is ignored
 CandidateRows graded_candidates(int dim, int nquery, const std::vector<SearchNode> &nodes,
-                                const SearchReach &reach);
+                                const SearchReach &reach, const SearchKeep &keep = nullptr);
 
 }    // namespace pdfrac
 

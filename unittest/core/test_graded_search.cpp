@@ -34,7 +34,7 @@ std::vector<pdfrac::SearchNode> search_nodes(int dim, const std::vector<pdfrac::
 void expect_all_pairs(int dim, const std::vector<pdfrac::SearchNode> &nodes, int nquery)
 {
   const pdfrac::CandidateRows rows = pdfrac::graded_candidates(dim, nquery, nodes, reach);
-  ASSERT_EQ((int) rows.start.size(), nquery + 1);
+  ASSERT_EQ((int) rows.count.size(), nquery);
   long total = 0, most = 0;
   for (int i = 0; i < nquery; i++) {
     std::vector<int> expected;
@@ -46,13 +46,13 @@ void expect_all_pairs(int dim, const std::vector<pdfrac::SearchNode> &nodes, int
           reach(nodes[i].horizon, nodes[i].spacing, nodes[j].horizon, nodes[j].spacing);
       if (r2 <= r * r) expected.push_back(j);
     }
-    const std::vector<int> got(rows.partners.begin() + rows.start[i],
-                               rows.partners.begin() + rows.start[i + 1]);
+    const std::vector<int> got(rows.row(i), rows.row(i) + rows.size(i));
     ASSERT_EQ(got, expected) << "node " << i;
     total += (long) got.size();
     most = std::max(most, (long) got.size());
   }
   EXPECT_GT(total, 0);
+  EXPECT_EQ(total, rows.total());
   std::printf(
       "[ measured ] %dD graded search: %d nodes, %ld candidate pairs, at most %ld per node, "
       "equal to the search of all pairs\n",
@@ -97,10 +97,55 @@ TEST(GradedSearch, RowsAreThePairsWithinReachIn3DAndFineNodesHoldFew)
   const pdfrac::CandidateRows rows = pdfrac::graded_candidates(3, (int) nodes.size(), nodes, reach);
   long fine_most = 0;
   for (int i = 0; i < (int) nodes.size(); i++)
-    if (nodes[i].horizon < 2.0) fine_most = std::max(fine_most, rows.start[i + 1] - rows.start[i]);
+    if (nodes[i].horizon < 2.0) fine_most = std::max(fine_most, (long) rows.size(i));
   const double list_ball = 4.0 / 3.0 * M_PI * std::pow(6.0 + 1.0, 3) / std::pow(0.5, 3);
   EXPECT_LT(fine_most, list_ball / 5.0);
   std::printf("[ measured ] a fine node holds at most %ld candidates; a list at the largest "
               "horizon would hold about %.0f\n",
               fine_most, list_ball);
+}
+
+// a build that keeps one end of each pair (here the node of the smaller horizon, else of the
+// lower index) gets exactly the kept pairs of the full rows, and each node's nearest distance
+// over all of its pairs
+TEST(GradedSearch, KeptRowsHoldOneEndOfEachPairAndTheNearestOfAll)
+{
+  const pdfrac::GradedLattice lattice(
+      3, box(0, 16, 0, 16, 0, 8), 2.0,
+      {zone(1, box(4, 12, 4, 12, 0, 8)), zone(2, box(6, 10, 6, 10, 2, 6))});
+  const auto nodes = search_nodes(3, lattice.nodes());
+  const int n = (int) nodes.size();
+  auto keep = [&](int i, int j, double) {
+    if (nodes[i].horizon != nodes[j].horizon) return nodes[i].horizon < nodes[j].horizon;
+    return i < j;
+  };
+  // (the mean rule's reach alone: the same from both ends)
+  auto mean_reach = [](double hi, double dxi, double hj, double dxj) {
+    return 0.5 * (hi + hj) + 0.25 * (dxi + dxj);
+  };
+  const pdfrac::CandidateRows full = pdfrac::graded_candidates(3, n, nodes, mean_reach);
+  const pdfrac::CandidateRows kept = pdfrac::graded_candidates(3, n, nodes, mean_reach, keep);
+  long longest_full = 0, longest_kept = 0;
+  for (int i = 0; i < n; i++) {
+    std::vector<int> expected;
+    double nearest2 = INFINITY;
+    for (int k = 0; k < full.size(i); k++) {
+      const int j = full.row(i)[k];
+      double r2 = 0.0;
+      for (int d = 0; d < 3; d++) r2 += std::pow(nodes[j].x[d] - nodes[i].x[d], 2);
+      nearest2 = std::min(nearest2, r2);
+      if (keep(i, j, r2)) expected.push_back(j);
+    }
+    ASSERT_EQ(std::vector<int>(kept.row(i), kept.row(i) + kept.size(i)), expected) << i;
+    ASSERT_EQ(kept.nearest2[i], nearest2) << i;
+    ASSERT_EQ(full.nearest2[i], nearest2) << i;
+    longest_full = std::max(longest_full, (long) full.size(i));
+    longest_kept = std::max(longest_kept, (long) kept.size(i));
+  }
+  // every pair of query nodes once
+  EXPECT_EQ(2 * kept.total(), full.total());
+  // the coarse nodes bordering finer ones no longer hold the longest rows
+  EXPECT_LE(2 * longest_kept, longest_full);
+  std::printf("[ measured ] kept rows: %ld of %ld candidates, longest row %ld of %ld\n",
+              kept.total(), full.total(), longest_kept, longest_full);
 }

@@ -319,10 +319,7 @@ TEST(PairPDGraded, TableStorageRunsAsPerBondStorageAndRestarts)
 // 3D: a free 48 x 24 x 24 mm block, 2 mm cells (horizon 6 mm) for x < 24 mm and 1 mm beyond;
 // every node of the interface is within two coarse horizons of a free face, the held nodes
 // are told from those a face cuts by the probes
-TEST(PairPDGraded, PatchTestIn3DOnAFreeBlock)
-{
-  auto ghost = [](bool corrected, double &lo, double &hi) {
-    return ghost_ratio(std::string(R"(
+const char *const kBlock3D = R"(
 units si
 boundary s s s
 atom_style peri
@@ -330,7 +327,12 @@ atom_modify map array
 region box block 0 0.048 0 0.024 0 0.024 units box
 create_box 1 box
 pd/graded 1 0.002 m 3 density 2440 region box zone 1 0.024 INF EDGE EDGE EDGE EDGE
-pair_style pd/bond patch )") +
+)";
+
+TEST(PairPDGraded, PatchTestIn3DOnAFreeBlock)
+{
+  auto ghost = [](bool corrected, double &lo, double &hi) {
+    return ghost_ratio(std::string(kBlock3D) + "pair_style pd/bond patch " +
                            (corrected ? "yes" : "no") + "\npair_coeff 1 1 72e9 3.8 0.003\n",
                        3,
                        "(x>0.008001)*(x<0.040001)*(y>0.008)*(y<0.0160001)*(z>0.008)*(z<0.0160001)",
@@ -347,6 +349,39 @@ pair_style pd/bond patch )") +
   pdtest::report(format("3D patch test, mean rule: ghost force / free-face force %.3g "
                         "uncorrected, %.3g corrected (bond factors %.3g to %.3g)",
                         plain, fixed, lo, hi));
+}
+
+// a bond between two horizons is stored on the node of the smaller: the coarse nodes next
+// to the fine half store no more bonds than coarse nodes far from it (the half of their
+// coarse family), and every node's family still counts each of its bonds once
+TEST(PairPDGraded, BondsBetweenTwoHorizonsAreStoredOnTheFinerNode)
+{
+  LAMMPS *lmp = pdtest::open_lammps();
+  run(lmp, std::string(kBlock3D) + R"lmp(
+pair_style pd/bond
+pair_coeff 1 1 72e9 3.8 0.003
+compute stored all pd/bonds/atom
+compute family all pd/bonds/atom count family
+variable coarse atom "d_pd_dx > 0.0015"
+variable far atom "v_coarse*(x < 0.012)"
+variable cs atom c_stored*v_coarse
+variable fs atom c_stored*v_far
+variable fine_s atom c_stored*(1-v_coarse)
+compute most all reduce max v_cs v_fs v_fine_s
+compute sums all reduce sum c_stored c_family
+thermo_style custom step c_most[1] c_most[2] c_most[3] c_sums[1] c_sums[2]
+run 0
+)lmp");
+  const double coarse_most = evaluate(lmp, "c_most[1]");
+  const double far_most = evaluate(lmp, "c_most[2]");
+  const double fine_most = evaluate(lmp, "c_most[3]");
+  EXPECT_GT(far_most, 10.0);
+  EXPECT_EQ(coarse_most, far_most);
+  EXPECT_EQ(2.0 * evaluate(lmp, "c_sums[1]"), evaluate(lmp, "c_sums[2]"));
+  pdtest::report(format("bonds stored per node: at most %g on coarse nodes (%g far from the "
+                        "fine half), %g on fine nodes",
+                        coarse_most, far_most, fine_most));
+  pdtest::close_lammps(lmp);
 }
 
 namespace {
