@@ -362,7 +362,8 @@ pair_style pd/bond
 pair_coeff 1 1 72e9 3.8 0.003
 compute stored all pd/bonds/atom
 compute family all pd/bonds/atom count family
-variable coarse atom "d_pd_dx > 0.0015"
+compute dx all property/atom d_pd_dx
+variable coarse atom "c_dx > 0.0015"
 variable far atom "v_coarse*(x < 0.012)"
 variable cs atom c_stored*v_coarse
 variable fs atom c_stored*v_far
