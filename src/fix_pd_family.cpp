@@ -64,7 +64,7 @@ FixPDFamily::FixPDFamily(LAMMPS *lmp, int narg, char **arg) :
   restart_global = 1;
   restart_peratom = 1;
   vector_flag = 1;
-  size_vector = 3;
+  size_vector = 4;
   extvector = 0;
   comm_forward = 10;    // at most: a third moment in 3D (the patch-test correction)
   comm_reverse = 10;
@@ -260,7 +260,10 @@ double FixPDFamily::compute_vector(int n)
     return (double) all;
   }
   if (n == 1) return (double) count_broken();
-  return dt_stable;
+  if (n == 2) return dt_stable;
+  // the sharp bound: Lanczos iterations, only when asked for (the pair keeps it)
+  auto model = dynamic_cast<pdfrac::PDBondModel *>(force->pair);
+  return model ? model->sharp_timestep() : 0.0;
 }
 
 double FixPDFamily::memory_usage()

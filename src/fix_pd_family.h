@@ -181,6 +181,8 @@ class FixPDFamily : public Fix {
   // sum[i] = sum over the bonds of node i (stored on either end) of value(i, j, b) times
   // the other node's volume; ghost parts summed onto their owners
   template <class Value> void sum_over_bonds(double *sum, Value value);
+  // visit(i, j, b) for every bond b of every local row i (j: a local or ghost index)
+  template <class Visit> void for_each_bond(Visit visit);
 
   // where a caller of node_damage left off: with the same intact array passed again, only
   // the bonds broken since are subtracted (the sum over all bonds after reneighbouring)
@@ -403,6 +405,18 @@ class FixPDFamily : public Fix {
   void allocate_rows(int n);
   void copy_bond(int i, int from, int to);
 };
+
+template <class Visit> void FixPDFamily::for_each_bond(Visit visit)
+{
+  // between runs the partners are IDs: local indices for this pass only
+  const bool ids = !local_mode;
+  if (ids) to_local();
+  for (int i = 0; i < atom->nlocal; i++) {
+    const tagint *const pi = partner[i];
+    for (int b = 0; b < nbond[i]; b++) visit(i, (int) pi[b], b);
+  }
+  if (ids) to_tags();
+}
 
 template <class Value> void FixPDFamily::sum_over_bonds(double *sum, Value value)
 {

@@ -10,6 +10,7 @@
 #include "atom.h"
 #include "comm.h"
 #include "core/family_scaling.h"
+#include "core/spectral_bound.h"
 #include "domain.h"
 #include "error.h"
 #include "fix_pd_family.h"
@@ -42,10 +43,11 @@ PairPD::PairPD(LAMMPS *lmp, const char *style) :
     graded(false), built_graded(false), horizon_rule(pdfrac::HorizonRule::Mean), patch_graded(true),
     graded_hmin(0.0), graded_hmax(0.0), delta(nullptr), youngs(nullptr), g0(nullptr),
     cut_global(0.0), max_spacing(0.0), family(nullptr), uniform_volume(false), uniform_v(1.0),
-    dt_stable(0.0), stiffness(nullptr), nmax_stiffness(0), node_damage(nullptr),
-    intact_now(nullptr), nmax_damage(0), energy_broken(0.0), track_broken(false), broke_now(false),
-    reverse_broken(false), contact(CONTACT_NONE), contact_cut(0.0), contact_box_fixed(false),
-    contact_counted_ghosts_count(0.0), contact_found_now(false)
+    dt_stable(0.0), stiffness(nullptr), nmax_stiffness(0), dt_sharp(0.0), sharp_version(-1),
+    node_damage(nullptr), intact_now(nullptr), nmax_damage(0), energy_broken(0.0),
+    track_broken(false), broke_now(false), reverse_broken(false), contact(CONTACT_NONE),
+    contact_cut(0.0), contact_box_fixed(false), contact_counted_ghosts_count(0.0),
+    contact_found_now(false)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -359,11 +361,24 @@ void PairPD::check_timestep()
                  "{}: stable time step (Silling-Askari) {:.6g}, timestep {:.6g} = {:.3g} "
                  "of it\n",
                  style, dt_stable, update->dt, ratio);
+  // the sharp bound, if it was asked for on these families (it is not computed here)
+  const bool sharp =
+      dt_sharp > 0.0 && sharp_version == family->geometry_version() && sharp_inputs == bound_inputs;
+  if (sharp)
+    utils::logmesg(lmp,
+                   "{}: sharp stable time step (f_PD_FAMILY[4]) {:.6g}, timestep {:.3g} of it\n",
+                   style, dt_sharp, update->dt / dt_sharp);
   // (a run 0 that only measures the bound takes no step)
-  if (ratio > 1.0 && update->nsteps > 0)
+  if (update->nsteps > 0 && sharp && update->dt > dt_sharp)
+    error->warning(FLERR,
+                   "Pair style {}: timestep {:.6g} exceeds the sharp stable bound {:.6g} "
+                   "(f_PD_FAMILY[4]) by a factor {:.3g}; the run will become unstable",
+                   style, update->dt, dt_sharp, update->dt / dt_sharp);
+  else if (ratio > 1.0 && update->nsteps > 0 && !sharp)
     error->warning(FLERR,
                    "Pair style {}: timestep {:.6g} exceeds the stable bound {:.6g} by a "
-                   "factor {:.3g}; the run may become unstable",
+                   "factor {:.3g}; the run may become unstable (f_PD_FAMILY[4] is the sharp "
+                   "bound)",
                    style, update->dt, dt_stable, ratio);
 }
 
@@ -412,6 +427,107 @@ double PairPD::stable_timestep(bool intact_only)
     if (graded) log_stable_step_by_level();
   }
   return all;
+}
+
+/* ----------------------------------------------------------------------
+   the sharp stable time step: Lanczos iterations (core/spectral_bound.h) on the bond forces
+   linearised about the current positions, M u'' = -K u with node masses rho_i V_i and, per
+   intact bond, K_ij = c w / xi e e^T V_i V_j (e: unit vector along the bond). Contact forces
+   are not in it, as they are not in the Silling-Askari bound. Computed once per build
+   (and again after pair_coeff, set density or set volume changed the inputs)
+------------------------------------------------------------------------- */
+
+double PairPD::sharp_timestep()
+{
+  if (!family || !family->built()) return 0.0;
+  if (!bond_based())
+    error->all(FLERR,
+               "Fix PD_FAMILY: f_PD_FAMILY[4], the sharp stable time step, is computed for "
+               "the bond-based pair style pd/bond, not for {}: use f_PD_FAMILY[3] (the "
+               "Silling-Askari bound)",
+               style);
+  const std::vector<double> inputs = stable_bound_inputs();
+  if (dt_sharp > 0.0 && sharp_version == family->geometry_version() && inputs == sharp_inputs)
+    return dt_sharp;
+  dt_sharp = lanczos_timestep();
+  sharp_version = family->geometry_version();
+  sharp_inputs = inputs;
+  return dt_sharp;
+}
+
+double PairPD::lanczos_timestep()
+{
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  const int dim = domain->dimension;
+  const int ntypes = atom->ntypes;
+  // c of each type pair and bond kind, read once (not a virtual call per bond and iteration)
+  std::vector<double> c(2 * (size_t) (ntypes + 1) * (ntypes + 1), 0.0);
+  for (int it = 1; it <= ntypes; it++)
+    for (int jt = 1; jt <= ntypes; jt++)
+      for (int kind = 0; kind < 2; kind++)
+        c[(it * (ntypes + 1) + jt) * 2 + kind] = bond_stiffness(it, jt, kind);
+  // y = D^1/2 u with D = rho V / ftm2v: the operator D^-1/2 K D^-1/2 is symmetric
+  std::vector<double> scale(nlocal);
+  for (int i = 0; i < nlocal; i++) {
+    const double m = atom->rmass[i] * atom->vfrac[i];
+    scale[i] = m > 0.0 ? sqrt(force->ftm2v / m) : 0.0;
+  }
+  const int *type = atom->type;
+  const double *vfrac = atom->vfrac;
+  std::vector<double> u(3 * (size_t) MAX(nall, 1)), g(3 * (size_t) MAX(nall, 1));
+  pdfrac::SpectralOperator op;
+  op.sum_all = [this](double v) {
+    double all = 0.0;
+    MPI_Allreduce(&v, &all, 1, MPI_DOUBLE, MPI_SUM, world);
+    return all;
+  };
+  op.apply = [&](const double *y, double *ay) {
+    std::fill(u.begin(), u.end(), 0.0);
+    std::fill(g.begin(), g.end(), 0.0);
+    for (int i = 0; i < nlocal; i++)
+      for (int d = 0; d < dim; d++) u[3 * i + d] = y[dim * i + d] * scale[i];
+    family->forward_array(u.data(), 3);
+    double **x = atom->x;
+    family->for_each_bond([&](int i, int j, int b) {
+      const double e[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1],
+                           dim == 3 ? x[j][2] - x[i][2] : 0.0};
+      const double r2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+      if (!(r2 > 0.0)) return;
+      const double k = c[(type[i] * (ntypes + 1) + type[j]) * 2 + family->kind(i, b)] *
+                       family->weight(i, b) / family->r0(i, b) * vfrac[i] * vfrac[j] / r2;
+      const double t = k * (e[0] * (u[3 * i] - u[3 * j]) + e[1] * (u[3 * i + 1] - u[3 * j + 1]) +
+                            e[2] * (u[3 * i + 2] - u[3 * j + 2]));
+      for (int d = 0; d < 3; d++) {
+        g[3 * i + d] += t * e[d];
+        g[3 * j + d] -= t * e[d];
+      }
+    });
+    family->reverse_sum_array(g.data(), 3);
+    for (int i = 0; i < nlocal; i++)
+      for (int d = 0; d < dim; d++) ay[dim * i + d] = g[3 * i + d] * scale[i];
+  };
+  std::vector<double> start(dim * (size_t) nlocal);
+  for (int i = 0; i < nlocal; i++)
+    for (int d = 0; d < dim; d++)
+      start[dim * i + d] = pdfrac::start_entry((std::uint64_t) atom->tag[i], d);
+  const double t0 = MPI_Wtime();
+  const pdfrac::LanczosResult res = pdfrac::largest_eigenvalue(op, start);
+  const double seconds = MPI_Wtime() - t0;
+  const double dt = pdfrac::critical_timestep(res.lambda_max);
+  const double silling = stable_timestep(false);
+  if (comm->me == 0)
+    utils::logmesg(lmp,
+                   "{}: sharp stable time step {:.6g} = {:.4g} times the Silling-Askari bound "
+                   "(Lanczos, {} iterations in {:.3g} s, omega_max^2 {:.6g}, last change "
+                   "{:.2g}{})\n",
+                   style, dt, silling > 0.0 ? dt / silling : 0.0, res.iterations, seconds,
+                   res.lambda_max, res.last_change, res.converged ? "" : ", not converged");
+  if (!res.converged)
+    error->warning(FLERR,
+                   "Pair style {}: the sharp stable time step did not converge in {} Lanczos "
+                   "iterations (last change {:.2g}): it may be too large",
+                   style, res.iterations, res.last_change);
+  return dt;
 }
 
 // graded sets: each level's own bound (from this build's stiffness sums), which the run's

@@ -81,6 +81,9 @@ class PairPD : public Pair,
   // Silling-Askari bound min_i sqrt(2 rho_i / sum_j V_j c_ij w_ij / |xi_ij|), over intact
   // bonds only or over all bonds of the reference families (c_ij: bond_stiffness)
   double stable_timestep(bool intact_only) override;
+  // the sharp bound 2 / omega_max (core/spectral_bound.h) of the bonds intact when first
+  // asked for after a build, kept while the families and the bound's inputs stay the same
+  double sharp_timestep() override;
 
   // where one bond loop puts its results (core/bond_loop.h), and a contact candidate pair
   // found at reneighbouring: nodes and contact distance
@@ -169,6 +172,10 @@ class PairPD : public Pair,
   void setup_stable_step();
   void check_timestep();
   double *stiffness;    // sum_j V_j c w / |xi| per node, for the stable time step
+  double dt_sharp;      // the sharp bound (0: not computed)
+  int sharp_version;    // the families' build it was computed on
+  std::vector<double> sharp_inputs;
+  double lanczos_timestep();
   int nmax_stiffness;
 
   // node damage of the damage laws that use it: each node's damage at the previous step

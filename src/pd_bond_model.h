@@ -77,6 +77,8 @@ class PDBondModel {
 
   // Silling-Askari stable time step of the families (intact bonds only, or all)
   virtual double stable_timestep(bool intact_only) = 0;
+  // the sharp bound 2 / omega_max of the linearised bond forces (core/spectral_bound.h)
+  virtual double sharp_timestep() = 0;
 
   // how bond geometries are stored: a shared table when they fit (AUTO), always per bond,
   // or a table or an error

@@ -25,6 +25,19 @@ TEST(FixFamily, UserFixWithoutPdPair)
   EXPECT_NE(msg.find("Fix PD_FAMILY requires a PDFRAC pair style"), std::string::npos) << msg;
 }
 
+// the sharp stable time step linearises bond-based forces: pd/lps asks for the other bound
+TEST(FixFamily, SharpTimestepOfAStateBasedSolidIsAnError)
+{
+  Lmp l;
+  const std::string msg = l.err(k3D + "pair_style pd/lps\npair_coeff 1 1 1.0 0.25 1.0 1.5\n"
+                                      "run 0\nprint \"$(f_PD_FAMILY[4])\"");
+  EXPECT_NE(msg.find("f_PD_FAMILY[4], the sharp stable time step, is computed for the "
+                     "bond-based pair style pd/bond, not for pd/lps"),
+            std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("use f_PD_FAMILY[3]"), std::string::npos) << msg;
+}
+
 // bonds are kept by atom ID between runs: new IDs would bond nodes to strangers
 TEST(FixFamily, NewAtomIDsBetweenRunsAreAnError)
 {

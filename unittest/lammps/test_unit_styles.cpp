@@ -73,7 +73,7 @@ struct Result {
   std::string error;    // a LAMMPS ERROR, or ""
   std::map<long, std::vector<double>> x, u;
   double bonds = 0, broken_at_start = 0, broken = 0;
-  double pe = 0, ke = 0, dt_family = 0, dt_intact = 0;
+  double pe = 0, ke = 0, dt_family = 0, dt_intact = 0, dt_sharp = 0;
   double j[3] = {0, 0, 0};
   double tips[10] = {0};    // compute pd/cracktip's vector
   std::map<long, double> damage;
@@ -147,6 +147,7 @@ Result run_scene(const Units &u)
     r.ke = pdtest::evaluate(lmp, "ke") * u.energy_density();
     r.dt_family = pdtest::evaluate(lmp, "f_PD_FAMILY[3]") * u.time;
     r.dt_intact = pdtest::compute_vector(lmp, "bonds", 4) * u.time;
+    r.dt_sharp = pdtest::evaluate(lmp, "f_PD_FAMILY[4]") * u.time;
     for (int k = 0; k < 3; k++)
       r.j[k] = pdtest::compute_vector(lmp, "J", k + 1) * u.energy_per_area();
     r.damage = pdtest::per_atom_compute(lmp, "dmg");
@@ -233,6 +234,12 @@ void compare_with_si(const Units &u, const Bounds &b)
                              << ref.dt_family;
   EXPECT_LT(ddti, b.timestep) << tag << "compute pd/bonds [4] " << r.dt_intact << " against "
                               << ref.dt_intact;
+  // the sharp bound: Lanczos iterations on the converted inputs (round-off of its own)
+  const double dds = rel(r.dt_sharp, ref.dt_sharp);
+  pdtest::report(tag + pdtest::format("sharp stable time step %.10g s (rel. diff %.3g)",
+                                      r.dt_sharp, dds));
+  EXPECT_LT(dds, std::max(b.timestep, 1.0e-10))
+      << tag << "f_PD_FAMILY[4] " << r.dt_sharp << " against " << ref.dt_sharp;
 
   const double jscale = std::max({std::fabs(ref.j[0]), std::fabs(ref.j[1]), std::fabs(ref.j[2])});
   double dj = 0.0;

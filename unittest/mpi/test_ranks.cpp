@@ -288,3 +288,54 @@ TEST(Ranks, TipsOfACrackOnAMirrorLineAgree)
   EXPECT_GE(on_line, 5) << "the crack must grow along the mirror line before it branches";
   EXPECT_GE(branched, 2) << "the crack must branch";
 }
+
+// f_PD_FAMILY[4], the sharp stable time step (Lanczos over all ranks' nodes, start vector
+// from the node IDs): the same on 1 and 2 ranks on a 3D block with free faces and two
+// materials of different densities and stiffnesses
+TEST(Ranks, SharpTimestepIsTheSameOnOneAndTwoRanks)
+{
+  int size;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  ASSERT_EQ(size, 2) << "run through mpirun -np 2";
+  struct Steps {
+    double sharp = 0.0, silling = 0.0;
+  } one, two;
+  auto run_block = [](MPI_Comm comm) {
+    Steps s;
+    LAMMPS *lmp = pdtest::open_lammps(comm);
+    pdtest::run(lmp, R"(
+units si
+dimension 3
+boundary s s s
+atom_style peri
+atom_modify map array
+lattice sc 0.001 origin 0.5 0.5 0.5
+region block block 0 14 0 10 0 6
+create_box 2 block
+create_atoms 1 region block
+region half block 0 7 INF INF INF INF
+set region half type 2
+set group all volume 1.0e-9
+set type 1 density 2440
+set type 2 density 1200
+pair_style pd/bond
+pair_coeff 1 1 72.0e9 3.8 0.003
+pair_coeff 2 2 2.4e9 2000 0.003
+neighbor 0.0005 bin
+fix nve all nve
+timestep 1.0e-9
+run 0
+)");
+    s.sharp = pdtest::evaluate(lmp, "f_PD_FAMILY[4]");
+    s.silling = pdtest::evaluate(lmp, "f_PD_FAMILY[3]");
+    pdtest::close_lammps(lmp);
+    return s;
+  };
+  if (!pdtest::on_one_and_all_ranks(run_block, one, two)) return;
+  std::printf("3D block of two materials: sharp step %.10g s on 1 rank, %.10g s on 2 "
+              "(%.4f times the Silling-Askari bound)\n",
+              one.sharp, two.sharp, one.sharp / one.silling);
+  EXPECT_GT(one.sharp, 1.3 * one.silling);
+  EXPECT_NEAR(one.sharp, two.sharp, 1.0e-7 * one.sharp);
+  EXPECT_EQ(one.silling, two.silling);
+}
