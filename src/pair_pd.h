@@ -172,11 +172,11 @@ class PairPD : public Pair,
   void setup_stable_step();
   void check_timestep();
   double *stiffness;    // sum_j V_j c w / |xi| per node, for the stable time step
+  int nmax_stiffness;
   double dt_sharp;      // the sharp bound (0: not computed)
   int sharp_version;    // the families' build it was computed on
   std::vector<double> sharp_inputs;
   double lanczos_timestep();
-  int nmax_stiffness;
 
   // node damage of the damage laws that use it: each node's damage at the previous step
   // and this step's intact family volume
