@@ -67,7 +67,8 @@ LanczosResult largest_eigenvalue(const SpectralOperator &op, std::vector<double>
   std::vector<double> alpha, beta, ritz;
   double beta_prev = 0.0;
   for (int k = 0; k < settings.max_iterations; k++) {
-    if (n > 0) op.apply(q.data(), w.data());
+    // (also on a rank without entries: the operator's communication is collective)
+    op.apply(q.data(), w.data());
     const double a = op.sum_all(dot(q, w));
     for (size_t e = 0; e < n; e++) w[e] -= a * q[e] + beta_prev * q_prev[e];
     // one more projection on q: without it round-off lets w drift back toward q

@@ -36,7 +36,8 @@ struct LanczosResult {
 };
 
 // what the iteration needs of the operator: y -> A y on this rank's n entries (A symmetric
-// positive semi-definite over all ranks' entries), and the sum of a value over all ranks
+// positive semi-definite over all ranks' entries), and the sum of a value over all ranks;
+// both are called on every rank at every iteration, also on a rank with n = 0
 struct SpectralOperator {
   std::function<void(const double *y, double *ay)> apply;
   std::function<double(double)> sum_all;

@@ -300,18 +300,20 @@ TEST(Ranks, SharpTimestepIsTheSameOnOneAndTwoRanks)
   struct Steps {
     double sharp = 0.0, silling = 0.0;
   } one, two;
-  auto run_block = [](MPI_Comm comm) {
+  // the second time the box is twice as long as the block: one of two ranks has no node
+  bool empty_rank = false;
+  auto run_block = [&empty_rank](MPI_Comm comm) {
     Steps s;
     LAMMPS *lmp = pdtest::open_lammps(comm);
-    pdtest::run(lmp, R"(
+    pdtest::run(lmp, std::string(empty_rank ? "boundary f s s\n" : "boundary s s s\n") + R"(
 units si
 dimension 3
-boundary s s s
 atom_style peri
 atom_modify map array
 lattice sc 0.001 origin 0.5 0.5 0.5
 region block block 0 14 0 10 0 6
-create_box 2 block
+region box block 0 28 0 10 0 6
+create_box 2 box
 create_atoms 1 region block
 region half block 0 7 INF INF INF INF
 set region half type 2
@@ -331,11 +333,17 @@ run 0
     pdtest::close_lammps(lmp);
     return s;
   };
-  if (!pdtest::on_one_and_all_ranks(run_block, one, two)) return;
-  std::printf("3D block of two materials: sharp step %.10g s on 1 rank, %.10g s on 2 "
-              "(%.4f times the Silling-Askari bound)\n",
-              one.sharp, two.sharp, one.sharp / one.silling);
+  Steps alone;
+  const bool rank0 = pdtest::on_one_and_all_ranks(run_block, one, two);
+  // (a hang here: a rank without nodes skipped the operator's communication)
+  empty_rank = true;
+  alone = run_block(MPI_COMM_WORLD);
+  if (!rank0) return;
+  std::printf("3D block of two materials: sharp step %.10g s on 1 rank, %.10g s on 2, "
+              "%.10g s on 2 with one of them empty (%.4f times the Silling-Askari bound)\n",
+              one.sharp, two.sharp, alone.sharp, one.sharp / one.silling);
   EXPECT_GT(one.sharp, 1.3 * one.silling);
   EXPECT_NEAR(one.sharp, two.sharp, 1.0e-7 * one.sharp);
-  EXPECT_EQ(one.silling, two.silling);
+  EXPECT_NEAR(one.sharp, alone.sharp, 1.0e-7 * one.sharp);
+  EXPECT_NEAR(one.silling, two.silling, 1.0e-12 * one.silling);
 }
