@@ -362,8 +362,7 @@ void PairPD::check_timestep()
                  "of it\n",
                  style, dt_stable, update->dt, ratio);
   // the sharp bound, if it was asked for on these families (it is not computed here)
-  const bool sharp =
-      dt_sharp > 0.0 && sharp_version == family->geometry_version() && sharp_inputs == bound_inputs;
+  const bool sharp = sharp_bound_current(bound_inputs);
   if (sharp)
     utils::logmesg(lmp,
                    "{}: sharp stable time step (f_PD_FAMILY[4]) {:.6g}, timestep {:.3g} of it\n",
@@ -447,12 +446,17 @@ double PairPD::sharp_timestep()
                "Silling-Askari bound)",
                style);
   const std::vector<double> inputs = stable_bound_inputs();
-  if (dt_sharp > 0.0 && sharp_version == family->geometry_version() && inputs == sharp_inputs)
-    return dt_sharp;
+  if (sharp_bound_current(inputs)) return dt_sharp;
   dt_sharp = lanczos_timestep();
   sharp_version = family->geometry_version();
   sharp_inputs = inputs;
   return dt_sharp;
+}
+
+// the sharp bound was computed on these families with these inputs
+bool PairPD::sharp_bound_current(const std::vector<double> &inputs) const
+{
+  return dt_sharp > 0.0 && sharp_version == family->geometry_version() && inputs == sharp_inputs;
 }
 
 double PairPD::lanczos_timestep()

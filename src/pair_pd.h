@@ -177,6 +177,7 @@ class PairPD : public Pair,
   int sharp_version;    // the families' build it was computed on
   std::vector<double> sharp_inputs;
   double lanczos_timestep();
+  bool sharp_bound_current(const std::vector<double> &inputs) const;
 
   // node damage of the damage laws that use it: each node's damage at the previous step
   // and this step's intact family volume
