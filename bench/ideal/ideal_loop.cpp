@@ -56,6 +56,7 @@
 
 #include "core/bond_loop.h"
 #include "core/vector_clones.h"
+#include "../standalone.h"
 
 #include <algorithm>
 #include <cfloat>
@@ -229,11 +230,8 @@ const char *law_name(Law l)
   return l == DEF ? "def" : (l == PMB ? "pmb" : "pmb-a0");
 }
 
-using Clock = std::chrono::steady_clock;
-double secs(Clock::time_point a, Clock::time_point b)
-{
-  return std::chrono::duration<double>(b - a).count();
-}
+using pdfrac_bench::Clock;
+using pdfrac_bench::secs;
 
 // fastest bond loop of one step in the current run (reset by each run_*)
 double g_tmin = 1e300;
@@ -482,13 +480,7 @@ template <Law LAW> Result run_pkg(const Problem &p, int steps)
 }
 
 // ================================================================== ideal layouts
-template <class T> T *aligned(size_t n)
-{
-  void *ptr = nullptr;
-  if (posix_memalign(&ptr, 64, sizeof(T) * (n ? n : 1))) exit(3);
-  memset(ptr, 0, sizeof(T) * n);
-  return (T *) ptr;
-}
+using pdfrac_bench::aligned;
 
 struct IdealData {
   int nlocal, nall;
