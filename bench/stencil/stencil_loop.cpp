@@ -261,7 +261,9 @@ StencilData stencil_setup(const Block &b)
   d.ny = b.ny;
   d.nz = b.nz;
   d.P = b.m;
-  d.gx = b.nx + 2 * d.P;
+  // (each row padded to whole vectors of 8: the AVX-512 loops' last block of a row reads and
+  // writes only empty cells past it)
+  d.gx = (b.nx + 7) / 8 * 8 + 2 * d.P;
   d.gy = b.ny + 2 * d.P;
   d.gz = b.nz + 2 * d.P;
   d.ncell = (long) d.gx * d.gy * d.gz;
@@ -273,7 +275,7 @@ StencilData stencil_setup(const Block &b)
   // empty cells: their lattice positions (finite, never coincident), no bond to them
   for (int k = -d.P; k < b.nz + d.P; k++)
     for (int j = -d.P; j < b.ny + d.P; j++)
-      for (int i = -d.P; i < b.nx + d.P; i++) {
+      for (int i = -d.P; i < d.gx - d.P; i++) {
         const long c = d.cell(i, j, k);
         d.X[c] = i * A_LAT;
         d.Y[c] = j * A_LAT;
@@ -376,7 +378,8 @@ long stencil_row(const RowArgs &a, double *sx, double *sy, double *sz)
 #ifdef __AVX512F__
 // the register-blocked row: 8 nodes per vector, their positions and own forces in registers
 // over all offsets; only the partners' positions and forces and the bonds' states go
-// through memory (n is a multiple of 8 or the cells past the row are empty)
+// through memory (the grid's rows are padded so that the cells past a row up to a multiple of
+// 8 are empty)
 template <int RSQ> __attribute__((noinline)) long stencil_row_avx512(const RowArgs &a)
 {
   long nbreak = 0;
