@@ -39,11 +39,11 @@ FixPDFamily *FixPDFamily::find(Modify *modify)
 /* ---------------------------------------------------------------------- */
 
 FixPDFamily::FixPDFamily(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), maxbond(0), nbond(nullptr), nbroken(nullptr), partner(nullptr),
-    vfamily0(nullptr), vfiber0(nullptr), fresh(false), dt_stable(0.0), dt_reference(0.0),
-    damage_sums_since_last(0), built_flag(0), grown(0), grown_fiber(0), state_sums(false),
-    sum0(nullptr), grown_sum0(0), nrows(0), local_mode(false), list(nullptr), nbond_total(0),
-    use_table(false), table_signature(0), gindex(nullptr), r0_direct(nullptr),
+    Fix(lmp, narg, arg), maxbond(0), nbond(nullptr), nbroken(nullptr), nfirst(nullptr),
+    partner(nullptr), vfamily0(nullptr), vfiber0(nullptr), fresh(false), dt_stable(0.0),
+    dt_reference(0.0), damage_sums_since_last(0), built_flag(0), grown(0), grown_fiber(0),
+    state_sums(false), sum0(nullptr), grown_sum0(0), nrows(0), local_mode(false), list(nullptr),
+    nbond_total(0), use_table(false), table_signature(0), gindex(nullptr), r0_direct(nullptr),
     weight_direct(nullptr), nofail_direct(nullptr), build_indexed(false), build_index(nullptr),
     build_ntypes(0), precrack_cut(0), rebuild_pending(false), version(0), partner_version_(0),
     fibers(false), log_generation(0), comm_array(nullptr), comm_width(1), comm_reverse_min(false)
@@ -83,6 +83,7 @@ FixPDFamily::~FixPDFamily()
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(nbond);
   memory->destroy(nbroken);
+  memory->destroy(nfirst);
   memory->destroy(vfamily0);
   memory->destroy(vfiber0);
   memory->destroy(sum0);
@@ -281,6 +282,7 @@ void FixPDFamily::grow_arrays(int nmax)
 {
   memory->grow(nbond, nmax, "pd_family:nbond");
   memory->grow(nbroken, nmax, "pd_family:nbroken");
+  memory->grow(nfirst, nmax, "pd_family:nfirst");
   memory->grow(vfamily0, nmax, "pd_family:vfamily0");
   // only models with fiber bonds keep their share of the family volume
   if (fibers) {
@@ -302,6 +304,7 @@ void FixPDFamily::grow_arrays(int nmax)
 void FixPDFamily::set_arrays(int i)
 {
   nbond[i] = nbroken[i] = 0;
+  nfirst[i] = -1;
   vfamily0[i] = 0.0;
 }
 
@@ -312,6 +315,7 @@ void FixPDFamily::copy_arrays(int i, int j, int)
   if (i < (int) index_tags.size()) keep_own_tag(j, index_tags[i]);
   nbond[j] = nbond[i];
   nbroken[j] = nbroken[i];
+  nfirst[j] = nfirst[i];
   vfamily0[j] = vfamily0[i];
   if (fibers) vfiber0[j] = vfiber0[i];
   if (state_sums) sum0[j] = sum0[i];
@@ -346,6 +350,7 @@ int FixPDFamily::unpack_exchange(int i, double *buf)
   int m = 0;
   nbond[i] = static_cast<int>(buf[m++]);
   nbroken[i] = static_cast<int>(buf[m++]);
+  nfirst[i] = -1;
   vfamily0[i] = buf[m++];
   if (fibers) vfiber0[i] = buf[m++];
   if (state_sums) sum0[i] = buf[m++];

@@ -97,8 +97,12 @@ class FixPDFamily : public Fix {
 
   // rows of length maxbond, for local atoms only: the intact bonds of each node
   int maxbond;
-  int *nbond;          // intact bonds stored on the node
-  int *nbroken;        // bonds stored on the node that broke (and were removed)
+  int *nbond;      // intact bonds stored on the node
+  int *nbroken;    // bonds stored on the node that broke (and were removed)
+  // a row split in two parts (pair_style pd/bond stencil yes): the bonds [0, nfirst[i]) and
+  // [nfirst[i], nbond[i]); -1: not split (the row's order moved with the node, but only
+  // sorting within a processor keeps the split, not migration or removals of one part)
+  int *nfirst;
   tagint **partner;    // local index in local mode, atom ID otherwise
   double *vfamily0;    // initial family volume sum_j weight V_j of each node
   // the model's per-node sum over the family as built (PDBondModel::keeps_family_sum), local
@@ -160,6 +164,9 @@ class FixPDFamily : public Fix {
   // the same, keeping the row's bonds [0, *split) and [*split, nbond) apart (*split follows)
   void remove_bonds(int i, const int *b, int n, int *split);
 
+  // row i's bonds with second[b] == 0 ahead of the others, each part in its order; returns
+  // how many there are (table storage only: the other storage keeps its order, returns -1)
+  int partition_row(int i, const unsigned char *second);
   // each row's bonds to local partners ahead of those to ghosts, in their order; the number
   // of each row's bonds to local partners in local_first[i]
   void order_local_partners_first(int *local_first);

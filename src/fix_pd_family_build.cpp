@@ -249,7 +249,10 @@ void FixPDFamily::store_bonds(PDBondModel *model)
   set_exchange_size();
 
   const double *node_h = model->node_horizons();
-  for (int i = 0; i < nlocal; i++) nbond[i] = nbroken[i] = 0;
+  for (int i = 0; i < nlocal; i++) {
+    nbond[i] = nbroken[i] = 0;
+    nfirst[i] = -1;
+  }
   // the last look at a graded set's candidates, unless the patch-test correction probes
   // them: each block goes as soon as its rows are stored, so that the rows take its place
   const bool release = !graded_blocks.empty() && !model->corrects_patch_test();

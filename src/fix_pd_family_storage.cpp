@@ -125,9 +125,10 @@ void FixPDFamily::copy_bond(int i, int from, int to)
 
 void FixPDFamily::remove_bonds(int i, const int *b, int n)
 {
-  // one part only: each replaced by the row's last bond
+  // one part only: each replaced by the row's last bond (a split row is split no more)
   int split = 0;
   remove_bonds(i, b, n, &split);
+  nfirst[i] = -1;
 }
 
 void FixPDFamily::remove_bonds(int i, const int *b, int n, int *split)
@@ -174,6 +175,28 @@ void permute_row(T *row, int n, const std::vector<int> &order, std::vector<T> &s
 }
 }    // namespace
 
+int FixPDFamily::partition_row(int i, const unsigned char *second)
+{
+  if (!use_table) return -1;
+  const int n = nbond[i];
+  int k = 0;
+  while (k < n && !second[k]) k++;
+  int b = k;
+  while (b < n && second[b]) b++;
+  if (b == n) return nfirst[i] = k;
+  std::vector<int> order;
+  for (b = 0; b < n; b++)
+    if (!second[b]) order.push_back(b);
+  const int first = (int) order.size();
+  for (b = 0; b < n; b++)
+    if (second[b]) order.push_back(b);
+  std::vector<tagint> partners;
+  std::vector<std::uint16_t> indices;
+  permute_row(partner[i], n, order, partners);
+  permute_row(gindex[i], n, order, indices);
+  return nfirst[i] = first;
+}
+
 void FixPDFamily::order_local_partners_first(int *local_first)
 {
   const int nlocal = atom->nlocal;
@@ -195,6 +218,7 @@ void FixPDFamily::order_local_partners_first(int *local_first)
       continue;
     }
     order.clear();
+    nfirst[i] = -1;
     for (b = 0; b < n; b++)
       if (p[b] < nlocal) order.push_back(b);
     local_first[i] = (int) order.size();

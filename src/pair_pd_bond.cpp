@@ -71,13 +71,15 @@ static constexpr double kLargeCriticalStretch = 0.1;
 /* ---------------------------------------------------------------------- */
 
 PairPDBond::PairPDBond(LAMMPS *lmp) :
-    PairPD(lmp, "pd/bond"), kernel(pdfrac::find_kernel("constant")), compat_pmb(false), c0(nullptr),
-    s00(nullptr), alpha(nullptr), cfiber(nullptr), s0fiber(nullptr), any_lamina(false),
-    lamina_logged(false), s0_new(nullptr), nmax(0), coef_version(-1), graded_table(false),
-    pmb_tracking(false), all_alpha_zero(false), s0_track_next(true), uniform_s00(false),
-    s0_from_bonds(false), threshold_is_s00(false), uniform_pmb_alpha(false),
-    track_min_stretch(false), pmb_per_bond(false), pmb_s00_min(0.0), pmb_alpha_max(0.0),
-    kernel_logged(false)
+    PairPD(lmp, "pd/bond"), kernel(pdfrac::find_kernel("constant")), compat_pmb(false),
+    use_stencil(false), c0(nullptr), s00(nullptr), alpha(nullptr), cfiber(nullptr),
+    s0fiber(nullptr), any_lamina(false), lamina_logged(false), s0_new(nullptr), nmax(0),
+    coef_version(-1), graded_table(false), pmb_tracking(false), all_alpha_zero(false),
+    s0_track_next(true), uniform_s00(false), s0_from_bonds(false), threshold_is_s00(false),
+    uniform_pmb_alpha(false), track_min_stretch(false), pmb_per_bond(false), pmb_s00_min(0.0),
+    pmb_alpha_max(0.0), kernel_logged(false), stencil_built(false), stencil_stale(true),
+    stencil_log_pending(false), stencil_partner_version(-1), stencil_geometry_version(-1),
+    stencil_coef_version(-1), stencil_nlocal(-1), stencil_nall(-1)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pdfrac);
   build_settings_names =
@@ -381,6 +383,9 @@ void PairPDBond::mix(int i, int j)
 void PairPDBond::setup()
 {
   check_fiber_bonds_have_a_lamina();
+  // (a run's setup may have changed the rows: pre-cracks, no-fail marks)
+  stencil_stale = true;
+  stencil_log_pending = use_stencil;
   // equal node volumes go into the bond coefficients
   find_uniform_volume();
   update_bond_coefficients();
@@ -498,5 +503,8 @@ double PairPDBond::memory_usage()
 {
   double bytes = PairPD::memory_usage() + (double) nmax * sizeof(double);
   bytes += (double) coefs.capacity() * sizeof(BondCoef);
+  for (const auto &s : stencils) bytes += s.bytes();
+  bytes +=
+      (double) stencil_xref.capacity() * sizeof(double) + (double) stencil_candidate.capacity();
   return bytes;
 }

@@ -14,6 +14,7 @@ PairStyle(pd/bond,PairPDBond);
 #include "core/kernel.h"
 #include "core/lamina.h"
 #include "core/lamina_fit.h"
+#include "core/lattice_stencil.h"
 #include "pair_pd.h"
 
 #include <string>
@@ -66,6 +67,14 @@ class PairPDBond : public PairPD {
   double elastic_energy() override;
   bool breaks_before_force() const override { return !compat_pmb; }
 
+  // stencil yes: the bonds of this processor's rows that the stencils hold now
+  double stencil_bonds() const
+  {
+    double n = 0.0;
+    for (const auto &s : stencils) n += (double) s.bonds();
+    return n;
+  }
+
   // is the type a lamina (pair_coeff I I lamina ...)
   bool is_lamina(int itype) const override
   {
@@ -75,6 +84,9 @@ class PairPDBond : public PairPD {
  protected:
   const pdfrac::Kernel *kernel;
   bool compat_pmb;
+  bool use_stencil;    // the 'stencil yes' keyword: lattice bonds in the stencil loop
+  // can the style run the stencil (the threaded variant cannot)
+  virtual bool stencil_supported() const { return true; }
   // the keywords pd/bond adds (kernel, compat) and its checks
   std::vector<std::string> setting_keywords() const override;
   void reset_settings() override;
@@ -183,6 +195,31 @@ class PairPDBond : public PairPD {
   void refresh_graded_nodes();
   template <int DIM, class Law, class Geometry, int EVFLAG, int UNIFORM>
   void eval(int ifrom, int ito, LoopOutput &out, const Geometry &geometry);
+
+  // 'stencil yes' (pair_pd_bond_stencil.cpp): the bonds between nodes of one lattice are the
+  // stencil's, moved to the second part of their rows, [nfirst[i], nbond[i]) of the family;
+  // the row loop runs the first parts. Steps the stencil cannot do (per-atom energy or
+  // virial, the ledger's events) run all of every row.
+  std::vector<pdfrac::LatticeStencil> stencils;    // one per lattice (node volume)
+  std::vector<double> stencil_volumes;
+  std::vector<double> stencil_xref;
+  std::vector<unsigned char> stencil_candidate;
+  // a lattice per volume of at least this many of a processor's nodes and this share
+  static constexpr int kStencilMinNodes = 64, kStencilMaxLattices = 4;
+  static constexpr double kStencilMinShare = 0.02;
+  bool stencil_built, stencil_stale, stencil_log_pending;
+  int stencil_partner_version, stencil_geometry_version, stencil_coef_version;
+  int stencil_nlocal, stencil_nall;
+  bool stencil_can_run() const;
+  bool stencil_rows_valid() const;
+  bool stencil_step(LoopOutput &out);
+  void stencil_nodes(double volume, bool positions);
+  void stencil_forget(int i, int j);
+  void stencil_seen();
+  void build_stencil();
+  void refresh_stencil();
+  void log_stencil();
+  int *stencil_row_split();
 };
 
 }    // namespace LAMMPS_NS

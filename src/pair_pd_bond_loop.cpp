@@ -43,7 +43,10 @@ void PairPDBond::compute(int eflag, int vflag)
   ev_init(eflag, vflag);
   begin_step();
   LoopOutput out = serial_output();
+  // stencil yes: the lattice's bonds first, then the rows' other bonds
+  stencil_step(out);
   bond_loop(0, atom->nlocal, out);
+  out.end_of = nullptr;
   contact_loop(0, (int) contact_pairs.size(), out);
   eng_vdwl += out.eng;
   for (int k = 0; k < 6; k++) virial[k] += out.virial[k];
@@ -288,9 +291,20 @@ void PairPDBond::eval(int ifrom, int ito, LoopOutput &out, const Geometry &geome
   in.vflag_atom = vflag_atom != 0;
   in.vflag_either = vflag_either != 0;
   FixPDFamily *const rows = family;
+  // (stencil yes: each row's two parts stay apart; a bond of a second part that breaks in a
+  // step of the rows alone leaves the stencil too)
+  int *const split = stencil_row_split();
+  PairPDBond *const pair = this;
   pdfrac::run_bond_loop<DIM, Law, pdfrac::LinearBondForce, Geometry, EVFLAG, UNIFORM>(
-      in, ifrom, ito, out, geometry,
-      [rows](int i, const int *bonds, int n) { rows->remove_bonds(i, bonds, n); });
+      in, ifrom, ito, out, geometry, [rows, split, pair](int i, const int *bonds, int n) {
+        if (!split) {
+          rows->remove_bonds(i, bonds, n);
+          return;
+        }
+        for (int k = 0; k < n; k++)
+          if (bonds[k] >= split[i]) pair->stencil_forget(i, (int) rows->partner[i][bonds[k]]);
+        rows->remove_bonds(i, bonds, n, &split[i]);
+      });
 }
 
 // peri/pmb mode: each node's next critical stretch is the max over both ends of its bonds

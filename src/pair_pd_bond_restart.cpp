@@ -31,11 +31,12 @@ void PairPDBond::write_restart_settings(FILE *fp)
   fwrite(&thickness, sizeof(double), 1, fp);
   // storage + 16: a block of lamina types follows the type pairs; + 32: unstable warn; + 64:
   // the damage law follows (files without it have beta and phi_c of the law raised here);
-  // + 128: the rule for bonds across horizons follows
+  // + 128: the rule for bonds across horizons follows; + 256: stencil yes
   const bool raised = damage_law == &pdfrac::damage_law<DamageRaisedCriticalStretch>();
-  const double more[4] = {
-      surface ? 1.0 : 0.0, raised ? damage_values[0] : 0.0, raised ? damage_values[1] : 0.0,
-      (double) (storage + (any_lamina ? 16 : 0) + (unstable_warn ? 32 : 0) + 64 + 128)};
+  const double more[4] = {surface ? 1.0 : 0.0, raised ? damage_values[0] : 0.0,
+                          raised ? damage_values[1] : 0.0,
+                          (double) (storage + (any_lamina ? 16 : 0) + (unstable_warn ? 32 : 0) +
+                                    64 + 128 + (use_stencil ? 256 : 0))};
   fwrite(more, sizeof(double), 4, fp);
   write_damage_law(fp);
   write_contact_restart(fp);
@@ -59,6 +60,7 @@ void PairPDBond::read_restart_settings(FILE *fp)
   storage = packed % 16;
   any_lamina = (packed / 16) % 2 == 1;
   unstable_warn = (packed / 32) % 2 == 1;
+  use_stencil = (packed / 256) % 2 == 1;
   if ((packed / 64) % 2 == 1)
     read_damage_law(fp);
   else {

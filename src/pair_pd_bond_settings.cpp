@@ -26,8 +26,8 @@ using pdfrac::CriticalStretch;
 // the keywords of pair_style pd/bond, in the order the unknown-keyword error lists them
 std::vector<std::string> PairPDBond::setting_keywords() const
 {
-  return {"model",  "thickness", "volume",   "kernel", "contact",  "surface",
-          "damage", "storage",   "unstable", "compat", "horizons", "patch"};
+  return {"model",   "thickness", "volume", "kernel",   "contact", "surface", "damage",
+          "storage", "unstable",  "compat", "horizons", "patch",   "stencil"};
 }
 
 void PairPDBond::reset_settings()
@@ -35,6 +35,7 @@ void PairPDBond::reset_settings()
   PairPD::reset_settings();
   kernel = pdfrac::find_kernel("constant");
   compat_pmb = false;
+  use_stencil = false;
 }
 
 // the kernel of the families' weights is part of what they were built with
@@ -47,13 +48,21 @@ std::vector<double> PairPDBond::build_settings() const
   return v;
 }
 
-// the keywords of pd/bond alone (kernel, compat); the others are PairPD's
+// the keywords of pd/bond alone (kernel, compat, stencil); the others are PairPD's
 int PairPDBond::parse_setting(const std::string &key, int iarg, int narg, char **arg)
 {
-  if (key != "kernel" && key != "compat") return PairPD::parse_setting(key, iarg, narg, arg);
+  if (key != "kernel" && key != "compat" && key != "stencil")
+    return PairPD::parse_setting(key, iarg, narg, arg);
   if (iarg + 2 > narg) error->all(FLERR, "Pair style pd/bond: keyword '{}' needs a value", key);
   const std::string val = arg[iarg + 1];
-  if (key == "kernel") {
+  if (key == "stencil") {
+    if (val == "yes")
+      use_stencil = true;
+    else if (val == "no")
+      use_stencil = false;
+    else
+      error->all(FLERR, "Pair style pd/bond: stencil '{}', expected yes or no", val);
+  } else if (key == "kernel") {
     kernel = pdfrac::find_kernel(val);
     if (!kernel) {
       std::string names;
@@ -74,6 +83,20 @@ int PairPDBond::parse_setting(const std::string &key, int iarg, int narg, char *
 // compat pmb: peri/pmb's volume rule, kernel, damage law and contact
 void PairPDBond::check_settings()
 {
+  if (use_stencil && !stencil_supported())
+    error->all(FLERR, "Pair style pd/bond/omp: stencil yes is not available with threads; use "
+                      "pair_style pd/bond");
+  if (use_stencil && plain_damage_law() != &pdfrac::damage_law<CriticalStretch>())
+    error->all(FLERR,
+               "Pair style pd/bond: stencil yes is for Silling's critical stretch "
+               "(damage critical), not damage {}",
+               plain_damage_law()->name ? plain_damage_law()->name : "of this model");
+  if (use_stencil && storage == STORAGE_BOND)
+    error->all(FLERR, "Pair style pd/bond: stencil yes reads the bonds' table: use storage "
+                      "table or auto, not bond");
+  if (use_stencil && compat_pmb)
+    error->all(FLERR, "Pair style pd/bond: stencil yes is for Silling's critical stretch, not "
+                      "compat pmb (peri/pmb's damage law)");
   if (!compat_pmb) return;
   if (volume_set && volume_rule != pdfrac::VolumeRule::PMB)
     error->all(FLERR, "Pair style pd/bond: compat pmb uses volume pmb, not {}",

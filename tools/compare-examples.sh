@@ -26,7 +26,8 @@ runs=(
   "impact|impact|-in in.impact -var tmax 3"
   "branching-graded|crack-branching|-in in.crack-branching-graded -var delta 2.0e-3 -var tend 10 -var images 0"
   "branching-graded-nopatch|crack-branching|-in in.crack-branching-graded -var delta 2.0e-3 -var tend 10 -var images 0 -var patch no"
-  "impact-graded|impact|-in in.impact-graded -var nlev 1 -var dx0 0.75e-3 -var L 0.03 -var rf 4.5e-3 -var absorb 5e-3 -var tmax 3 -var dumps 0"
+  "impact-graded|impact|-in in.impact-graded -var nlev 1 -var dx0 0.75e-3 -var L 0.03 -var rf 4.5e-3 -var absorb 5e-3 -var tmax 3 -var dumps 0 -var stencil no"
+  "impact-graded-stencil|impact|-in in.impact-graded -var nlev 1 -var dx0 0.75e-3 -var L 0.03 -var rf 4.5e-3 -var absorb 5e-3 -var tmax 3 -var dumps 0 -var stencil yes"
 )
 modes=("serial|" "mpi2|mpirun -np 2 --oversubscribe" "omp2|OMP2")
 
@@ -61,6 +62,8 @@ for mode in "${modes[@]}"; do
   mtag=${mode%%|*}; launch=${mode#*|}
   for r in "${runs[@]}"; do
     IFS='|' read -r name dir args <<<"$r"
+    # (pd/bond's stencil is not for threads: -sf omp with stencil yes is an ERROR)
+    if [ "$mtag" = omp2 ] && [[ "$args" == *"stencil yes"* ]]; then continue; fi
     input=$(echo "$args" | sed -E 's/^-in ([^ ]+).*/\1/')
     full_precision "$dir" "$input" >/dev/null
     args=$(echo "$args" | sed -E "s/^-in [^ ]+/-in .cmp17.$input/")

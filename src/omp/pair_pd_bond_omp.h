@@ -31,6 +31,9 @@ class PairPDBondOMP : public PairPDBond, public ThrOMP {
   void *extract(const char *, int &) override;
   double memory_usage() override;
 
+ protected:
+  bool stencil_supported() const override { return false; }
+
  private:
   // threads other than the first keep their node sums (next s0, intact volume) here
   double *thread_sums;

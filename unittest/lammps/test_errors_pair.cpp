@@ -52,7 +52,7 @@ TEST(PairStyle, UnknownKeyword)
   EXPECT_NE(msg.find("unknown keyword 'bogus'"), std::string::npos) << msg;
   EXPECT_TRUE(has(
       msg, "model, thickness, volume, kernel, contact, surface, damage, storage, unstable, compat, "
-           "horizons or patch"))
+           "horizons, patch or stencil"))
       << msg;
 }
 
