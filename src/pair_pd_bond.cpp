@@ -78,8 +78,8 @@ PairPDBond::PairPDBond(LAMMPS *lmp) :
     s0_track_next(true), uniform_s00(false), s0_from_bonds(false), threshold_is_s00(false),
     uniform_pmb_alpha(false), track_min_stretch(false), pmb_per_bond(false), pmb_s00_min(0.0),
     pmb_alpha_max(0.0), kernel_logged(false), stencil_built(false), stencil_stale(true),
-    stencil_log_pending(false), stencil_partner_version(-1), stencil_geometry_version(-1),
-    stencil_coef_version(-1), stencil_nlocal(-1), stencil_nall(-1)
+    stencil_log_pending(false), stencil_off_said(false), stencil_partner_version(-1),
+    stencil_geometry_version(-1), stencil_coef_version(-1), stencil_nlocal(-1), stencil_nall(-1)
 {
   if (lmp->citeme) lmp->citeme->add(cite_pdfrac);
   build_settings_names =
@@ -386,6 +386,7 @@ void PairPDBond::setup()
   // (a run's setup may have changed the rows: pre-cracks, no-fail marks)
   stencil_stale = true;
   stencil_log_pending = use_stencil;
+  stencil_off_said = false;
   // equal node volumes go into the bond coefficients
   find_uniform_volume();
   update_bond_coefficients();

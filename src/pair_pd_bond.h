@@ -207,7 +207,7 @@ class PairPDBond : public PairPD {
   // a lattice per volume of at least this many of a processor's nodes and this share
   static constexpr int kStencilMinNodes = 64, kStencilMaxLattices = 4;
   static constexpr double kStencilMinShare = 0.02;
-  bool stencil_built, stencil_stale, stencil_log_pending;
+  bool stencil_built, stencil_stale, stencil_log_pending, stencil_off_said;
   int stencil_partner_version, stencil_geometry_version, stencil_coef_version;
   int stencil_nlocal, stencil_nall;
   bool stencil_can_run() const;

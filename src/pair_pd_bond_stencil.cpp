@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <string>
 #include <unordered_map>
 
 using namespace LAMMPS_NS;
@@ -48,7 +49,23 @@ int *PairPDBond::stencil_row_split()
 // broke removed from the rows' second parts, the row loop given the first parts
 bool PairPDBond::stencil_step(LoopOutput &out)
 {
-  if (!use_stencil || !stencil_can_run()) return false;
+  if (!use_stencil) return false;
+  // what keeps the stencil out of a whole run is said once (the ledger asks for its events
+  // from the run's first step on)
+  std::string why;
+  if (!family->table_storage())
+    why = "the bonds are stored per bond (storage auto found too many geometries)";
+  else if (graded && !graded_table)
+    why = "the node volumes or horizons changed since the bonds were built";
+  else if (track_broken)
+    why = "compute pd/energy/ledger records every broken bond";
+  if (!why.empty()) {
+    if (!stencil_off_said && comm->me == 0)
+      utils::logmesg(lmp, "pd/bond: stencil yes: every bond in the row loop this run: {}\n", why);
+    stencil_off_said = true;
+    return false;
+  }
+  if (!stencil_can_run()) return false;
   if (stencil_stale || !stencil_built || family->geometry_version() != stencil_geometry_version ||
       coef_version != stencil_coef_version)
     build_stencil();

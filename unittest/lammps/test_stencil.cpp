@@ -14,6 +14,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 using LAMMPS_NS::LAMMPS;
@@ -151,6 +154,23 @@ TEST(Stencil, CollidingPlatesAreTheRowLoopsRun)
 TEST(Stencil, GradedPlateIsTheRowLoopsRun)
 {
   expect_same_run(graded("yes"), graded("no"), 0.5, "graded 2D plate");
+}
+
+TEST(Stencil, RunWithTheLedgerSaysTheStencilIsOff)
+{
+  const std::string log = "stencil_ledger.log";
+  LAMMPS *lmp = pdtest::open_lammps_logged(log);
+  std::string in = torn_block("yes");
+  in.replace(in.find("compute bonds"), 0, "compute led all pd/energy/ledger\n");
+  in.replace(in.find("c_bonds[2]\n"), 0, "c_led[13] ");
+  run(lmp, in);
+  pdtest::close_lammps(lmp);
+  std::ifstream f(log);
+  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("pd/bond: stencil yes: every bond in the row loop this run: compute "
+                      "pd/energy/ledger records every broken bond"),
+            std::string::npos);
+  std::remove(log.c_str());
 }
 
 TEST(Stencil, ErrorsNameTheKeyword)
