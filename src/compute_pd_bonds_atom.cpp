@@ -80,9 +80,9 @@ void ComputePDBondsAtom::count_family()
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   for (int i = 0; i < nall; i++) count[i] = 0.0;
-  // between runs the partners are atom IDs: their nodes are found among the local and ghost
-  // nodes, which the balance command (its exchange of atoms) leaves without ghosts
-  const bool local = family->local_indices();
+  // between runs the partners are atom IDs (and during one, those of the stencil's second
+  // parts): their nodes are found among the local and ghost nodes, which the balance
+  // command (its exchange of atoms) leaves without ghosts
   const bool periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
   bigint missing = 0;
   for (int i = 0; i < nlocal; i++) {
@@ -90,7 +90,7 @@ void ComputePDBondsAtom::count_family()
     count[i] += n;
     for (int b = 0; b < n; b++) {
       int j = (int) family->partner[i][b];
-      if (!local) {
+      if (family->holds_id(i, b)) {
         j = atom->map(family->partner[i][b]);
         if (j >= 0 && periodic) j = domain->closest_image(i, j);
       }

@@ -237,7 +237,7 @@ bool FixPDFamily::horizons_changed(PDBondModel *model)
 void FixPDFamily::post_neighbor()
 {
   if (local_mode && !indices_still_valid()) to_tags();
-  if (!local_mode) to_local();
+  if (!local_mode) to_local(true);
 }
 
 // the same node at every local and ghost index as at the last reneighbouring, and no
@@ -379,7 +379,7 @@ int FixPDFamily::pack_exchange_ids(int i, double *buf) const
   if (fibers) buf[m++] = vfiber0[i];
   if (state_sums) buf[m++] = sum0[i];
   for (int b = 0; b < nbond[i]; b++) {
-    buf[m++] = ubuf(local_mode ? index_tags[partner[i][b]] : partner[i][b]).d;
+    buf[m++] = ubuf(partner_tag(i, b)).d;
     if (use_table)
       buf[m++] = gindex[i][b];
     else {

@@ -111,13 +111,25 @@ class FixPDFamily : public Fix {
   double *family_sum0_mutable() { return state_sums ? sum0 : nullptr; }
   double *vfiber0;    // the part of it in fiber bonds (models with fiber bonds only)
 
-  // partners as local indices (during runs, after reneighbouring) or atom IDs
+  // partners as local indices (during runs, after reneighbouring) or atom IDs. With
+  // pair_style pd/bond stencil yes the second parts of split rows keep their atom IDs
+  // through reneighbourings during a run (the stencil finds the nodes by position):
+  // holds_id says which entries are IDs, ensure_local makes every entry a local index
   bool local_indices() const { return local_mode; }
   void ensure_local();
+  bool holds_id(int i, int b) const
+  {
+    return !local_mode || (second_ids && nfirst[i] >= 0 && b >= nfirst[i]);
+  }
   tagint partner_tag(int i, int b) const
   {
-    return local_mode ? index_tags[partner[i][b]] : partner[i][b];
+    return holds_id(i, b) ? partner[i][b] : index_tags[partner[i][b]];
   }
+  // the local index of a partner, also of one that holds an ID (-1: not on this rank)
+  int partner_local(int i, int b) const;
+  // the pair asks that the second parts keep their IDs at the next reneighbourings
+  void keep_second_parts_as_ids(bool on) { keep_second_ids = on; }
+  bool second_parts_as_ids() const { return second_ids; }
 
   // geometry: table index per bond (table storage) or the values per bond (direct)
   bool table_storage() const { return use_table; }
@@ -218,6 +230,8 @@ class FixPDFamily : public Fix {
   int grown_sum0;
   int nrows;    // rows allocated (local atoms only, plus room to grow)
   bool local_mode;
+  bool keep_second_ids = false;    // asked for by the pair (stencil yes)
+  bool second_ids = false;         // the second parts of split rows hold IDs now
   class NeighList *list;
   bigint nbond_total;
   bool use_table;
@@ -391,7 +405,17 @@ class FixPDFamily : public Fix {
   bool distinct_local_geometries(std::vector<Geometry> &mine);
   void set_nofail(int i, int b, bool on);
 
-  void to_local();
+  // first_parts_only: the second parts of split rows keep their IDs
+  void to_local(bool first_parts_only = false);
+  void second_parts_to_local();
+  // IDs to local indices in each row's range [from(i), to(i)): the nodes of the IDs that
+  // no rank holds now, lost and lost_tags
+  template <class From, class To>
+  void map_ids(From from, To to, std::vector<std::pair<int, int>> &lost,
+               std::vector<tagint> &lost_tags);
+  void resolve_lost(const std::vector<std::pair<int, int>> &lost,
+                    const std::vector<tagint> &lost_tags);
+  bool may_keep_second_ids() const;
   void to_tags();
   // with the partners as IDs, index_tags keeps each node's own ID of then (moved with the
   // node): a command that gives atoms new IDs between runs is found by it
@@ -417,7 +441,7 @@ template <class Visit> void FixPDFamily::for_each_bond(Visit visit)
 {
   // between runs the partners are IDs: local indices for this pass only
   const bool ids = !local_mode;
-  if (ids) to_local();
+  ensure_local();
   for (int i = 0; i < atom->nlocal; i++) {
     const tagint *const pi = partner[i];
     for (int b = 0; b < nbond[i]; b++) visit(i, (int) pi[b], b);
@@ -429,7 +453,7 @@ template <class Value> void FixPDFamily::sum_over_bonds(double *sum, Value value
 {
   // between runs the partners are IDs: local indices for this sum only
   const bool ids = !local_mode;
-  if (ids) to_local();
+  ensure_local();
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
   const double *vfrac = atom->vfrac;

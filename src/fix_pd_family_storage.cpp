@@ -125,7 +125,12 @@ void FixPDFamily::copy_bond(int i, int from, int to)
 
 void FixPDFamily::remove_bonds(int i, const int *b, int n)
 {
-  // one part only: each replaced by the row's last bond (a split row is split no more)
+  // one part only: each replaced by the row's last bond (a split row is split no more, so
+  // its second part's IDs become local indices first)
+  if (local_mode && holds_id(i, nbond[i] - 1)) {
+    for (int k = nfirst[i]; k < nbond[i]; k++) partner[i][k] = partner_local(i, k);
+    nfirst[i] = -1;
+  }
   int split = 0;
   remove_bonds(i, b, n, &split);
   nfirst[i] = -1;
@@ -146,7 +151,7 @@ void FixPDFamily::remove_bonds(int i, const int *b, int n, int *split)
         log_generation++;
       }
       for (int k = 0; k < n; k++)
-        broken_log.push_back({i, (int) partner[i][b[k]], kind(i, b[k]), weight(i, b[k])});
+        broken_log.push_back({i, partner_local(i, b[k]), kind(i, b[k]), weight(i, b[k])});
     }
   }
   // from the back: a bond of the second part is replaced by the row's last bond, one of the
@@ -247,7 +252,18 @@ void FixPDFamily::set_nofail(int i, int b, bool on)
 // the partners as local indices, from atom IDs if they are IDs now
 void FixPDFamily::ensure_local()
 {
-  if (!local_mode) to_local();
+  if (!local_mode)
+    to_local();
+  else if (second_ids)
+    second_parts_to_local();
+}
+
+int FixPDFamily::partner_local(int i, int b) const
+{
+  if (!holds_id(i, b)) return (int) partner[i][b];
+  const int j = atom->map(partner[i][b]);
+  const bool periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
+  return j >= 0 && periodic ? domain->closest_image(i, j) : j;
 }
 
 // local indices are those of the last reneighbouring, whose IDs were kept: this works
@@ -255,9 +271,12 @@ void FixPDFamily::ensure_local()
 void FixPDFamily::to_tags()
 {
   const tagint *tag = index_tags.data();
-  for (int i = 0; i < atom->nlocal; i++)
-    for (int b = 0; b < nbond[i]; b++) partner[i][b] = tag[partner[i][b]];
+  for (int i = 0; i < atom->nlocal; i++) {
+    const int end = second_ids && nfirst[i] >= 0 ? nfirst[i] : nbond[i];
+    for (int b = 0; b < end; b++) partner[i][b] = tag[partner[i][b]];
+  }
   local_mode = false;
+  second_ids = false;
 }
 
 // with the partners as IDs, index_tags[i] is the ID node i had when they became IDs
@@ -273,31 +292,71 @@ void FixPDFamily::keep_index_tags()
   index_tags.assign(atom->tag, atom->tag + nall);
 }
 
-// the image of each partner closest to its node. A partner that no rank holds was deleted:
-// its bonds are removed and counted as broken, and said; one that is not on this rank is an
-// error
-void FixPDFamily::to_local()
+template <class From, class To>
+void FixPDFamily::map_ids(From from, To to, std::vector<std::pair<int, int>> &lost,
+                          std::vector<tagint> &lost_tags)
 {
-  check_ids_unchanged();
-  const int nlocal = atom->nlocal;
   // only periodic images give one atom ID several local indices
   const bool periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
-  std::vector<std::pair<int, int>> lost;
-  std::vector<tagint> lost_tags;
-  for (int i = 0; i < nlocal; i++)
-    for (int b = 0; b < nbond[i]; b++) {
+  for (int i = 0; i < atom->nlocal; i++) {
+    const int end = to(i);
+    for (int b = from(i); b < end; b++) {
       int j = atom->map(partner[i][b]);
       if (j >= 0 && periodic) j = domain->closest_image(i, j);
       if (j < 0) {
         lost.push_back({i, b});
         lost_tags.push_back(partner[i][b]);
-        j = i;    // harmless until the bond is removed or the error below
+        j = i;    // harmless until the bond is removed or the error in resolve_lost
       }
       partner[i][b] = j;
     }
+  }
+}
+
+// the second parts may keep IDs when an ID is one node of the row's reach: no periodic
+// box shorter than two ghost cutoffs (where a node could bond two images of one atom)
+bool FixPDFamily::may_keep_second_ids() const
+{
+  if (!keep_second_ids || !use_table) return false;
+  for (int d = 0; d < domain->dimension; d++)
+    if (domain->periodicity[d] && domain->prd[d] <= 2.0 * neighbor->cutneighmax) return false;
+  return true;
+}
+
+// the image of each partner closest to its node. A partner that no rank holds was deleted:
+// its bonds are removed and counted as broken, and said; one that is not on this rank is an
+// error
+void FixPDFamily::to_local(bool first_parts_only)
+{
+  check_ids_unchanged();
+  const bool keep = first_parts_only && may_keep_second_ids();
+  std::vector<std::pair<int, int>> lost;
+  std::vector<tagint> lost_tags;
+  map_ids([](int) { return 0; },
+          [this, keep](int i) { return keep && nfirst[i] >= 0 ? nfirst[i] : nbond[i]; }, lost,
+          lost_tags);
   local_mode = true;
+  second_ids = keep;
   partners_renumbered();
   keep_index_tags();
+  resolve_lost(lost, lost_tags);
+}
+
+// the second parts' IDs as local indices too (a compute or a step of the rows alone reads
+// them): the same partners, so node_damage's log of broken bonds stays valid
+void FixPDFamily::second_parts_to_local()
+{
+  std::vector<std::pair<int, int>> lost;
+  std::vector<tagint> lost_tags;
+  map_ids([this](int i) { return nfirst[i] >= 0 ? nfirst[i] : nbond[i]; },
+          [this](int i) { return nbond[i]; }, lost, lost_tags);
+  second_ids = false;
+  resolve_lost(lost, lost_tags);
+}
+
+void FixPDFamily::resolve_lost(const std::vector<std::pair<int, int>> &lost,
+                               const std::vector<tagint> &lost_tags)
+{
   bigint lost_all = 0, mine = (bigint) lost.size();
   MPI_Allreduce(&mine, &lost_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
   if (lost_all == 0) return;

@@ -62,8 +62,9 @@ PairPDBond::LoopOutput PairPDBond::serial_output()
 
 void PairPDBond::begin_step(bool contact_scan)
 {
-  // a run without setup ('run N pre no') finds the partners as IDs
-  family->ensure_local();
+  // a run without setup ('run N pre no') finds the partners as IDs (the stencil's second
+  // parts may keep theirs: stencil_step makes them local if the rows read them)
+  if (!family->local_indices()) family->ensure_local();
   if (coef_version != family->geometry_version()) update_bond_coefficients();
   const int nall = atom->nlocal + atom->nghost;
   pmb_tracking = compat_pmb && (!all_alpha_zero || s0_track_next || family->fresh);

@@ -63,14 +63,21 @@ bool PairPDBond::stencil_step(LoopOutput &out)
     if (!stencil_off_said && comm->me == 0)
       utils::logmesg(lmp, "pd/bond: stencil yes: every bond in the row loop this run: {}\n", why);
     stencil_off_said = true;
+  }
+  if (!why.empty() || !stencil_can_run()) {
+    // the row loop reads every bond's partner
+    family->keep_second_parts_as_ids(false);
+    family->ensure_local();
     return false;
   }
-  if (!stencil_can_run()) return false;
   if (stencil_stale || !stencil_built || family->geometry_version() != stencil_geometry_version ||
       coef_version != stencil_coef_version)
     build_stencil();
   else if (neighbor->ago == 0 || !stencil_rows_valid())
     refresh_stencil();
+  // the second parts are the stencil's: their partners need no new local indices at the
+  // next reneighbourings (only the first parts are renumbered)
+  family->keep_second_parts_as_ids(true);
   if (stencil_log_pending) log_stencil();
   int *nfirst = family->nfirst;
   for (size_t l = 0; l < stencils.size(); l++) {
@@ -84,11 +91,13 @@ bool PairPDBond::stencil_step(LoopOutput &out)
     if (step.nonfinite >= 0 && !out.nonfinite)
       out.nonfinite = (std::int64_t) atom->tag[step.nonfinite];
     // the bonds that broke leave their rows (their second parts)
+    const bool ids = family->second_parts_as_ids();
     for (const auto &p : step.broken) {
       const int i = p.first;
       const tagint *pj = family->partner[i];
+      const tagint j = ids ? atom->tag[p.second] : (tagint) p.second;
       for (int b = nfirst[i]; b < family->nbond[i]; b++)
-        if ((int) pj[b] == p.second) {
+        if (pj[b] == j) {
           family->remove_bonds(i, &b, 1, &nfirst[i]);
           break;
         }
@@ -186,14 +195,22 @@ void PairPDBond::refresh_stencil()
 {
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   int *nfirst = family->nfirst;
+  bigint vacated = 0;
   for (size_t l = 0; l < stencils.size(); l++) {
     stencil_nodes(stencil_volumes[l], l == 0);
-    stencils[l].refresh(nlocal, nall, stencil_xref.data(), stencil_candidate.data(),
-                        [nfirst](int i) { return nfirst[i] >= 0; });
+    vacated += stencils[l].refresh(nlocal, nall, stencil_xref.data(), stencil_candidate.data(),
+                                   [nfirst](int i) { return nfirst[i] >= 0; });
   }
   for (int i = 0; i < nlocal; i++)
     if (nfirst[i] < 0) nfirst[i] = family->nbond[i];
   stencil_seen();
+  // a stencil bond whose partner is not among the ghosts: the rows say why (a deleted node's
+  // bonds are removed, one beyond the ghost cutoff is an error), then the stencils start anew
+  bigint vacated_all = 0;
+  MPI_Allreduce(&vacated, &vacated_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (vacated_all == 0) return;
+  family->ensure_local();
+  build_stencil();
 }
 
 // what the stencils took, once per run (all ranks build at a run's first step)

@@ -299,6 +299,20 @@ void LatticeStencil::place_nodes(int nall, const std::vector<long> &cellxyz,
     if (node_of[c] >= 0) occupied.emplace_back(c, node_of[c]);
 }
 
+size_t LatticeStencil::lay_out_segments()
+{
+  const size_t K = off.size();
+  size_t nstate = 0;
+  for (size_t g = 0; g < segments.size(); g++) {
+    segments[g].state = nstate;
+    segments[g].coef = g * K;
+    nstate += (size_t) segments[g].stride() * K;
+  }
+  base.assign(segments.size() * K, kNoEntry);
+  count.assign(segments.size() * K, 0);
+  return nstate;
+}
+
 void LatticeStencil::drop_cell(const Segment &s, int q)
 {
   const int K = (int) off.size();
@@ -309,6 +323,22 @@ void LatticeStencil::drop_cell(const Segment &s, int q)
     count[s.coef + k]--;
     nbond_total--;
   }
+}
+
+long LatticeStencil::bonds_to_vacated(const std::vector<std::pair<long, int>> &was_occupied) const
+{
+  long lost = 0;
+  for (const auto &cn : was_occupied) {
+    const long c = cn.first;
+    if (node_of[c] >= 0) continue;
+    for (size_t k = 0; k < off.size(); k++) {
+      const long from = c - off[k];
+      if (from < 0 || from >= ncell || seg_of_cell[from] < 0) continue;
+      const Segment &s = segments[seg_of_cell[from]];
+      if (state[s.state + k * (size_t) s.stride() + (from - s.c0)]) lost++;
+    }
+  }
+  return lost;
 }
 
 bool LatticeStencil::forget(int i, int j)
@@ -348,6 +378,73 @@ void LatticeStencil::finish_build(int /*nlocal*/)
   nbk.assign(K, 0);
 }
 
+void LatticeStencil::load_coefficients(const Segment &s, const BondCoef *coefs, double volume)
+{
+  for (size_t k = 0; k < off.size(); k++) {
+    if (count[s.coef + k] == 0) continue;
+    const BondCoef &b = coefs[base[s.coef + k]];
+    ir0[k] = b.inv_r0;
+    cv[k] = b.coef * volume;
+    s0k[k] = b.nofail ? BondChunk::kNever : b.s0;
+    r0k[k] = b.r0;
+  }
+}
+
+void LatticeStencil::run_kernel(const Segment &s, bool ev, double *evsum)
+{
+  const int K = (int) off.size(), n8 = s.stride();
+  const long c0 = s.c0;
+  if (ev) evrow.assign(7 * (size_t) n8, 0.0);
+#if defined(PDFRAC_STENCIL_AVX512)
+  static const bool avx512 = cpu_has_avx512();
+  if (avx512 && !plain) {
+    if (ev)
+      stencil_row_avx512<true>(n8, K, off.data(), &count[s.coef], ir0.data(), cv.data(), s0k.data(),
+                               r0k.data(), (size_t) n8, &X[c0], &Y[c0], &Z[c0], &FX[c0], &FY[c0],
+                               &FZ[c0], &state[s.state], rowx.data(), rowy.data(), rowz.data(),
+                               nbk.data(), evrow.data());
+    else
+      stencil_row_avx512<false>(n8, K, off.data(), &count[s.coef], ir0.data(), cv.data(),
+                                s0k.data(), r0k.data(), (size_t) n8, &X[c0], &Y[c0], &Z[c0],
+                                &FX[c0], &FY[c0], &FZ[c0], &state[s.state], rowx.data(),
+                                rowy.data(), rowz.data(), nbk.data(), nullptr);
+  } else
+#endif
+      if (ev)
+    stencil_row_ev(n8, K, off.data(), &count[s.coef], ir0.data(), cv.data(), s0k.data(), r0k.data(),
+                   (size_t) n8, &X[c0], &Y[c0], &Z[c0], &FX[c0], &FY[c0], &FZ[c0], &state[s.state],
+                   rowx.data(), rowy.data(), rowz.data(), nbk.data(), evrow.data());
+  else
+    stencil_row(n8, K, off.data(), &count[s.coef], ir0.data(), cv.data(), s0k.data(), (size_t) n8,
+                &X[c0], &Y[c0], &Z[c0], &FX[c0], &FY[c0], &FZ[c0], &state[s.state], rowx.data(),
+                rowy.data(), rowz.data(), nbk.data());
+  if (ev)
+    for (int m = 0; m < 7; m++)
+      for (int q = 0; q < s.n; q++) evsum[m] += evrow[(size_t) m * n8 + q];
+}
+
+void LatticeStencil::collect_breaks(const Segment &s, const BondCoef *coefs, double volume,
+                                    StencilStep &step)
+{
+  for (size_t k = 0; k < off.size(); k++) {
+    if (nbk[k] == 0) continue;
+    count[s.coef + k] -= nbk[k];
+    nbond_total -= nbk[k];
+    step.nbreak += nbk[k];
+    unsigned char *st = &state[s.state + k * (size_t) s.stride()];
+    const BondCoef &b = coefs[base[s.coef + k]];
+    for (int q = 0; q < s.n; q++) {
+      if (st[q] != 2) continue;
+      st[q] = 0;
+      const long c = s.c0 + q, cj = c + off[k];
+      step.broken.emplace_back(node_of[c], node_of[cj]);
+      const double dx = X[cj] - X[c], dy = Y[cj] - Y[c], dz = Z[cj] - Z[c];
+      const double sb = std::sqrt(dx * dx + dy * dy + dz * dz) * b.inv_r0 - 1.0;
+      step.eng_broken += LinearBondForce::energy(b.coef, sb, b.r0) * volume * volume;
+    }
+  }
+}
+
 void LatticeStencil::run(const double *x, double *f, const BondCoef *coefs, double volume,
                          StencilStep &step, bool ev)
 {
@@ -360,73 +457,14 @@ void LatticeStencil::run(const double *x, double *f, const BondCoef *coefs, doub
     Z[o.first] = xn[2];
     FX[o.first] = FY[o.first] = FZ[o.first] = 0.0;
   }
-  const int K = (int) off.size();
   for (const Segment &s : segments) {
-    // the row's coefficients, from the table as it is now
-    for (int k = 0; k < K; k++) {
-      const std::uint16_t e = base[s.coef + k];
-      if (count[s.coef + k] == 0) continue;
-      const BondCoef &b = coefs[e];
-      ir0[k] = b.inv_r0;
-      cv[k] = b.coef * volume;
-      s0k[k] = b.nofail ? BondChunk::kNever : b.s0;
-      r0k[k] = b.r0;
-    }
-    const long c0 = s.c0;
-#if defined(PDFRAC_STENCIL_AVX512)
-    static const bool avx512 = cpu_has_avx512();
-    if (avx512 && !plain) {
-      const int n8 = s.stride();
-      if (ev) evrow.assign(7 * (size_t) n8, 0.0);
-      if (ev)
-        stencil_row_avx512<true>(n8, K, off.data(), &count[s.coef], ir0.data(), cv.data(),
-                                 s0k.data(), r0k.data(), (size_t) n8, &X[c0], &Y[c0], &Z[c0],
-                                 &FX[c0], &FY[c0], &FZ[c0], &state[s.state], rowx.data(),
-                                 rowy.data(), rowz.data(), nbk.data(), evrow.data());
-      else
-        stencil_row_avx512<false>(n8, K, off.data(), &count[s.coef], ir0.data(), cv.data(),
-                                  s0k.data(), r0k.data(), (size_t) n8, &X[c0], &Y[c0], &Z[c0],
-                                  &FX[c0], &FY[c0], &FZ[c0], &state[s.state], rowx.data(),
-                                  rowy.data(), rowz.data(), nbk.data(), nullptr);
-      if (ev)
-        for (int m = 0; m < 7; m++)
-          for (int q = 0; q < s.n; q++) evsum[m] += evrow[(size_t) m * n8 + q];
-    } else
-#endif
-        if (ev) {
-      const int n8 = s.stride();
-      evrow.assign(7 * (size_t) n8, 0.0);
-      stencil_row_ev(n8, K, off.data(), &count[s.coef], ir0.data(), cv.data(), s0k.data(),
-                     r0k.data(), (size_t) n8, &X[c0], &Y[c0], &Z[c0], &FX[c0], &FY[c0], &FZ[c0],
-                     &state[s.state], rowx.data(), rowy.data(), rowz.data(), nbk.data(),
-                     evrow.data());
-      for (int m = 0; m < 7; m++)
-        for (int q = 0; q < s.n; q++) evsum[m] += evrow[(size_t) m * n8 + q];
-    } else
-      stencil_row(s.stride(), K, off.data(), &count[s.coef], ir0.data(), cv.data(), s0k.data(),
-                  (size_t) s.stride(), &X[c0], &Y[c0], &Z[c0], &FX[c0], &FY[c0], &FZ[c0],
-                  &state[s.state], rowx.data(), rowy.data(), rowz.data(), nbk.data());
-    for (int k = 0; k < K; k++) {
-      if (nbk[k] == 0) continue;
-      count[s.coef + k] -= nbk[k];
-      nbond_total -= nbk[k];
-      step.nbreak += nbk[k];
-      unsigned char *st = &state[s.state + (size_t) k * s.stride()];
-      const BondCoef &b = coefs[base[s.coef + k]];
-      for (int q = 0; q < s.n; q++) {
-        if (st[q] != 2) continue;
-        st[q] = 0;
-        const long c = c0 + q, cj = c + off[k];
-        step.broken.emplace_back(node_of[c], node_of[cj]);
-        const double dx = X[cj] - X[c], dy = Y[cj] - Y[c], dz = Z[cj] - Z[c];
-        const double sb = std::sqrt(dx * dx + dy * dy + dz * dz) * b.inv_r0 - 1.0;
-        step.eng_broken += LinearBondForce::energy(b.coef, sb, b.r0) * volume * volume;
-      }
-    }
+    load_coefficients(s, coefs, volume);
+    run_kernel(s, ev, evsum);
+    collect_breaks(s, coefs, volume, step);
     for (int q = 0; q < s.n; q++) {
-      FX[c0 + q] += rowx[q];
-      FY[c0 + q] += rowy[q];
-      FZ[c0 + q] += rowz[q];
+      FX[s.c0 + q] += rowx[q];
+      FY[s.c0 + q] += rowy[q];
+      FZ[s.c0 + q] += rowz[q];
     }
   }
   for (const auto &o : occupied) {

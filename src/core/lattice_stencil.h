@@ -57,9 +57,11 @@ class LatticeStencil {
 
   // the nodes' indices changed (sorting, migration, new ghosts) but not the bonds: the
   // grid's map of cells and nodes made anew; a row's node that is not local now, or whose
-  // row keep(i) says is not split as it was, takes its bonds back to the rows
+  // row keep(i) says is not split as it was, takes its bonds back to the rows. Returns the
+  // number of intact stencil bonds whose partner's cell holds no node now (its node was
+  // deleted or is beyond the ghosts: the caller finds out from the rows, and builds anew)
   template <class Keep>
-  void refresh(int nlocal, int nall, const double *xref, const unsigned char *candidate, Keep keep);
+  long refresh(int nlocal, int nall, const double *xref, const unsigned char *candidate, Keep keep);
   // bond (i, j) broke in a step of the rows alone: no longer the stencil's (false: it was not)
   bool forget(int i, int j);
 
@@ -136,6 +138,14 @@ class LatticeStencil {
     return p.nofail == q.nofail && p.kind == q.kind && close(p.r0, q.r0) && close(p.coef, q.coef) &&
            close(p.s0, q.s0) && close(p.vj, q.vj);
   }
+  template <class Tag>
+  static double shortest_bond(int nlocal, int nall, const unsigned char *candidate,
+                              const int *nbond, const Tag *const *partner,
+                              const std::uint16_t *const *entry, const BondCoef *coefs);
+  // one step of a segment: its coefficients from the table, its kernel, its broken bonds
+  void load_coefficients(const Segment &s, const BondCoef *coefs, double volume);
+  void run_kernel(const Segment &s, bool ev, double *evsum);
+  void collect_breaks(const Segment &s, const BondCoef *coefs, double volume, StencilStep &step);
   // the lattice cell of each node (false: not a lattice node)
   bool lattice_cells(int nlocal, int nall, const double *xref, const unsigned char *candidate,
                      std::vector<long> &cellxyz, std::vector<unsigned char> &on, bool new_origin);
@@ -143,10 +153,34 @@ class LatticeStencil {
                  std::vector<unsigned char> &on);
   // the grid's map of cells and nodes, from the nodes' lattice cells
   void place_nodes(int nall, const std::vector<long> &cellxyz, std::vector<unsigned char> &on);
+  // each segment's first state byte and entry (one per offset), the entries' votes
+  // cleared: returns the number of state bytes
+  size_t lay_out_segments();
   // the bonds of a row's node leave the stencil
   void drop_cell(const Segment &s, int q);
+  // the intact bonds into the cells that held a node and hold none now
+  long bonds_to_vacated(const std::vector<std::pair<long, int>> &was_occupied) const;
   void finish_build(int nlocal);
 };
+
+// the lattice spacing: the shortest bond between two candidates (0: none)
+template <class Tag>
+double LatticeStencil::shortest_bond(int nlocal, int nall, const unsigned char *candidate,
+                                     const int *nbond, const Tag *const *partner,
+                                     const std::uint16_t *const *entry, const BondCoef *coefs)
+{
+  double shortest = 0.0;
+  for (int i = 0; i < nlocal; i++) {
+    if (!candidate[i]) continue;
+    for (int b = 0; b < nbond[i]; b++) {
+      const int j = (int) partner[i][b];
+      if (j < 0 || j >= nall || !candidate[j]) continue;
+      const double r = coefs[entry[i][b]].r0;
+      if (r > 0.0 && (shortest == 0.0 || r < shortest)) shortest = r;
+    }
+  }
+  return shortest;
+}
 
 template <class Tag, class Mark>
 long LatticeStencil::build(int nlocal, int nall, const double *xref, const unsigned char *candidate,
@@ -154,22 +188,11 @@ long LatticeStencil::build(int nlocal, int nall, const double *xref, const unsig
                            const std::uint16_t *const *entry, const BondCoef *coefs, Mark mark)
 {
   clear();
-  // the spacing: the shortest bond between two candidates
-  a = 0.0;
-  for (int i = 0; i < nlocal; i++) {
-    if (!candidate[i]) continue;
-    for (int b = 0; b < nbond[i]; b++) {
-      const int j = (int) partner[i][b];
-      if (j < 0 || j >= nall || !candidate[j]) continue;
-      const double r = coefs[entry[i][b]].r0;
-      if (r > 0.0 && (a == 0.0 || r < a)) a = r;
-    }
-  }
+  a = shortest_bond(nlocal, nall, candidate, nbond, partner, entry, coefs);
   if (a == 0.0) return 0;
   std::vector<long> cellxyz;
   std::vector<unsigned char> on;
   if (!lattice_cells(nlocal, nall, xref, candidate, cellxyz, on, true)) return 0;
-
   // the stencil's reach: the longest lattice offset of a bond of the right length
   auto lattice_bond = [&](int i, int b, long *d) {
     const int j = (int) partner[i][b];
@@ -184,16 +207,14 @@ long LatticeStencil::build(int nlocal, int nall, const double *xref, const unsig
   };
   R = 0;
   for (int i = 0; i < nlocal; i++) {
-    if (!on[i]) continue;
     long d[3];
-    for (int b = 0; b < nbond[i]; b++)
+    for (int b = 0; on[i] && b < nbond[i]; b++)
       if (lattice_bond(i, b, d))
         for (int e = 0; e < 3; e++) R = std::max(R, (int) std::labs(d[e]));
   }
   if (R == 0) return 0;
   make_grid(nlocal, nall, cellxyz, on);
   if (segments.empty()) return 0;
-
   // visit(s, q, i, b, d) for each lattice bond b of the rows' nodes, segment by segment
   auto each_lattice_bond =
       [&](const std::function<void(const Segment &, int, int, int, const long *)> &visit) {
@@ -214,16 +235,8 @@ long LatticeStencil::build(int nlocal, int nall, const double *xref, const unsig
     k = (int) off.size();
     off.push_back(d[0] + gx * (d[1] + gy * d[2]));
   });
-  const int K = (int) off.size();
-  size_t nstate = 0;
-  for (size_t g = 0; g < segments.size(); g++) {
-    segments[g].state = nstate;
-    segments[g].coef = g * (size_t) K;
-    nstate += (size_t) segments[g].stride() * K;
-  }
+  const size_t nstate = lay_out_segments();
   // each row and offset's entry: the one most of its bonds have (Boyer-Moore vote)
-  base.assign(segments.size() * (size_t) K, kNoEntry);
-  count.assign(segments.size() * (size_t) K, 0);
   each_lattice_bond([&](const Segment &s, int, int i, int b, const long *d) {
     const size_t at = s.coef + offset_index(d);
     const std::uint16_t e = entry[i][b];
@@ -252,19 +265,21 @@ long LatticeStencil::build(int nlocal, int nall, const double *xref, const unsig
 }
 
 template <class Keep>
-void LatticeStencil::refresh(int nlocal, int nall, const double *xref,
+long LatticeStencil::refresh(int nlocal, int nall, const double *xref,
                              const unsigned char *candidate, Keep keep)
 {
-  if (segments.empty()) return;
+  if (segments.empty()) return 0;
   std::vector<long> cellxyz;
   std::vector<unsigned char> on;
   lattice_cells(nlocal, nall, xref, candidate, cellxyz, on, false);
+  const std::vector<std::pair<long, int>> was_occupied(std::move(occupied));
   place_nodes(nall, cellxyz, on);
   for (const Segment &s : segments)
     for (int q = 0; q < s.n; q++) {
       const int n = node_of[s.c0 + q];
       if (n < 0 || n >= nlocal || !keep(n)) drop_cell(s, q);
     }
+  return bonds_to_vacated(was_occupied);
 }
 
 }    // namespace pdfrac

@@ -364,6 +364,27 @@ TEST(LatticeStencil, RefreshAfterRenumberingAndNodesThatLeaveGiveTheSameStep)
   }
 }
 
+// a node that vanishes (deleted, or beyond the ghosts) leaves its partners' stencil bonds
+// without a node: refresh counts them, for the caller to find out from the rows
+TEST(LatticeStencil, RefreshCountsTheBondsToAVanishedNode)
+{
+  Block b(5);
+  LatticeStencil s;
+  std::vector<int> split;
+  build(s, b, split);
+  const int gone = b.node(4, 2, 2);
+  long into_gone = 0;
+  for (int i = 0; i < b.n; i++)
+    for (int k = split[i]; k < (int) b.partner[i].size(); k++)
+      if (i != gone && (int) b.partner[i][k] == gone) into_gone++;
+  ASSERT_GT(into_gone, 0);
+  std::vector<unsigned char> candidate(b.n, 1);
+  EXPECT_EQ(s.refresh(b.n, b.n, b.x0.data(), candidate.data(), [](int) { return true; }), 0);
+  candidate[gone] = 0;
+  EXPECT_EQ(s.refresh(b.n, b.n, b.x0.data(), candidate.data(), [](int) { return true; }),
+            into_gone);
+}
+
 TEST(LatticeStencil, NodesOffTheLatticeAndOtherVolumesStayInTheRows)
 {
   Block b(2);

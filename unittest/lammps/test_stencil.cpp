@@ -139,6 +139,42 @@ TEST(Stencil, TornBlockIsTheRowLoopsRun)
   pdtest::close_lammps(b);
 }
 
+// the torn block with the bonds read during the run (damage and family counts between
+// reneighbourings, the second parts holding atom IDs then) and nodes deleted in its middle
+// (fix evaporate: their bonds are removed from the rows and the stencil)
+std::string torn_block_read_and_thinned(const std::string &stencil)
+{
+  std::string in = torn_block(stencil);
+  const std::string tail = "thermo_style custom step pe press pxx pyy c_bonds[2]\nthermo 5\n";
+  in.replace(in.find(tail), tail.size(),
+             "compute dmg all pd/damage/atom\ncompute fam all pd/bonds/atom count family\n"
+             "compute dsum all reduce sum c_dmg\ncompute fsum all reduce sum c_fam\n"
+             "region middle block 14 16 0 12 0 8\n"
+             "fix thin all evaporate 25 6 middle 4711\n"
+             "thermo_style custom step pe c_dsum c_fsum c_bonds[2]\nthermo 7\n");
+  return in;
+}
+
+TEST(Stencil, BondsReadAndNodesDeletedDuringARun)
+{
+  LAMMPS *a = pdtest::open_lammps(), *b = pdtest::open_lammps();
+  run(a, torn_block_read_and_thinned("yes"));
+  run(b, torn_block_read_and_thinned("no"));
+  // 31 x 13 x 9 nodes, 6 deleted at steps 25, 50, 75 and 100
+  EXPECT_EQ(evaluate(b, "count(all)"), 31.0 * 13.0 * 9.0 - 4.0 * 6.0) << "nodes must be deleted";
+  EXPECT_EQ(evaluate(a, "count(all)"), evaluate(b, "count(all)"));
+  EXPECT_EQ(evaluate(a, "c_bonds[1]"), evaluate(b, "c_bonds[1]"));
+  EXPECT_EQ(evaluate(a, "c_bonds[2]"), evaluate(b, "c_bonds[2]"));
+  for (const char *v : {"c_dsum", "c_fsum", "pe"}) {
+    const double w = evaluate(b, v);
+    EXPECT_NEAR(evaluate(a, v), w, 1e-9 * std::fabs(w)) << v;
+  }
+  EXPECT_GT(stencil_share(a), 0.9);
+  EXPECT_LT(pdtest::max_difference(pdtest::positions(a), pdtest::positions(b)), 1e-13);
+  pdtest::close_lammps(a);
+  pdtest::close_lammps(b);
+}
+
 TEST(Stencil, PeriodicBlockIsTheRowLoopsRun)
 {
   // (the box stretch moves the periodic images off the lattice of the reference positions:
