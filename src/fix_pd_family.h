@@ -161,11 +161,13 @@ class FixPDFamily : public Fix {
   bool nofail(int i, int b) const
   {
     return use_table ? (gindex[i][b] & NOFAIL_BIT) != 0
-                     : (nofail_direct[i][b] & DIRECT_NOFAIL) != 0;
+                     : nofail_direct && (nofail_direct[i][b] & DIRECT_NOFAIL) != 0;
   }
   int kind(int i, int b) const
   {
-    return use_table ? table[gindex[i][b] >> 1].kind : (nofail_direct[i][b] & DIRECT_FIBER ? 1 : 0);
+    return use_table       ? table[gindex[i][b] >> 1].kind
+           : build_indexed ? build_table[build_index[i][b]].kind
+                           : (nofail_direct[i][b] & DIRECT_FIBER ? 1 : 0);
   }
   // does any bond family hold fiber bonds (then vfiber0 exists)
   bool has_fibers() const { return fibers; }
@@ -240,6 +242,8 @@ class FixPDFamily : public Fix {
   std::vector<tagint> index_tags;    // the ID behind each local index of the rows
   std::uint16_t **gindex;
   double **r0_direct, **weight_direct;
+  // per-bond flags of per-bond storage; a table's build has none (its geometry holds the
+  // fiber kind, the no-fail marks come after the table): a byte per bond less at its peak
   unsigned char **nofail_direct;
   // while the families are built: each bond's geometry an index into the distinct values
   // found so far (2 bytes per bond instead of 16 for length and weight) until
@@ -260,6 +264,7 @@ class FixPDFamily : public Fix {
                          double r0, double w, int kind) const;
   void expand_build_geometry();
   void release_build_geometry();
+  void ensure_direct_flags();
   void set_build_weight(int i, int b, double w);
   int version;
   int partner_version_;

@@ -264,7 +264,6 @@ void FixPDFamily::store_bonds(PDBondModel *model)
   auto store = [&](int i, int j, double r, double w, int kind) {
     const int b = nbond[i];
     partner[i][b] = j;
-    nofail_direct[i][b] = kind == PDBondModel::BOND_FIBER ? DIRECT_FIBER : 0;
     std::uint32_t index = 0;
     if (build_indexed &&
         !intern_build_geometry(bond_geometry(model, node_h, i, j, r, w, kind), index))
@@ -275,6 +274,7 @@ void FixPDFamily::store_bonds(PDBondModel *model)
       r0_direct[i][b] = r;
       weight_direct[i][b] = w;
     }
+    if (nofail_direct) nofail_direct[i][b] = kind == PDBondModel::BOND_FIBER ? DIRECT_FIBER : 0;
     nbond[i] = b + 1;
   };
   scan_candidate_bonds(

@@ -518,7 +518,7 @@ void FixPDFamily::drop_build_bonds(const std::vector<std::pair<int, int>> &bonds
   for (size_t k = bonds.size(); k-- > 0;) {
     const int i = bonds[k].first, b = bonds[k].second, last = nbond[i] - 1;
     partner[i][b] = partner[i][last];
-    nofail_direct[i][b] = nofail_direct[i][last];
+    if (nofail_direct) nofail_direct[i][b] = nofail_direct[i][last];
     if (build_indexed)
       build_index[i][b] = build_index[i][last];
     else {

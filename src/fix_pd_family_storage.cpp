@@ -107,7 +107,8 @@ void FixPDFamily::ensure_rows(int n)
       memory->grow(r0_direct, nrows, width, "pd_family:r0");
       memory->grow(weight_direct, nrows, width, "pd_family:weight");
     }
-    memory->grow(nofail_direct, nrows, width, "pd_family:nofail");
+    if (!build_indexed || nofail_direct)
+      memory->grow(nofail_direct, nrows, width, "pd_family:nofail");
   }
 }
 
@@ -242,6 +243,7 @@ void FixPDFamily::order_local_partners_first(int *local_first)
 
 void FixPDFamily::set_nofail(int i, int b, bool on)
 {
+  // (after the build: the table, or the per-bond flags)
   if (use_table)
     gindex[i][b] = on ? (gindex[i][b] | NOFAIL_BIT) : (gindex[i][b] & ~NOFAIL_BIT);
   else
@@ -498,8 +500,8 @@ void FixPDFamily::compress_geometry()
     for (const auto &g : mine) to_table[build_lookup.at(g)] = (std::uint16_t) entry(g);
     for (int i = 0; i < nlocal; i++)
       for (int b = 0; b < nbond[i]; b++)
-        build_index[i][b] = static_cast<std::uint16_t>(
-            to_table[build_index[i][b]] + ((nofail_direct[i][b] & DIRECT_NOFAIL) ? NOFAIL_BIT : 0));
+        build_index[i][b] = static_cast<std::uint16_t>(to_table[build_index[i][b]] +
+                                                       (nofail(i, b) ? NOFAIL_BIT : 0));
     std::swap(gindex, build_index);
   } else {
     memory->create(gindex, nrows, MAX(maxbond, 1), "pd_family:geometry_index");
@@ -601,6 +603,7 @@ bool FixPDFamily::intern_build_geometry(const Geometry &g, std::uint32_t &index)
 void FixPDFamily::expand_build_geometry()
 {
   if (!build_indexed) return;
+  ensure_direct_flags();
   const int width = MAX(maxbond, 1);
   memory->create(r0_direct, nrows, width, "pd_family:r0");
   memory->create(weight_direct, nrows, width, "pd_family:weight");
@@ -611,6 +614,17 @@ void FixPDFamily::expand_build_geometry()
       weight_direct[i][b] = g.weight;
     }
   release_build_geometry();
+}
+
+// a table's build that falls back to per-bond storage: the flags, each bond's kind from its
+// geometry
+void FixPDFamily::ensure_direct_flags()
+{
+  if (nofail_direct) return;
+  memory->create(nofail_direct, nrows, MAX(maxbond, 1), "pd_family:nofail");
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int b = 0; b < nbond[i]; b++)
+      nofail_direct[i][b] = kind(i, b) == PDBondModel::BOND_FIBER ? DIRECT_FIBER : 0;
 }
 
 void FixPDFamily::release_build_geometry()

@@ -11,9 +11,12 @@
 #include "core/damage_law.h"
 #include "core/kernel.h"
 #include "core/lamina.h"
+#include "fix_pd_family.h"
 #include "force.h"
 #include "lammps.h"
+#include "modify.h"
 #include "pair.h"
+#include "pdfrac_compat.h"
 
 #include <gtest/gtest.h>
 
@@ -537,38 +540,97 @@ TEST(LaminaStorage, PerBondStorageGivesTheTableEnergies)
   }
 }
 
+// nodes off the grid: (nearly) every bond its own length, more than the table holds (60
+// cells: found when the table is made; 100: while the build scans the bonds). The per-bond
+// storage the build falls back to keeps which bonds are fibers (no-fail ones at an edge): a
+// stretch between the matrix's and the fibers' critical stretch breaks the same bonds as
+// storage bond (which never indexes the geometry) and leaves the same energy
+TEST(LaminaStorage, FallingBackToPerBondStorageKeepsTheFiberBonds)
+{
+  for (int cells : {60, 100}) {
+    double pe[2], broken[2], fiber_damage[2];
+    for (int k = 0; k < 2; ++k) {
+      LAMMPS *lmp = pdtest::open_lammps();
+      run(lmp, format(R"(
+units si
+dimension 2
+boundary s s p
+atom_style peri
+atom_modify map array
+lattice sq 0.001 origin 0.5 0.5 0
+region plate block 0 %.0f 0 %.0f -0.5 0.5
+create_box 1 plate
+create_atoms 1 region plate
+set group all volume 1.0e-6
+set group all density 1800
+displace_atoms all random 0.00005 0.00005 0 4711 units box
+region edge block INF 10 INF INF INF INF units lattice
+group edge region edge
+pair_style pd/bond )",
+                      cells, cells) +
+                   (k ? "storage bond" : "") + R"(
+pair_coeff 1 1 lamina 38.6e9 8.27e9 300 40e3 0.003 angle 30
+fix keep edge pd/nofail
+compute df all pd/damage/atom bonds fiber
+compute sf all reduce sum c_df
+thermo_style custom step pe f_PD_FAMILY[2] c_sf
+run 0
+variable ux atom 0.01*x
+displace_atoms all move v_ux 0 0 units box
+run 0
+)");
+      auto fam = dynamic_cast<LAMMPS_NS::FixPDFamily *>(
+          pdfrac::compat::fix_by_id(lmp->modify, "PD_FAMILY"));
+      ASSERT_TRUE(fam);
+      EXPECT_FALSE(fam->table_storage());
+      pe[k] = evaluate(lmp, "pe");
+      broken[k] = evaluate(lmp, "f_PD_FAMILY[2]");
+      fiber_damage[k] = evaluate(lmp, "c_sf");
+      pdtest::close_lammps(lmp);
+    }
+    pdtest::report(format("lamina on %.0f^2 nodes off the grid, per-bond storage found by the "
+                          "build vs asked for: %.0f and %.0f bonds broken at 1 %% stretch",
+                          cells, broken[0], broken[1]));
+    EXPECT_GT(broken[1], 0.0);
+    EXPECT_EQ(broken[0], broken[1]) << cells;
+    EXPECT_EQ(fiber_damage[0], fiber_damage[1]) << cells;
+    EXPECT_EQ(fiber_damage[1], 0.0);    // the fibers stay intact
+    EXPECT_NEAR(pe[0], pe[1], 1e-12 * pe[1]) << cells;
+  }
+}
+
 TEST(LaminaRestart, RoundTripKeepsFiberBondsAndTheirBreaking)
 {
   // the seed's scaling along the grid, and scaling moments (the default) off it
   for (const Grid &g : {Grid{3, 0.0, 0.5}, Grid{4, 25.0, 0.0}}) {
-  const std::string file = "test_lamina.restart";
-  const int m = g.m;
-  const auto lc = constants(m * kDx);
-  LAMMPS *lmp = pdtest::open_lammps();
-  run(lmp, lamina_grid(g) +
-               "compute df all pd/damage/atom bonds fiber\n"
-               "compute dfmax all reduce max c_df\n"
-               "thermo_style custom step pe f_PD_FAMILY[2] c_dfmax\n"
-               "run 0\nwrite_restart " +
-               file);
-  const double lx = evaluate(lmp, "lx");
-  const std::string stretch =
-      format("change_box all x final 0 %.17g remap units box\nrun 0", lx * (1 + 0.5 * lc.s0_fiber));
-  run(lmp, stretch);
-  const double pe = evaluate(lmp, "pe"), broken = evaluate(lmp, "f_PD_FAMILY[2]");
-  pdtest::close_lammps(lmp);
+    const std::string file = "test_lamina.restart";
+    const int m = g.m;
+    const auto lc = constants(m * kDx);
+    LAMMPS *lmp = pdtest::open_lammps();
+    run(lmp, lamina_grid(g) +
+                 "compute df all pd/damage/atom bonds fiber\n"
+                 "compute dfmax all reduce max c_df\n"
+                 "thermo_style custom step pe f_PD_FAMILY[2] c_dfmax\n"
+                 "run 0\nwrite_restart " +
+                 file);
+    const double lx = evaluate(lmp, "lx");
+    const std::string stretch = format("change_box all x final 0 %.17g remap units box\nrun 0",
+                                       lx * (1 + 0.5 * lc.s0_fiber));
+    run(lmp, stretch);
+    const double pe = evaluate(lmp, "pe"), broken = evaluate(lmp, "f_PD_FAMILY[2]");
+    pdtest::close_lammps(lmp);
 
-  lmp = pdtest::open_lammps();
-  run(lmp, "read_restart " + file +
-               "\ncompute df all pd/damage/atom bonds fiber\ncompute dfmax all reduce max c_df\n"
-               "run 0\nthermo_style custom step pe f_PD_FAMILY[2] c_dfmax\nrun 0");
-  run(lmp, stretch);
-  EXPECT_NEAR(evaluate(lmp, "pe"), pe, 1e-12 * pe) << g.phi;
-  EXPECT_EQ(evaluate(lmp, "f_PD_FAMILY[2]"), broken) << g.phi;
-  EXPECT_GT(broken, 0.0) << g.phi;
-  EXPECT_EQ(evaluate(lmp, "c_dfmax"), 0.0);
-  pdtest::close_lammps(lmp);
-  std::remove(file.c_str());
+    lmp = pdtest::open_lammps();
+    run(lmp, "read_restart " + file +
+                 "\ncompute df all pd/damage/atom bonds fiber\ncompute dfmax all reduce max c_df\n"
+                 "run 0\nthermo_style custom step pe f_PD_FAMILY[2] c_dfmax\nrun 0");
+    run(lmp, stretch);
+    EXPECT_NEAR(evaluate(lmp, "pe"), pe, 1e-12 * pe) << g.phi;
+    EXPECT_EQ(evaluate(lmp, "f_PD_FAMILY[2]"), broken) << g.phi;
+    EXPECT_GT(broken, 0.0) << g.phi;
+    EXPECT_EQ(evaluate(lmp, "c_dfmax"), 0.0);
+    pdtest::close_lammps(lmp);
+    std::remove(file.c_str());
   }
 }
 
